@@ -1,0 +1,30 @@
+#pragma once
+// Errors at the boundaries (files, YAML, MJCF).  Expected run-time outcomes
+// (a marker lost, a joint in its limit zone) are status values, not these.
+#include <stdexcept>
+#include <string>
+
+namespace reemvs {
+
+// Bad user input: a scenario or model file that cannot be used.
+// Carries the file, the key path and the line (1-based, 0 if unknown);
+// the CLI turns it into exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, std::string key, int line, const std::string& what);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+  int line() const { return line_; }
+
+ private:
+  std::string file_, key_;
+  int line_;
+};
+
+// A MuJoCo model that fails to compile or misses what reemvs needs.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace reemvs

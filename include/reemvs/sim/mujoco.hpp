@@ -1,0 +1,54 @@
+#pragma once
+// RAII for MuJoCo's model and data, model loading with MuJoCo's error text,
+// and the routing of MuJoCo's error and warning callbacks.
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace reemvs {
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+// A compiled model never changes after loading; several worlds may share it.
+using ModelPtr = std::shared_ptr<const mjModel>;
+using DataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+// Thrown from MuJoCo's error callback (mju_error) with MuJoCo's text.
+class MujocoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Route mju_user_error to a MujocoError and mju_user_warning to a per-thread
+// record (read by takeMujocoWarning) instead of stderr and MUJOCO_LOG.TXT.
+// Idempotent; called by loadModel.
+void installMujocoHandlers();
+
+// The text of the last MuJoCo warning on this thread since the last call, or "".
+std::string takeMujocoWarning();
+
+// Compile an MJCF file.  Throws ModelError with the path and MuJoCo's message.
+ModelPtr loadModel(const std::filesystem::path& mjcf);
+
+// Compile an MJCF document held in memory (unit tests' small inline models).
+// `dir` is where relative asset paths are resolved.
+ModelPtr loadModelFromString(const std::string& xml, const std::filesystem::path& dir = {});
+
+DataPtr makeData(const mjModel& m);
+
+// Id of a named object or throws ModelError naming it.
+int requireId(const mjModel& m, mjtObj type, const std::string& name);
+
+// Total count of MuJoCo warnings recorded in d (all kinds).
+int warningCount(const mjData& d);
+
+// Describe the warnings in d that are newer than `counts_before` (size mjNWARNING).
+std::string describeNewWarnings(const mjData& d, const int* counts_before);
+
+}  // namespace reemvs

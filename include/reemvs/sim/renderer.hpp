@@ -1,0 +1,66 @@
+#pragma once
+// Off-screen rendering of any MJCF camera to a BGR cv::Mat, with no display:
+// an OSMesa software context, MuJoCo's mjvScene and mjrContext, all RAII.
+// Buffers are allocated once; render() allocates nothing per frame.
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace reemvs {
+
+struct RenderFlags {
+  bool shadows = false;      // triples the cost with Mesa's software rasteriser
+  bool reflections = false;
+  bool skybox = false;
+  bool show_sites = false;
+};
+
+// An OSMesa context with its colour buffer, current on the creating thread.
+class OsmesaContext {
+ public:
+  OsmesaContext(int width, int height);
+  ~OsmesaContext();
+  OsmesaContext(const OsmesaContext&) = delete;
+  OsmesaContext& operator=(const OsmesaContext&) = delete;
+  void makeCurrent();
+
+ private:
+  void* ctx_ = nullptr;  // OSMesaContext
+  std::vector<unsigned char> buffer_;
+  int width_, height_;
+};
+
+class OffscreenRenderer {
+ public:
+  // The model must declare <visual><global offwidth offheight> at least as large
+  // as any image rendered; max_geoms bounds the scene.
+  explicit OffscreenRenderer(const mjModel& m, int max_geoms = 2000);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Render camera `cam_id` at width x height; returns a BGR image, rows top-down,
+  // valid until the next call.  Throws std::invalid_argument if the size
+  // exceeds the model's off-screen buffer.
+  const cv::Mat& render(const mjModel& m, mjData& d, int cam_id, int width, int height,
+                        const RenderFlags& flags = {});
+
+  // The last render split in its two stages (for benchmarks), seconds.
+  double lastDrawSeconds() const { return last_draw_s_; }
+  double lastReadbackSeconds() const { return last_readback_s_; }
+
+ private:
+  std::unique_ptr<OsmesaContext> gl_;
+  mjvScene scene_;
+  mjrContext context_;
+  mjvOption option_;
+  mjvCamera camera_;
+  std::vector<unsigned char> rgb_;
+  cv::Mat bgr_;
+  int max_w_, max_h_;
+  double last_draw_s_ = 0, last_readback_s_ = 0;
+};
+
+}  // namespace reemvs

@@ -1,0 +1,52 @@
+#pragma once
+// The true world: the compiled model and its mjData, stepped at the physics
+// rate.  Ground truth read from here is for recording, scoring and the ideal
+// perception only; controllers never receive a World (see KinematicModel).
+#include <array>
+#include <optional>
+#include <string>
+
+#include "reemvs/core/pose.hpp"
+#include "reemvs/sim/mujoco.hpp"
+#include "reemvs/sim/robot.hpp"
+
+namespace reemvs {
+
+class World {
+ public:
+  explicit World(ModelPtr model);
+
+  const mjModel& model() const { return *model_; }
+  const ModelPtr& modelPtr() const { return model_; }
+  const Robot& robot() const { return robot_; }
+  const mjData& data() const { return *data_; }
+  // Mutable access for the motor loops (ctrl) and the renderer (mjv_updateScene).
+  mjData& data() { return *data_; }
+
+  double time() const { return data_->time; }
+  double timestep() const { return model_->opt.timestep; }
+
+  // Place the robot at rest at q (velocities zero) and recompute positions.
+  void reset(const VecX& q);
+  // Place the object (the mocap body "object") at wMo and recompute positions.
+  void setObjectPose(const Pose& wMo);
+
+  // One physics step.  Returns a fault description if MuJoCo warned (instability,
+  // full buffers) or raised an error during the step; the state is then not to be trusted.
+  std::optional<std::string> step();
+
+  // Ground truth.
+  VecX trueJointPositions() const { return robot_.jointPositions(*data_); }
+  VecX trueJointVelocities() const { return robot_.jointVelocities(*data_); }
+  Pose siteWorldPose(int site_id) const;
+  Pose bodyWorldPose(int body_id) const;
+
+ private:
+  ModelPtr model_;
+  Robot robot_;
+  DataPtr data_;
+  int object_mocap_ = -1;
+  std::array<int, mjNWARNING> warnings_before_{};
+};
+
+}  // namespace reemvs

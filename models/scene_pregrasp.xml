@@ -1,0 +1,55 @@
+<!--
+  The pre-grasp scene of the paper (Sec. IV, Fig. 5): REEM in front of a table
+  with a Pringles-like can carrying ArUco id 26 on its lid.  Menagerie layout:
+  this scene includes the robot file.  The can's pose is a scenario setting
+  (scenario key object.pose); the values here are the defaults of
+  scenarios/pregrasp.yaml.
+-->
+<mujoco model="reem_pregrasp_scene">
+  <include file="reem_upper_body.xml"/>
+
+  <statistic center="0.3 -0.1 1.0" extent="1.2"/>
+
+  <visual>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <map znear="0.01" zfar="50"/>
+  </visual>
+
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.55 0.58" rgb2="0.45 0.45 0.48" width="256" height="256"/>
+    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0"/>
+    <material name="wood" rgba="0.62 0.45 0.3 1" specular="0.1"/>
+    <material name="can" rgba="0.8 0.12 0.1 1" specular="0.3"/>
+    <!-- ArUco id 26, DICT_ARUCO_ORIGINAL, made by reemvs_make_markers. -->
+    <texture name="aruco_26" type="2d" file="aruco_26.png"/>
+    <material name="aruco_26" texture="aruco_26" specular="0" shininess="0" reflectance="0"/>
+  </asset>
+
+  <worldbody>
+    <light name="key" pos="0.6 -0.6 2.6" dir="-0.2 0.2 -1" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1" castshadow="false"/>
+    <light name="fill" pos="-0.5 0.8 2.2" dir="0.3 -0.3 -1" diffuse="0.3 0.3 0.3" specular="0 0 0" castshadow="false"/>
+    <geom name="floor" type="plane" size="3 3 0.05" material="floor"/>
+
+    <!-- table: top surface at z = 0.80 m -->
+    <body name="table" pos="0.55 -0.15 0">
+      <geom name="table_top" type="box" size="0.3 0.45 0.02" pos="0 0 0.78" material="wood"/>
+      <geom name="table_leg_1" type="box" size="0.025 0.025 0.38" pos="0.25 0.4 0.38" material="wood"/>
+      <geom name="table_leg_2" type="box" size="0.025 0.025 0.38" pos="-0.25 0.4 0.38" material="wood"/>
+      <geom name="table_leg_3" type="box" size="0.025 0.025 0.38" pos="0.25 -0.4 0.38" material="wood"/>
+      <geom name="table_leg_4" type="box" size="0.025 0.025 0.38" pos="-0.25 -0.4 0.38" material="wood"/>
+    </body>
+
+    <!-- The can: a mocap body so that a scenario can place it (object.pose); its frame is at the
+         centre of the lid, z up.  Cylinder 0.075 m across, 0.23 m tall. -->
+    <body name="object" mocap="true" pos="0.45 -0.2 1.03">
+      <geom name="can_body" type="cylinder" size="0.0375 0.115" pos="0 0 -0.115" material="can" contype="0" conaffinity="0"/>
+      <!-- object marker: ArUco frame (centre, z out = up); plate as for the hand marker (9/7 x 0.08 m). -->
+      <site name="object_marker" pos="0 0 0.002" size="0.005" group="4"/>
+      <geom name="object_marker_plate" type="box" size="0.0514286 0.0514286 0.001" pos="0 0 0.001"
+            material="aruco_26" rgba="1 1 1 1" contype="0" conaffinity="0"/>
+    </body>
+
+    <!-- Third-person view for videos: front-left of the robot, looking at robot, table and can. -->
+    <camera name="external_camera" pos="1.6 1.1 1.7" xyaxes="-0.57 0.82 0 -0.3 -0.21 0.93" fovy="50"/>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,80 @@
+#include "reemvs/sim/renderer.hpp"
+
+#include <GL/osmesa.h>
+
+#include <chrono>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace reemvs {
+
+OsmesaContext::OsmesaContext(int width, int height)
+    : buffer_(static_cast<size_t>(width) * height * 4), width_(width), height_(height) {
+  OSMesaContext c = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
+  if (!c) throw std::runtime_error("OSMesaCreateContextExt failed");
+  ctx_ = c;
+  makeCurrent();
+}
+
+OsmesaContext::~OsmesaContext() {
+  if (ctx_) OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
+}
+
+void OsmesaContext::makeCurrent() {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+}
+
+OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
+    : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight) {
+  gl_ = std::make_unique<OsmesaContext>(max_w_, max_h_);
+  mjv_defaultScene(&scene_);
+  mjr_defaultContext(&context_);
+  mjv_defaultOption(&option_);
+  mjv_defaultCamera(&camera_);
+  mjv_makeScene(&m, &scene_, max_geoms);
+  mjr_makeContext(&m, &context_, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  if (context_.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo off-screen buffer unavailable");
+  rgb_.resize(static_cast<size_t>(max_w_) * max_h_ * 3);
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  mjr_freeContext(&context_);
+  mjv_freeScene(&scene_);
+}
+
+const cv::Mat& OffscreenRenderer::render(const mjModel& m, mjData& d, int cam_id, int width, int height,
+                                         const RenderFlags& flags) {
+  if (width > max_w_ || height > max_h_)
+    throw std::invalid_argument("render " + std::to_string(width) + "x" + std::to_string(height) +
+                                " exceeds the model's offwidth x offheight " + std::to_string(max_w_) + "x" +
+                                std::to_string(max_h_));
+  if (cam_id < 0 || cam_id >= m.ncam) throw std::invalid_argument("render: bad camera id");
+  gl_->makeCurrent();
+  const auto t0 = std::chrono::steady_clock::now();
+  camera_.type = mjCAMERA_FIXED;
+  camera_.fixedcamid = cam_id;
+  for (int g = 0; g < mjNGROUP; ++g) option_.sitegroup[g] = flags.show_sites ? 1 : 0;
+  mjv_updateScene(&m, &d, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  scene_.flags[mjRND_SHADOW] = flags.shadows;
+  scene_.flags[mjRND_REFLECTION] = flags.reflections;
+  scene_.flags[mjRND_SKYBOX] = flags.skybox;
+  const mjrRect viewport{0, 0, width, height};
+  mjr_render(viewport, &scene_, &context_);
+  const auto t1 = std::chrono::steady_clock::now();
+  mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
+  // OpenGL rows are bottom-up: flip once, and convert RGB to BGR, into the reused image.
+  const cv::Mat rgb(height, width, CV_8UC3, rgb_.data());
+  bgr_.create(height, width, CV_8UC3);
+  cv::Mat flipped = bgr_;  // shares data
+  cv::flip(rgb, flipped, 0);
+  cv::cvtColor(flipped, bgr_, cv::COLOR_RGB2BGR);
+  const auto t2 = std::chrono::steady_clock::now();
+  last_draw_s_ = std::chrono::duration<double>(t1 - t0).count();
+  last_readback_s_ = std::chrono::duration<double>(t2 - t1).count();
+  return bgr_;
+}
+
+}  // namespace reemvs

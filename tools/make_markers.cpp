@@ -1,0 +1,26 @@
+// reemvs_make_markers: write the ArUco marker textures of the scene
+// (models/markers/aruco_<id>.png) from OpenCV's dictionary.
+//   reemvs_make_markers [OUTPUT_DIR]   (default: <source>/models/markers)
+// tests/perception/marker_layout_test.cpp checks the committed files against
+// what this tool makes.
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "reemvs/core/version.hpp"
+#include "reemvs/perception/marker_layout.hpp"
+
+int main(int argc, char** argv) {
+  const std::filesystem::path dir =
+      argc > 1 ? std::filesystem::path(argv[1]) : std::filesystem::path(reemvs::kSourceDir) / "models" / "markers";
+  std::filesystem::create_directories(dir);
+  for (int id : {reemvs::kHandMarkerId, reemvs::kObjectMarkerId}) {
+    const auto path = dir / reemvs::markerTextureFile(id);
+    if (!cv::imwrite(path.string(), reemvs::makeMarkerTexture(id))) {
+      std::cerr << "reemvs_make_markers: cannot write " << path << "\n";
+      return 1;
+    }
+    std::cout << path.string() << "\n";
+  }
+  return 0;
+}
