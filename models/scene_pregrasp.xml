@@ -30,18 +30,18 @@
     <light name="fill" pos="-0.5 0.8 2.2" dir="0.3 -0.3 -1" diffuse="0.3 0.3 0.3" specular="0 0 0" castshadow="false"/>
     <geom name="floor" type="plane" size="3 3 0.05" material="floor"/>
 
-    <!-- table: top surface at z = 0.80 m -->
-    <body name="table" pos="0.55 -0.15 0">
-      <geom name="table_top" type="box" size="0.3 0.45 0.02" pos="0 0 0.78" material="wood"/>
-      <geom name="table_leg_1" type="box" size="0.025 0.025 0.38" pos="0.25 0.4 0.38" material="wood"/>
-      <geom name="table_leg_2" type="box" size="0.025 0.025 0.38" pos="-0.25 0.4 0.38" material="wood"/>
-      <geom name="table_leg_3" type="box" size="0.025 0.025 0.38" pos="0.25 -0.4 0.38" material="wood"/>
-      <geom name="table_leg_4" type="box" size="0.025 0.025 0.38" pos="-0.25 -0.4 0.38" material="wood"/>
+    <!-- table (a counter): top surface at z = 0.85 m, front edge at x = 0.05 m -->
+    <body name="table" pos="0.35 -0.2 0">
+      <geom name="table_top" type="box" size="0.3 0.45 0.02" pos="0 0 0.83" material="wood"/>
+      <geom name="table_leg_1" type="box" size="0.025 0.025 0.405" pos="0.25 0.4 0.405" material="wood"/>
+      <geom name="table_leg_2" type="box" size="0.025 0.025 0.405" pos="-0.25 0.4 0.405" material="wood"/>
+      <geom name="table_leg_3" type="box" size="0.025 0.025 0.405" pos="0.25 -0.4 0.405" material="wood"/>
+      <geom name="table_leg_4" type="box" size="0.025 0.025 0.405" pos="-0.25 -0.4 0.405" material="wood"/>
     </body>
 
     <!-- The can: a mocap body so that a scenario can place it (object.pose); its frame is at the
          centre of the lid, z up.  Cylinder 0.075 m across, 0.23 m tall. -->
-    <body name="object" mocap="true" pos="0.45 -0.2 1.03">
+    <body name="object" mocap="true" pos="0.30 -0.28 1.08" euler="0 0 1.221730">
       <geom name="can_body" type="cylinder" size="0.0375 0.115" pos="0 0 -0.115" material="can" contype="0" conaffinity="0"/>
       <!-- object marker: ArUco frame (centre, z out = up); plate as for the hand marker (9/7 x 0.08 m). -->
       <site name="object_marker" pos="0 0 0.002" size="0.005" group="4"/>

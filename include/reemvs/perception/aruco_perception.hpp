@@ -1,0 +1,48 @@
+#pragma once
+// ArUco detection and marker pose on a rendered head-camera image, as the
+// 2013 system did with aruco_ros: OpenCV 4.6 contrib aruco with sub-pixel
+// corner refinement, pose by solvePnP (SOLVEPNP_IPPE_SQUARE).
+//
+// Planar ambiguity: IPPE returns the two poses of a square.  When their
+// reprojection errors are close (ratio below kAmbiguityRatio), the one whose
+// rotation is nearer the previous estimate of that marker is kept, so the pose
+// does not flip between frames when the marker is seen nearly face-on.
+#include <opencv2/aruco.hpp>
+#include <optional>
+
+#include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/perception/observation.hpp"
+#include "reemvs/sim/camera.hpp"
+
+namespace reemvs {
+
+class ArucoPerception {
+ public:
+  // Two IPPE solutions whose reprojection errors are within this ratio count as ambiguous.
+  static constexpr double kAmbiguityRatio = 1.5;
+
+  ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object);
+
+  // Detect both markers in a BGR image taken at `stamp`.  A marker not found
+  // (or partly outside, or occluded) comes back with detected = false.
+  Observations detect(const cv::Mat& bgr, double stamp);
+
+  // Forget the previous estimates (the ambiguity memory).
+  void reset();
+  const CameraIntrinsics& intrinsics() const { return K_; }
+
+ private:
+  MarkerObservation estimate(int id, double side, const std::vector<cv::Point2f>& corners, double stamp,
+                             std::optional<Pose>& previous);
+
+  CameraIntrinsics K_;
+  MarkerSpec hand_, object_;
+  cv::Ptr<cv::aruco::Dictionary> dictionary_;
+  cv::Ptr<cv::aruco::DetectorParameters> params_;
+  std::optional<Pose> prev_hand_, prev_object_;
+  cv::Mat gray_;
+  std::vector<std::vector<cv::Point2f>> corners_, rejected_;
+  std::vector<int> ids_;
+};
+
+}  // namespace reemvs

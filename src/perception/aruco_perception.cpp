@@ -1,0 +1,82 @@
+#include "reemvs/perception/aruco_perception.hpp"
+
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace reemvs {
+
+ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object)
+    : K_(K), hand_(hand), object_(object), dictionary_(markerDictionary()),
+      params_(cv::aruco::DetectorParameters::create()) {
+  params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+}
+
+void ArucoPerception::reset() {
+  prev_hand_.reset();
+  prev_object_.reset();
+}
+
+Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
+  cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
+  corners_.clear();
+  ids_.clear();
+  cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
+  Observations out;
+  out.hand.id = hand_.id;
+  out.object.id = object_.id;
+  out.hand.stamp = out.object.stamp = stamp;
+  for (size_t k = 0; k < ids_.size(); ++k) {
+    if (ids_[k] == hand_.id && !out.hand.detected) out.hand = estimate(hand_.id, hand_.side, corners_[k], stamp, prev_hand_);
+    else if (ids_[k] == object_.id && !out.object.detected)
+      out.object = estimate(object_.id, object_.side, corners_[k], stamp, prev_object_);
+  }
+  return out;
+}
+
+MarkerObservation ArucoPerception::estimate(int id, double side, const std::vector<cv::Point2f>& corners,
+                                            double stamp, std::optional<Pose>& previous) {
+  MarkerObservation ob;
+  ob.id = id;
+  ob.stamp = stamp;
+  ob.source = PerceptionSource::Aruco;
+  for (int i = 0; i < 4; ++i) ob.corners[static_cast<size_t>(i)] = corners[static_cast<size_t>(i)];
+  // Object points in the ArUco marker frame, in the order IPPE_SQUARE requires.
+  const float h = static_cast<float>(side / 2.0);
+  const std::vector<cv::Point3f> obj = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+  std::vector<cv::Mat> rvecs, tvecs;
+  cv::Mat errs;
+  const int n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false,
+                                    cv::SOLVEPNP_IPPE_SQUARE, cv::noArray(), cv::noArray(), errs);
+  if (n <= 0) return ob;  // not detected
+  errs.convertTo(errs, CV_64F);  // solvePnPGeneric returns CV_32F reprojection errors
+  auto toPose = [](const cv::Mat& r, const cv::Mat& t) {
+    cv::Mat R;
+    cv::Rodrigues(r, R);
+    Mat3 Re;
+    cv::cv2eigen(R, Re);
+    return makePose(Re, Vec3(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
+  };
+  int best = 0;
+  if (n >= 2) {
+    const double e0 = errs.at<double>(0), e1 = errs.at<double>(1);
+    const bool ambiguous = e1 < kAmbiguityRatio * std::max(e0, 1e-9);
+    if (ambiguous && previous) {
+      const Pose p0 = toPose(rvecs[0], tvecs[0]), p1 = toPose(rvecs[1], tvecs[1]);
+      const double d0 = rotationAngle(previous->linear().transpose() * p0.linear());
+      const double d1 = rotationAngle(previous->linear().transpose() * p1.linear());
+      best = d1 < d0 ? 1 : 0;
+    } else {
+      best = e1 < e0 ? 1 : 0;
+    }
+  }
+  ob.cMm = toPose(rvecs[static_cast<size_t>(best)], tvecs[static_cast<size_t>(best)]);
+  ob.reprojection_error = errs.at<double>(best);
+  ob.detected = ob.cMm.matrix().allFinite();
+  ob.status = ob.detected ? MarkerStatus::Fresh : MarkerStatus::Lost;
+  if (ob.detected) previous = ob.cMm;
+  return ob;
+}
+
+}  // namespace reemvs
