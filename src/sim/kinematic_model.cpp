@@ -14,6 +14,7 @@ KinematicModel::KinematicModel(ModelPtr nominal, const std::string& hand_site, c
       camera_(requireId(*model_, mjOBJ_CAMERA, camera)),
       q_(VecX::Zero(robot_.size())) {
   mj_kinematics(model_.get(), data_.get());
+  mj_camlight(model_.get(), data_.get());
   const Pose wMh = handPose();
   const Pose wMm = handMarkerPose();
   mVh_ = twistTransform(wMm.inverse() * wMh);
@@ -24,6 +25,7 @@ void KinematicModel::update(const MeasuredJoints& meas) {
   robot_.setJointPositions(*data_, q_);
   mj_kinematics(model_.get(), data_.get());
   mj_comPos(model_.get(), data_.get());
+  mj_camlight(model_.get(), data_.get());  // camera poses (not part of mj_kinematics)
 }
 
 Pose KinematicModel::handPose() const {

@@ -1,0 +1,112 @@
+#pragma once
+// A scenario: everything one run needs, as plain structs with defaults.
+// Units: radians, metres, seconds, unless a key says otherwise (`_deg`, `_hz`).
+// YAML is read and written only in scenario.cpp; the schema is documented in
+// scenarios/reference.yaml.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "reemvs/control/gaze_task.hpp"
+#include "reemvs/control/hand_task.hpp"
+#include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/sim/encoder.hpp"
+#include "reemvs/sim/motor_loop.hpp"
+#include "reemvs/sim/renderer.hpp"
+
+namespace reemvs {
+
+enum class PerceptionMode { Aruco, Ideal };
+enum class HandErrorSource { Vision, Kinematic };
+
+struct CameraConfig {
+  std::string name = "head_camera";
+  double rate_hz = 25.0;     // REEM's stereo camera
+  int width = 656, height = 492;
+  double latency_s = 0.0;    // image time to availability
+  RenderFlags render{};
+};
+
+struct PerceptionConfig {
+  PerceptionMode mode = PerceptionMode::Aruco;
+  IdealPerceptionParams ideal{};
+  double hold_time_s = 1.0;  // 2013: a marker older than 1 s counts as lost
+};
+
+struct EncoderConfig {
+  std::map<std::string, double> bias;  // rad, by joint name
+  double noise_std = 0.0;
+  double resolution = 0.0;
+};
+
+struct HandConfig {
+  bool enabled = true;
+  HandTaskParams params{};
+  HandErrorSource error_source = HandErrorSource::Vision;
+};
+
+struct GazeConfig {
+  bool enabled = true;
+  GazeTaskParams params{};
+};
+
+struct ControlConfig {
+  double rate_hz = 0.0;  // 0: on each new image; else own rate, zero-order hold on the last detection
+};
+
+struct Event {
+  std::string type = "hide_marker";  // the only kind so far: a perception mask
+  std::string marker = "hand";       // "hand" | "object"
+  double start_s = 0.0, end_s = 0.0;
+};
+
+struct StopConfig {
+  double duration_s = 40.0;
+  double converged_translation_m = 0.002;  // vision hand error below which the task counts as done
+  double converged_rotation_rad = 0.01;
+  double converged_hold_s = 0.5;           // for this long
+};
+
+struct Scenario {
+  std::filesystem::path file;  // where it was read from (for messages and relative paths)
+  std::string name;
+  std::filesystem::path model = "../models/scene_pregrasp.xml";  // relative to the scenario file
+  double timestep_s = 0.001;
+  std::map<std::string, double> initial_q;  // rad, joints not named start at 0
+  Vec3 object_position{0.34, -0.20, 1.08};  // m, lid centre in the world
+  double object_yaw_deg = 60.0;
+  Vec3 goal_translation{0.133628108411115, -0.0664458944781502, 0.0383148987995896};  // oMm*, 2013
+  Eigen::Vector4d goal_quaternion_xyzw{-0.655569879633558, 0.0111028802485602, 0.0444558360360455,
+                                       0.7537430182826};
+  CameraConfig camera{};
+  PerceptionConfig perception{};
+  EncoderConfig encoders{};
+  MotorLoopParams motors{};
+  ControlConfig control{};
+  HandConfig hand{};
+  GazeConfig gaze{};
+  std::vector<Event> events;
+  StopConfig stop{};
+  std::uint64_t seed = 1;
+
+  std::filesystem::path modelPath() const;
+  Pose goal() const;         // oMm*
+  Pose objectPose() const;   // wMo
+  VecX initialQ() const;     // full joint vector
+  VecX encoderBias() const;  // full joint vector
+};
+
+// The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).
+std::map<std::string, double> initialGraspPoseStep2();
+
+// Read and validate a scenario.  Throws InputError naming the file, key path and line.
+Scenario loadScenario(const std::filesystem::path& file);
+// Parse from text (tests); `file` is used in messages and for relative paths.
+Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file);
+
+// The scenario with every default filled in, as YAML.
+std::string toYaml(const Scenario& s);
+
+}  // namespace reemvs

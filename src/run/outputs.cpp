@@ -1,0 +1,168 @@
+#include "reemvs/run/outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "reemvs/core/joints.hpp"
+
+namespace reemvs {
+
+namespace {
+// ||e|| counts as rising beyond noise when it grows by more than this share of its
+// value between two control cycles (ArUco pose noise at 0.4-0.6 m is ~0.1 % of the
+// distance, i.e. well under 1 % of the error norms that matter here).
+constexpr double kNormRiseRelative = 0.01;
+// ... and by more than this absolute amount (m-and-rad units of e).
+constexpr double kNormRiseAbsolute = 1e-4;
+// Error values below this are noise, not decay: they are left out of the decay fit.
+constexpr double kDecayFitFloor = 2e-3;
+
+// Least-squares slope of log(y) against t, over samples with y > floor; returns -slope.
+double decayRate(const std::vector<double>& t, const std::vector<double>& y, double floor) {
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (!(y[i] > floor)) continue;
+    const double ly = std::log(y[i]);
+    n += 1, st += t[i], sy += ly, stt += t[i] * t[i], sty += t[i] * ly;
+  }
+  if (n < 3) return 0.0;
+  const double den = n * stt - st * st;
+  if (std::abs(den) < 1e-12) return 0.0;
+  return -(n * sty - st * sy) / den;
+}
+}  // namespace
+
+std::string traceCsv(const RunResult& r, const Scenario&) {
+  std::ostringstream o;
+  o.precision(9);
+  o << "time";
+  for (int i = 0; i < 6; ++i) o << ",e_" << i;
+  o << ",e_norm,gaze_x,gaze_y,gaze_px_x,gaze_px_y";
+  for (auto j : kReemJointNames) o << ",q_true_" << j << ",q_meas_" << j << ",qdot_cmd_" << j;
+  o << ",blend";
+  for (auto j : kReemJointNames) o << ",jla_" << j;
+  o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,hand_margin_px,object_margin_px,"
+       "both_visible\n";
+  for (const auto& row : r.trace) {
+    o << row.t;
+    for (int i = 0; i < 6; ++i) o << ',' << row.e[i];
+    o << ',' << row.e.norm() << ',' << row.gaze_e.x() << ',' << row.gaze_e.y() << ',' << row.gaze_e_px.x() << ','
+      << row.gaze_e_px.y();
+    for (int j = 0; j < row.q_true.size(); ++j) o << ',' << row.q_true[j] << ',' << row.q_meas[j] << ',' << row.qdot_cmd[j];
+    o << ',' << row.blend;
+    for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
+    o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
+      << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.hand_margin_px
+      << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0) << '\n';
+  }
+  return o.str();
+}
+
+nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
+  using nlohmann::json;
+  json j;
+  j["status"] = toString(r.status);
+  j["message"] = r.message;
+  j["scenario"] = s.name;
+  j["perception"] = s.perception.mode == PerceptionMode::Ideal ? "ideal" : "aruco";
+  j["seed"] = s.seed;
+  j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
+  const TraceRow* last_hand = nullptr;
+  for (auto it = r.trace.rbegin(); it != r.trace.rend(); ++it)
+    if (it->hand_active) {
+      last_hand = &*it;
+      break;
+    }
+  j["final_vision_error_t_m"] = last_hand ? last_hand->e.head<3>().norm() : 0.0;
+  j["final_vision_error_r_rad"] = last_hand ? last_hand->e.tail<3>().norm() : 0.0;
+  j["final_true_error_t_m"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_t;
+  j["final_true_error_r_rad"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_r;
+  double gaze_peak = 0, gaze_final = 0;
+  int visible = 0, frames = 0;
+  double min_margin = 1.0;
+  std::string min_joint;
+  double jla_time = 0, peak_ratio = 0;
+  int rises = 0, pairs = 0;
+  std::vector<double> t, norm;
+  std::vector<std::vector<double>> comp(6);
+  for (size_t i = 0; i < r.trace.size(); ++i) {
+    const auto& row = r.trace[i];
+    if (row.gaze_active) {
+      gaze_peak = std::max(gaze_peak, row.gaze_e_px.norm());
+      gaze_final = row.gaze_e_px.norm();
+    }
+    ++frames;
+    visible += row.both_visible ? 1 : 0;
+    if (row.jla.size() && row.jla.maxCoeff() > 0 && i + 1 < r.trace.size()) jla_time += r.trace[i + 1].t - row.t;
+    for (int q = 0; q < row.qdot_cmd.size(); ++q) {
+      if (r.velocity_bounds[q] > 0) peak_ratio = std::max(peak_ratio, std::abs(row.qdot_cmd[q]) / r.velocity_bounds[q]);
+    }
+    if (row.hand_active) {
+      t.push_back(row.t);
+      norm.push_back(row.e.norm());
+      for (int c = 0; c < 6; ++c) comp[static_cast<size_t>(c)].push_back(std::abs(row.e[c]));
+    }
+  }
+  // Joint margins over the trace (true positions): 0 at a limit, 1 at mid-range.
+  for (const auto& row : r.trace) {
+    for (int q = 0; q < row.q_true.size(); ++q) {
+      const double range = r.upper[q] - r.lower[q];
+      const double mg = 2.0 * std::min(row.q_true[q] - r.lower[q], r.upper[q] - row.q_true[q]) / range;
+      if (mg < min_margin) {
+        min_margin = mg;
+        min_joint = std::string(kReemJointNames[static_cast<size_t>(q)]);
+      }
+    }
+  }
+  j["min_joint_limit_margin"] = min_margin;
+  j["min_joint_limit_margin_joint"] = min_joint;
+  j["gaze_final_error_px"] = gaze_final;
+  j["gaze_peak_error_px"] = gaze_peak;
+  j["markers_visible_fraction"] = frames ? double(visible) / frames : 0.0;
+  j["jla_active_time_s"] = jla_time;
+  j["peak_velocity_ratio"] = peak_ratio;
+  for (size_t i = 1; i < norm.size(); ++i) {
+    ++pairs;
+    const double d = norm[i] - norm[i - 1];
+    if (d > std::max(kNormRiseAbsolute, kNormRiseRelative * norm[i - 1])) ++rises;
+  }
+  j["norm_rise_fraction"] = pairs ? double(rises) / pairs : 0.0;
+  j["decay_rate_norm"] = decayRate(t, norm, kDecayFitFloor);
+  json dc = json::array();
+  for (int c = 0; c < 6; ++c) dc.push_back(decayRate(t, comp[static_cast<size_t>(c)], kDecayFitFloor));
+  j["decay_rate_components"] = dc;
+  j["hand_lambda"] = s.hand.params.gain.lambda;
+  j["wall_time_s"] = r.wall_time_s;
+  j["sim_time_s"] = r.sim_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  j["frames"] = r.frames;
+  const double st = std::max(r.sim_time_s, 1e-9);
+  j["stage_time_s"] = {{"physics", r.stages.physics / st},     {"motors", r.stages.motors / st},
+                       {"render", r.stages.render / st},       {"readback", r.stages.readback / st},
+                       {"detection", r.stages.detection / st}, {"control", r.stages.control / st},
+                       {"recording", r.stages.recording / st}, {"video", r.stages.video / st}};
+  j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
+  return j;
+}
+
+void writeFileAtomic(const std::filesystem::path& path, const std::string& text) {
+  const auto part = std::filesystem::path(path.string() + ".part");
+  {
+    std::ofstream f(part, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write " + part.string());
+    f << text;
+    if (!f) throw std::runtime_error("write failed: " + part.string());
+  }
+  std::filesystem::rename(part, path);
+}
+
+RunDirectory::RunDirectory(std::filesystem::path dir) : dir_(std::move(dir)) {
+  std::filesystem::create_directories(dir_);
+  std::ofstream(dir_ / "INCOMPLETE") << "this run has not finished writing its outputs\n";
+}
+
+void RunDirectory::commit() { std::filesystem::remove(dir_ / "INCOMPLETE"); }
+
+}  // namespace reemvs
