@@ -13,3 +13,22 @@ file(GLOB CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
 reemvs_test(core_tests ${CORE_TESTS})
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp)
 reemvs_test(sim_tests ${SIM_TESTS})
+file(GLOB CONTROL_TESTS CONFIGURE_DEPENDS control/*_test.cpp)
+reemvs_test(control_tests ${CONTROL_TESTS})
+# ViSP 3.5's headers are not valid C++20 (template-id constructors): the oracle tests build as C++17.
+find_package(VISP 3.5 REQUIRED COMPONENTS core vs visual_features)
+set_target_properties(control_tests PROPERTIES CXX_STANDARD 17)
+target_include_directories(control_tests SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+target_link_libraries(control_tests PRIVATE ${VISP_LIBRARIES})
+file(GLOB SCENARIO_TESTS CONFIGURE_DEPENDS scenario/*_test.cpp)
+reemvs_test(scenario_tests ${SCENARIO_TESTS})
+
+# The CLI's contract: --version works, an unknown option is a one-line error with exit 2.
+add_test(NAME cli.version COMMAND reemvs --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "reemvs [0-9]+\\.[0-9]+" LABELS unit)
+add_test(NAME cli.unknown_option_exits_2
+         COMMAND bash -c "$<TARGET_FILE:reemvs> --no-such-option; test $? -eq 2")
+set_tests_properties(cli.unknown_option_exits_2 PROPERTIES LABELS unit)
+add_test(NAME cli.check_shipped_scenarios
+         COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.yaml; do $<TARGET_FILE:reemvs> check $f || exit 1; done")
+set_tests_properties(cli.check_shipped_scenarios PROPERTIES LABELS unit)

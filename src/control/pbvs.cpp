@@ -14,7 +14,7 @@ Mat3 thetaUInteraction(const Vec3& tu) {
   const Vec3 u = tu / theta;
   const Mat3 S = skew(u);
   const double s2 = sinc(0.5 * theta);
-  return Mat3::Identity() - 0.5 * theta * S + (1.0 - sinc(theta) / (s2 * s2)) * S * S;
+  return Mat3::Identity() + 0.5 * theta * S + (1.0 - sinc(theta) / (s2 * s2)) * S * S;
 }
 
 PbvsError pbvsError(const Pose& mstarMm) {

@@ -134,6 +134,11 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   for (int c = 0; c < 6; ++c) dc.push_back(decayRate(t, comp[static_cast<size_t>(c)], kDecayFitFloor));
   j["decay_rate_components"] = dc;
   j["hand_lambda"] = s.hand.params.gain.lambda;
+  j["velocity_bound_rad_s"] = s.hand.params.max_velocity;
+  json limits = json::object();
+  for (int q = 0; q < r.lower.size(); ++q)
+    limits[std::string(kReemJointNames[static_cast<size_t>(q)])] = {r.lower[q], r.upper[q]};
+  j["joint_limits"] = limits;
   j["wall_time_s"] = r.wall_time_s;
   j["sim_time_s"] = r.sim_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;

@@ -69,12 +69,15 @@ struct StopConfig {
   double converged_hold_s = 0.5;           // for this long
 };
 
+// The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).
+std::map<std::string, double> initialGraspPoseStep2();
+
 struct Scenario {
   std::filesystem::path file;  // where it was read from (for messages and relative paths)
   std::string name;
   std::filesystem::path model = "../models/scene_pregrasp.xml";  // relative to the scenario file
   double timestep_s = 0.001;
-  std::map<std::string, double> initial_q;  // rad, joints not named start at 0
+  std::map<std::string, double> initial_q = initialGraspPoseStep2();  // rad
   Vec3 object_position{0.34, -0.20, 1.08};  // m, lid centre in the world
   double object_yaw_deg = 60.0;
   Vec3 goal_translation{0.133628108411115, -0.0664458944781502, 0.0383148987995896};  // oMm*, 2013
@@ -97,9 +100,6 @@ struct Scenario {
   VecX initialQ() const;     // full joint vector
   VecX encoderBias() const;  // full joint vector
 };
-
-// The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).
-std::map<std::string, double> initialGraspPoseStep2();
 
 // Read and validate a scenario.  Throws InputError naming the file, key path and line.
 Scenario loadScenario(const std::filesystem::path& file);

@@ -1,0 +1,79 @@
+// Malformed scenarios are rejected with the file, key path and line.
+#include <gtest/gtest.h>
+
+#include "reemvs/core/errors.hpp"
+#include "reemvs/core/version.hpp"
+#include "reemvs/scenario/scenario.hpp"
+
+using namespace reemvs;
+
+namespace {
+std::filesystem::path fakeFile() { return std::filesystem::path(kSourceDir) / "scenarios" / "test.yaml"; }
+
+struct Bad {
+  const char* name;
+  const char* yaml;
+  const char* key;  // expected key path in the message
+  int line;
+};
+
+class Malformed : public ::testing::TestWithParam<Bad> {};
+}  // namespace
+
+TEST_P(Malformed, IsRejectedWithKeyAndLine) {
+  const Bad& b = GetParam();
+  try {
+    parseScenario(b.yaml, fakeFile());
+    FAIL() << b.name << ": accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), b.key) << e.what();
+    EXPECT_EQ(e.line(), b.line) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, Malformed,
+    ::testing::Values(
+        Bad{"unknown_top_key", "name: a\nbogus: 1\n", "bogus", 2},
+        Bad{"unknown_nested_key", "hand:\n  lambda: 0.2\n  lamda: 0.3\n", "hand.lamda", 3},
+        Bad{"wrong_type_number", "hand:\n  lambda: fast\n", "hand.lambda", 2},
+        Bad{"lambda_zero", "hand:\n  lambda: 0\n", "hand.lambda", 2},
+        Bad{"negative_rate", "camera:\n  rate_hz: -25\n", "camera.rate_hz", 2},
+        Bad{"bias_too_large", "encoders:\n  bias:\n    arm_right_1: 0.6\n", "encoders.bias.arm_right_1", 3},
+        Bad{"unknown_joint_in_bias", "encoders:\n  bias:\n    arm_right_9: 0.1\n", "encoders.bias.arm_right_9", 3},
+        Bad{"unknown_joint_in_list", "hand:\n  joints: [arm_right_1, elbow]\n", "hand.joints", 2},
+        Bad{"unknown_initial_joint", "initial_q:\n  knee: 0.1\n", "initial_q.knee", 2},
+        Bad{"missing_model", "model: nowhere.xml\n", "model", 1},
+        Bad{"bad_projector", "hand:\n  projector: huge\n", "hand.projector", 2},
+        Bad{"bad_feed_forward", "gaze:\n  feed_forward: arm\n", "gaze.feed_forward", 2},
+        Bad{"vector_length", "object:\n  position: [0.1, 0.2]\n", "object.position", 2},
+        Bad{"bool_type", "gaze:\n  enabled: maybe\n", "gaze.enabled", 2},
+        Bad{"probability_range", "perception:\n  ideal:\n    dropout_probability: 1.5\n",
+            "perception.ideal.dropout_probability", 3},
+        Bad{"event_window", "events:\n  - marker: hand\n    start_s: 5\n    end_s: 3\n", "events[0].end_s", 2},
+        Bad{"negative_seed", "seed: -4\n", "seed", 1},
+        Bad{"not_a_mapping", "camera: 25\n", "camera", 1},
+        Bad{"perception_mode", "perception:\n  mode: lidar\n", "perception.mode", 2},
+        Bad{"timestep_range", "timestep_s: 0.5\n", "timestep_s", 1}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Scenario, DefaultsAreThe2013Values) {
+  const Scenario s = parseScenario("name: x\n", fakeFile());
+  EXPECT_EQ(s.hand.params.gain.lambda, 0.2);
+  EXPECT_EQ(s.gaze.params.lambda, 0.5);
+  EXPECT_EQ(s.hand.params.max_velocity, 0.2);
+  EXPECT_EQ(s.perception.hold_time_s, 1.0);
+  EXPECT_EQ(s.camera.rate_hz, 25.0);
+  EXPECT_EQ(s.hand.params.projector.type, ProjectorType::Large);
+  EXPECT_EQ(s.initialQ()[reemJointIndex("arm_right_4")], 1.65);
+}
+
+TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
+  Scenario s = parseScenario("name: x\nhand:\n  projector: classical\nencoders:\n  bias:\n    torso_2: 0.03\n", fakeFile());
+  const std::string y = toYaml(s);
+  const Scenario t = parseScenario(y, fakeFile());
+  EXPECT_EQ(toYaml(t), y);
+  EXPECT_EQ(t.hand.params.projector.type, ProjectorType::Classical);
+  EXPECT_EQ(t.encoderBias()[reemJointIndex("torso_2")], 0.03);
+}
