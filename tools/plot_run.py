@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots of one reemvs run, from DIR/trace.csv, into DIR/plots/.
 
   tools/plot_run.py DIR

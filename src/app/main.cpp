@@ -46,7 +46,7 @@ int runCommand(const std::string& file, std::string out, bool video, const std::
   const auto metrics = reemvs::computeMetrics(r, s);
   reemvs::writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (!no_plots) {
-    const std::string cmd = std::string("python3 '") + reemvs::kSourceDir + "/tools/plot_run.py' '" + dir.path().string() +
+    const std::string cmd = std::string("/usr/bin/python3 '") + reemvs::kSourceDir + "/tools/plot_run.py' '" + dir.path().string() +
                             "' > /dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0 && !quiet) std::fprintf(stderr, "reemvs: plots failed (tools/plot_run.py)\n");
   }
