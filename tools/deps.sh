@@ -21,7 +21,6 @@ REEMVS_PACKAGES=(
 reemvs_missing_packages() {
   local p missing=()
   for p in "${REEMVS_PACKAGES[@]}"; do
-    [[ "$p" == \#* ]] && continue
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   echo "${missing[@]:-}"

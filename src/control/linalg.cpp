@@ -16,6 +16,4 @@ MatX pseudoInverse(const MatX& A, double tol) {
   return svd.matrixV() * sinv.asDiagonal() * svd.matrixU().transpose();
 }
 
-bool allFinite(const MatX& A) { return A.allFinite(); }
-
 }  // namespace reemvs

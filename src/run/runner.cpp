@@ -142,6 +142,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     video = std::make_unique<VideoOut>(opt.video_path, s.camera.rate_hz, cv::Size(s.camera.width, s.camera.height),
                                        cv::Size(ext_w, ext_h));
   }
+  const CameraIntrinsics Ke = ext_cam >= 0 ? intrinsicsFromModel(m, ext_cam, ext_w, ext_h) : CameraIntrinsics{};
   std::vector<std::pair<Vec3, bool>> trail;  // hand marker world positions, JLA active
 
   const Pose oMmstar = s.goal();
@@ -205,7 +206,6 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
           cv::putText(head, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
           const cv::Mat ext = renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).clone();
           const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
-          const CameraIntrinsics Ke = intrinsicsFromModel(m, ext_cam, ext_w, ext_h);
           trail.emplace_back(sim.siteWorldPose(hand_site).translation(), last_row.jla.size() && last_row.jla.maxCoeff() > 0);
           for (size_t i = 1; i < trail.size(); ++i) {
             const Vec3 a = wMe.inverse() * trail[i - 1].first, b = wMe.inverse() * trail[i].first;

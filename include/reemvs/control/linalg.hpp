@@ -8,7 +8,4 @@ namespace reemvs {
 // are treated as zero (ViSP's vpMatrix::pseudoInverse uses 1e-6 likewise).
 MatX pseudoInverse(const MatX& A, double tol = 1e-6);
 
-// True if every coefficient is finite.
-bool allFinite(const MatX& A);
-
 }  // namespace reemvs
