@@ -41,7 +41,7 @@
 
     <!-- The can: a mocap body so that a scenario can place it (object.pose); its frame is at the
          centre of the lid, z up.  Cylinder 0.075 m across, 0.23 m tall. -->
-    <body name="object" mocap="true" pos="0.34 -0.20 1.08" euler="0 0 1.047198">
+    <body name="object" mocap="true" pos="0.38 -0.05 1.08" euler="0 0 0.610865">
       <geom name="can_body" type="cylinder" size="0.0375 0.115" pos="0 0 -0.115" material="can" contype="0" conaffinity="0"/>
       <!-- object marker: ArUco frame (centre, z out = up); plate as for the hand marker (9/7 x 0.08 m). -->
       <site name="object_marker" pos="0 0 0.002" size="0.005" group="4"/>

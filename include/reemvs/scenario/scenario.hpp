@@ -78,8 +78,8 @@ struct Scenario {
   std::filesystem::path model = "../models/scene_pregrasp.xml";  // relative to the scenario file
   double timestep_s = 0.001;
   std::map<std::string, double> initial_q = initialGraspPoseStep2();  // rad
-  Vec3 object_position{0.34, -0.20, 1.08};  // m, lid centre in the world
-  double object_yaw_deg = 60.0;
+  Vec3 object_position{0.38, -0.05, 1.08};  // m, lid centre in the world
+  double object_yaw_deg = 35.0;
   Vec3 goal_translation{0.133628108411115, -0.0664458944781502, 0.0383148987995896};  // oMm*, 2013
   Eigen::Vector4d goal_quaternion_xyzw{-0.655569879633558, 0.0111028802485602, 0.0444558360360455,
                                        0.7537430182826};
