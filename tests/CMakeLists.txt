@@ -1,27 +1,31 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per module; tests mirror src/.
-function(reemvs_test name)
+# One executable per module; tests mirror src/.  LABEL is `unit`, or
+# `regression` for whole closed-loop runs of the shipped scenarios (run apart
+# with `ctest -L regression`; each may take minutes).
+function(reemvs_test name label)
   add_executable(${name} ${ARGN})
   target_compile_options(${name} PRIVATE ${REEMVS_WARNINGS})
   target_link_libraries(${name} PRIVATE reemvs_lib GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
-reemvs_test(core_tests ${CORE_TESTS})
+reemvs_test(core_tests unit ${CORE_TESTS})
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp)
-reemvs_test(sim_tests ${SIM_TESTS})
+reemvs_test(sim_tests unit ${SIM_TESTS})
 file(GLOB CONTROL_TESTS CONFIGURE_DEPENDS control/*_test.cpp)
-reemvs_test(control_tests ${CONTROL_TESTS})
+reemvs_test(control_tests unit ${CONTROL_TESTS})
 # ViSP 3.5's headers are not valid C++20 (template-id constructors): the oracle tests build as C++17.
 find_package(VISP 3.5 REQUIRED COMPONENTS core vs visual_features)
 set_target_properties(control_tests PROPERTIES CXX_STANDARD 17)
 target_include_directories(control_tests SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 target_link_libraries(control_tests PRIVATE ${VISP_LIBRARIES})
 file(GLOB SCENARIO_TESTS CONFIGURE_DEPENDS scenario/*_test.cpp)
-reemvs_test(scenario_tests ${SCENARIO_TESTS})
+reemvs_test(scenario_tests unit ${SCENARIO_TESTS})
+file(GLOB REGRESSION_TESTS CONFIGURE_DEPENDS regression/*_test.cpp)
+reemvs_test(regression_tests regression ${REGRESSION_TESTS})
 
 # The CLI's contract: --version works, an unknown option is a one-line error with exit 2.
 add_test(NAME cli.version COMMAND reemvs --version)

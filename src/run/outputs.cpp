@@ -43,7 +43,7 @@ std::string traceCsv(const RunResult& r, const Scenario&) {
   for (auto j : kReemJointNames) o << ",q_true_" << j << ",q_meas_" << j << ",qdot_cmd_" << j;
   o << ",blend";
   for (auto j : kReemJointNames) o << ",jla_" << j;
-  o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,hand_margin_px,object_margin_px,"
+  o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,belief_offset_t,hand_margin_px,object_margin_px,"
        "both_visible\n";
   for (const auto& row : r.trace) {
     o << row.t;
@@ -54,7 +54,7 @@ std::string traceCsv(const RunResult& r, const Scenario&) {
     o << ',' << row.blend;
     for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
     o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
-      << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.hand_margin_px
+      << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.belief_offset_t << ',' << row.hand_margin_px
       << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0) << '\n';
   }
   return o.str();
@@ -79,6 +79,7 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["final_vision_error_r_rad"] = last_hand ? last_hand->e.tail<3>().norm() : 0.0;
   j["final_true_error_t_m"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_t;
   j["final_true_error_r_rad"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_r;
+  j["initial_belief_offset_m"] = r.trace.empty() ? 0.0 : r.trace.front().belief_offset_t;
   double gaze_peak = 0, gaze_final = 0;
   int visible = 0, frames = 0;
   double min_margin = 1.0;

@@ -315,6 +315,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       const Pose mstarMm_true = (wMo_true * oMmstar).inverse() * sim.siteWorldPose(hand_site);
       row.true_err_t = mstarMm_true.translation().norm();
       row.true_err_r = rotationAngle(mstarMm_true.linear());
+      row.belief_offset_t = (belief.handMarkerPose().translation() - sim.siteWorldPose(hand_site).translation()).norm();
       res.trace.push_back(row);
       last_row = row;
       res.stages.recording += since(tr);

@@ -77,3 +77,12 @@ TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
   EXPECT_EQ(t.hand.params.projector.type, ProjectorType::Classical);
   EXPECT_EQ(t.encoderBias()[reemJointIndex("torso_2")], 0.03);
 }
+
+// scenarios/reference.yaml documents the schema by setting every key to its
+// default: it must parse, and to exactly what an empty file gives.
+TEST(Scenario, ReferenceFileSetsEveryKeyToItsDefault) {
+  const std::filesystem::path ref = std::filesystem::path(kSourceDir) / "scenarios" / "reference.yaml";
+  const Scenario r = loadScenario(ref);
+  const Scenario d = parseScenario("name: reference\n", ref);
+  EXPECT_EQ(toYaml(r), toYaml(d));
+}

@@ -31,6 +31,7 @@ struct TraceRow {
   double hand_scale = 1, gaze_scale = 1;
   MarkerStatus hand_status = MarkerStatus::Lost, object_status = MarkerStatus::Lost;
   double true_err_t = 0, true_err_r = 0;  // ground truth hand error against the goal
+  double belief_offset_t = 0;     // m, |believed - true| hand-marker position (calibration error seen by the robot)
   double hand_margin_px = 0, object_margin_px = 0;  // from the last detection (negative: not seen)
   bool both_visible = false;      // both markers detected in this cycle's image
 };
