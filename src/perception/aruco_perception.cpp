@@ -11,6 +11,7 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& ha
     : K_(K), hand_(hand), object_(object), dictionary_(markerDictionary()),
       params_(cv::aruco::DetectorParameters::create()) {
   params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  params_->cornerRefinementWinSize = 2;
 }
 
 void ArucoPerception::reset() {
@@ -61,7 +62,8 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
   int best = 0;
   if (n >= 2) {
     const double e0 = errs.at<double>(0), e1 = errs.at<double>(1);
-    const bool ambiguous = e1 < kAmbiguityRatio * std::max(e0, 1e-9);
+    const bool ambiguous = std::max(e0, e1) < kAmbiguityRatio * std::max(std::min(e0, e1), 1e-9) ||
+                           std::abs(e1 - e0) < kAmbiguityPixels;
     if (ambiguous && previous) {
       const Pose p0 = toPose(rvecs[0], tvecs[0]), p1 = toPose(rvecs[1], tvecs[1]);
       const double d0 = rotationAngle(previous->linear().transpose() * p0.linear());

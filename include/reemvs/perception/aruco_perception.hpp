@@ -3,10 +3,20 @@
 // 2013 system did with aruco_ros: OpenCV 4.6 contrib aruco with sub-pixel
 // corner refinement, pose by solvePnP (SOLVEPNP_IPPE_SQUARE).
 //
-// Planar ambiguity: IPPE returns the two poses of a square.  When their
-// reprojection errors are close (ratio below kAmbiguityRatio), the one whose
-// rotation is nearer the previous estimate of that marker is kept, so the pose
-// does not flip between frames when the marker is seen nearly face-on.
+// Corner refinement: SUBPIX with a 2 px window (cornerRefinementWinSize).
+// Measured on rendered plates (tests/perception, 50 poses per marker, tilts to
+// 60 deg, 0.4-1.2 m): OpenCV's default 5 px window reaches across the 1-module
+// quiet zone to the plate's outer corner on oblique views (median translation
+// error 1.4 % of the distance, outliers of tens of degrees); 2 px gives
+// 0.47-0.58 %.  CORNER_REFINE_APRILTAG was more accurate (0.14 %) but missed 3
+// of 50 object poses and let the pose flip in the 200-frame sequence test.
+//
+// Planar ambiguity: IPPE returns the two poses of a square.  When both explain
+// the corners (reprojection errors within kAmbiguityRatio of each other, or
+// within kAmbiguityPixels: with sub-pixel corners both errors are tiny and
+// their ratio is noise), the one whose rotation is nearer the previous
+// estimate of that marker is kept, so the pose does not flip between frames
+// when the marker is seen nearly face-on.
 #include <opencv2/aruco.hpp>
 #include <optional>
 
@@ -20,6 +30,8 @@ class ArucoPerception {
  public:
   // Two IPPE solutions whose reprojection errors are within this ratio count as ambiguous.
   static constexpr double kAmbiguityRatio = 1.5;
+  // ... or whose errors differ by less than this (px): about the corner noise on rendered images.
+  static constexpr double kAmbiguityPixels = 0.5;
 
   ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object);
 

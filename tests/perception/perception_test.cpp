@@ -1,0 +1,302 @@
+// Marker perception on rendered images against ground truth (issue "marker
+// perception"), and the renderer's geometry (issue "simulation core").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "marker_rig.hpp"
+#include "reemvs/core/rng.hpp"
+#include "reemvs/core/version.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/ideal_perception.hpp"
+
+using namespace reemvs;
+using reemvs::testing::facingPose;
+using reemvs::testing::MarkerRig;
+using reemvs::testing::RigOptions;
+
+namespace {
+
+// --- thresholds ----------------------------------------------------------------
+// Accuracy over 50 poses per marker, distances 0.4-1.2 m, tilts up to 60 deg.
+// The issue's goal: median translation <= 0.5 % of the distance, median
+// rotation <= 1 deg.  Measured when written (656 x 492, SUBPIX 2 px window):
+// translation median 0.47 % (hand) / 0.58 % (object), p95 1.4 % / 1.3 %;
+// rotation median 0.44 / 0.48 deg, p95 1.8 / 1.8 deg.  The object marker misses
+// the translation goal by 0.08 % (README says so); the thresholds are the
+// measurement with about 40 % margin.
+constexpr double kMedianTranslationShare = 0.008;
+constexpr double kP95TranslationShare = 0.02;
+constexpr double kMedianRotationDeg = 0.7;
+constexpr double kP95RotationDeg = 2.5;
+// The renderer against the camera model: a sphere's image centroid within
+// 0.5 px of the projection of its centre (issue "simulation core").
+constexpr double kCentroidTolerancePx = 0.5;
+// A texture-mapping mistake (plate turned or mirrored against its site) gives
+// an orientation error of tens of degrees; a correct model stays within a few
+// degrees (kP95RotationDeg).  10 deg separates the two cases with room on both sides.
+constexpr double kMappingMistakeDeg = 10.0;
+// Flip test: a marker seen nearly face-on moving slowly; the estimate never
+// jumps between frames by more than this (the true motion is 0.05 deg per
+// frame; an IPPE flip is about twice the tilt, here >= 4 deg).
+constexpr double kMaxFrameToFrameJumpDeg = 1.0;
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double idx = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
+}
+
+struct PoseError {
+  double t = 0, r = 0;  // m, rad
+};
+PoseError poseError(const Pose& estimate, const Pose& truth) {
+  return {(estimate.translation() - truth.translation()).norm(), rotationAngle(truth.linear().transpose() * estimate.linear())};
+}
+
+}  // namespace
+
+TEST(Renderer, SphereCentroidMatchesTheCameraModel) {
+  unsetenv("DISPLAY");  // off-screen only: no X server may be involved
+  MarkerRig rig;
+  rig.park("hand");
+  rig.park("object");
+  rig.park("occluder");
+  const CameraIntrinsics& K = rig.intrinsics();
+  for (const Vec3& p : {Vec3(0, 0, 0.5), Vec3(0.12, -0.08, 0.6), Vec3(-0.2, 0.15, 0.7), Vec3(0.25, 0.2, 0.8)}) {
+    rig.place("ball", makePose(Mat3::Identity(), p));
+    cv::Mat gray;
+    cv::cvtColor(rig.render(), gray, cv::COLOR_BGR2GRAY);
+    const cv::Moments mo = cv::moments(gray, false);  // intensity-weighted
+    ASSERT_GT(mo.m00, 0.0) << "sphere not rendered at " << p.transpose();
+    const Vec2 centroid(mo.m10 / mo.m00, mo.m01 / mo.m00);
+    const Vec2 expected = K.project(p);
+    EXPECT_LT((centroid - expected).norm(), kCentroidTolerancePx)
+        << "at " << p.transpose() << ": centroid " << centroid.transpose() << ", projection " << expected.transpose();
+  }
+}
+
+TEST(Renderer, SameStateRendersPixelIdentical) {
+  MarkerRig rig;
+  rig.place("hand", facingPose(Vec3(0.05, 0.02, 0.6), 0.3, 0.5, 0.2));
+  rig.place("object", facingPose(Vec3(-0.1, 0.05, 0.8), 0.5, 1.0, -0.4));
+  const cv::Mat a = rig.render().clone();
+  rig.place("ball", makePose(Mat3::Identity(), Vec3(0.1, 0.1, 0.5)));  // render something else in between
+  rig.render();
+  rig.park("ball");
+  const cv::Mat b = rig.render().clone();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
+TEST(Renderer, RowsAreTopDown) {
+  // A sphere above the optical axis (y < 0 in the optical frame) appears in the upper half.
+  MarkerRig rig;
+  rig.park("hand");
+  rig.park("object");
+  rig.park("occluder");
+  rig.place("ball", makePose(Mat3::Identity(), Vec3(0, -0.1, 0.5)));
+  cv::Mat gray;
+  cv::cvtColor(rig.render(), gray, cv::COLOR_BGR2GRAY);
+  const cv::Moments mo = cv::moments(gray, false);
+  ASSERT_GT(mo.m00, 0.0);
+  EXPECT_LT(mo.m01 / mo.m00, MarkerRig::kHeight / 2.0);
+}
+
+TEST(Aruco, CommittedTexturesAreTheGeneratedOnes) {
+  for (int id : {kHandMarkerId, kObjectMarkerId}) {
+    const cv::Mat file = cv::imread(std::string(kSourceDir) + "/models/markers/" + markerTextureFile(id), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(file.empty()) << markerTextureFile(id);
+    const cv::Mat made = makeMarkerTexture(id);
+    ASSERT_EQ(file.size(), made.size());
+    EXPECT_EQ(cv::norm(file, made, cv::NORM_INF), 0.0) << "models/markers is stale: run reemvs_make_markers";
+  }
+}
+
+// 50 poses per marker over the workspace of the scenarios.
+TEST(Aruco, PoseAccuracyOverTheWorkspace) {
+  MarkerRig rig;
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  Rng rng(2013, 0);
+  rig.park("occluder");
+  rig.park("ball");
+  for (const char* body : {"hand", "object"}) {
+    rig.park("hand");
+    rig.park("object");
+    std::vector<double> t_share, r_deg;
+    int missed = 0;
+    for (int i = 0; i < 50; ++i) {
+      const double z = 0.4 + 0.8 * rng.uniform();
+      // Keep the whole plate inside the image: centre within the middle 60 %.
+      const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
+      const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
+      const double tilt = (M_PI / 3.0) * rng.uniform();
+      const Pose cMm = facingPose(Vec3(x, y, z), tilt, 2 * M_PI * rng.uniform(), 2 * M_PI * rng.uniform());
+      rig.place(body, cMm);
+      aruco.reset();  // each pose on its own: no memory of the previous one
+      const Observations ob = aruco.detect(rig.render(), 0.0);
+      const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
+      if (!o.detected) {
+        ++missed;
+        continue;
+      }
+      const PoseError e = poseError(o.cMm, rig.truth(body));
+      t_share.push_back(e.t / z);
+      r_deg.push_back(deg(e.r));
+    }
+    ASSERT_GE(t_share.size(), 48u) << body << ": " << missed << " of 50 poses not detected";
+    const double mt = percentile(t_share, 0.5), pt = percentile(t_share, 0.95);
+    const double mr = percentile(r_deg, 0.5), pr = percentile(r_deg, 0.95);
+    std::printf("%s marker, %zu poses: translation median %.3f %% p95 %.3f %% of distance; rotation median %.3f deg p95 %.3f deg\n",
+                body, t_share.size(), 100 * mt, 100 * pt, mr, pr);
+    EXPECT_LE(mt, kMedianTranslationShare) << body;
+    EXPECT_LE(pt, kP95TranslationShare) << body;
+    EXPECT_LE(mr, kMedianRotationDeg) << body;
+    EXPECT_LE(pr, kP95RotationDeg) << body;
+  }
+}
+
+// Orientation error of the hand marker seen at a few poses, for a rig whose
+// plate may be mounted wrongly against its site.
+double worstOrientationError(const RigOptions& opt, bool* all_detected) {
+  MarkerRig rig(opt);
+  rig.park("object");
+  rig.park("occluder");
+  rig.park("ball");
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  double worst = 0;
+  *all_detected = true;
+  for (const Pose& cMm : {facingPose(Vec3(0, 0, 0.6), 0.3, 0.0, 0.0), facingPose(Vec3(0.05, -0.03, 0.7), 0.5, 1.2, 0.7)}) {
+    rig.place("hand", cMm);
+    aruco.reset();
+    const Observations ob = aruco.detect(rig.render(), 0.0);
+    if (!ob.hand.detected) {
+      *all_detected = false;
+      continue;
+    }
+    worst = std::max(worst, deg(poseError(ob.hand.cMm, rig.truth("hand")).r));
+  }
+  return worst;
+}
+
+TEST(Aruco, CorrectTextureMappingPassesTheOrientationCheck) {
+  bool detected = false;
+  EXPECT_LT(worstOrientationError({}, &detected), kMappingMistakeDeg);
+  EXPECT_TRUE(detected);
+}
+
+TEST(Aruco, PlateTurnedAgainstItsSiteFailsTheOrientationCheck) {
+  RigOptions opt;
+  opt.hand_plate_euler = "0 0 1.5707963";  // texture turned 90 deg about the normal
+  bool detected = false;
+  EXPECT_GT(worstOrientationError(opt, &detected), kMappingMistakeDeg);
+  EXPECT_TRUE(detected);
+}
+
+TEST(Aruco, MirroredTextureIsNotTakenForTheMarker) {
+  // A texture mirrored left-right (a flipped image file, or a plate seen from
+  // its back face): the id does not decode as 582, or the pose is far off.
+  const auto dir = std::filesystem::temp_directory_path() / ("reemvs_mirror_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (int id : {kHandMarkerId, kObjectMarkerId}) {
+    cv::Mat tex = makeMarkerTexture(id);
+    if (id == kHandMarkerId) cv::flip(tex, tex, 1);
+    cv::imwrite((dir / markerTextureFile(id)).string(), tex);
+  }
+  RigOptions opt;
+  opt.texture_dir = dir.string();
+  bool detected = false;
+  const double worst = worstOrientationError(opt, &detected);
+  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(!detected || worst > kMappingMistakeDeg) << "worst orientation error " << worst << " deg";
+}
+
+TEST(Aruco, OccludedOrOutOfViewMarkerIsMissing) {
+  MarkerRig rig;
+  rig.park("ball");
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  // Half hidden behind a bar just in front of it.
+  rig.place("hand", facingPose(Vec3(0, 0, 0.7), 0.2, 0.0, 0.0));
+  rig.place("object", facingPose(Vec3(0.15, 0.0, 0.8), 0.2, 0.0, 0.0));
+  rig.place("occluder", makePose(Mat3::Identity(), Vec3(0.0, 0.0, 0.6)));
+  Observations ob = aruco.detect(rig.render(), 1.0);
+  EXPECT_FALSE(ob.hand.detected);
+  EXPECT_EQ(ob.hand.status, MarkerStatus::Lost);
+  EXPECT_TRUE(ob.object.detected);  // the other marker is still reported
+  EXPECT_EQ(ob.object.status, MarkerStatus::Fresh);
+  EXPECT_EQ(ob.object.stamp, 1.0);
+  // Half outside the image.
+  rig.park("occluder");
+  const double x_edge = (MarkerRig::kWidth / 2.0) / rig.intrinsics().fx * 0.7;
+  rig.place("hand", facingPose(Vec3(x_edge, 0, 0.7), 0.0, 0.0, 0.0));
+  ob = aruco.detect(rig.render(), 2.0);
+  EXPECT_FALSE(ob.hand.detected);
+  EXPECT_EQ(ob.hand.status, MarkerStatus::Lost);
+  // Entirely out of view: nothing, no exception.
+  rig.park("hand");
+  rig.park("object");
+  ob = aruco.detect(rig.render(), 3.0);
+  EXPECT_FALSE(ob.hand.detected);
+  EXPECT_FALSE(ob.object.detected);
+}
+
+// The planar-pose ambiguity: 200 frames of a marker nearly face-on (tilt 2-7
+// deg), slowly turning, at 1 m where the ambiguity is worst for an 8 cm marker.
+TEST(Aruco, NoPoseFlipOverASlowSequence) {
+  MarkerRig rig;
+  rig.park("object");
+  rig.park("occluder");
+  rig.park("ball");
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  Pose previous;
+  bool have_previous = false;
+  double worst_jump = 0, worst_error = 0;
+  int detected = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double s = k / 199.0;
+    const Pose cMm = facingPose(Vec3(0.02, -0.01, 1.0), (2.0 + 5.0 * s) * M_PI / 180.0, 2 * M_PI * s * 0.5, 0.1);
+    rig.place("hand", cMm);
+    const Observations ob = aruco.detect(rig.render(), k * 0.04);
+    if (!ob.hand.detected) continue;
+    ++detected;
+    worst_error = std::max(worst_error, deg(poseError(ob.hand.cMm, rig.truth("hand")).r));
+    if (have_previous) worst_jump = std::max(worst_jump, deg(rotationAngle(previous.linear().transpose() * ob.hand.cMm.linear())));
+    previous = ob.hand.cMm;
+    have_previous = true;
+  }
+  std::printf("flip test: %d of 200 detected, worst frame-to-frame change %.3f deg, worst error %.3f deg\n", detected,
+              worst_jump, worst_error);
+  EXPECT_EQ(detected, 200);
+  EXPECT_LT(worst_jump, kMaxFrameToFrameJumpDeg);
+}
+
+TEST(IdealPerception, NoiseFollowsTheSeedAndZeroNoiseIsExact) {
+  MarkerRig rig;
+  const Pose cMm = facingPose(Vec3(0.05, 0.0, 0.6), 0.3, 0.2, 0.1);
+  const Pose cMo = facingPose(Vec3(-0.1, 0.05, 0.8), 0.4, 1.0, 0.3);
+  IdealPerceptionParams exact;
+  IdealPerception a(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), exact, 5);
+  const Observations oa = a.observe(cMm, cMo, 0.0);
+  ASSERT_TRUE(oa.hand.detected);
+  EXPECT_LT(poseError(oa.hand.cMm, cMm).t, 1e-12);
+  EXPECT_EQ(oa.hand.source, PerceptionSource::Ideal);
+  IdealPerceptionParams noisy;
+  noisy.translation_noise_std = 0.002;
+  noisy.rotation_noise_std = 0.01;
+  IdealPerception b(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), noisy, 5);
+  IdealPerception c(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), noisy, 5);
+  IdealPerception d(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), noisy, 6);
+  const Observations ob = b.observe(cMm, cMo, 0.0), oc = c.observe(cMm, cMo, 0.0), od = d.observe(cMm, cMo, 0.0);
+  EXPECT_TRUE(ob.hand.cMm.isApprox(oc.hand.cMm, 0.0));
+  EXPECT_FALSE(ob.hand.cMm.isApprox(od.hand.cMm, 1e-9));
+  EXPECT_GT(poseError(ob.hand.cMm, cMm).t, 0.0);
+}
