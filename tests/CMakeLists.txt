@@ -38,3 +38,9 @@ set_tests_properties(cli.unknown_option_exits_2 PROPERTIES LABELS unit)
 add_test(NAME cli.check_shipped_scenarios
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.yaml; do $<TARGET_FILE:reemvs> check $f || exit 1; done")
 set_tests_properties(cli.check_shipped_scenarios PROPERTIES LABELS unit)
+
+# A short run's files as a user's script reads them: trace/metrics schema and
+# consistency, the video through ffprobe, the plots.
+add_test(NAME cli.run_outputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_outputs.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.run_outputs PROPERTIES LABELS unit TIMEOUT 300)

@@ -181,43 +181,16 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     if (k % frame_every == 0) {
       Observations ob;
       const Pose wMc = opticalCameraPose(sim.data(), cam);
-      if (s.perception.mode == PerceptionMode::Aruco) {
-        const cv::Mat& img = renderer->render(m, sim.data(), cam, s.camera.width, s.camera.height, s.camera.render);
+      const cv::Mat* img = nullptr;
+      if (renderer) {
+        img = &renderer->render(m, sim.data(), cam, s.camera.width, s.camera.height, s.camera.render);
         res.stages.render += renderer->lastDrawSeconds();
         res.stages.readback += renderer->lastReadbackSeconds();
+      }
+      if (s.perception.mode == PerceptionMode::Aruco) {
         auto t1 = Clock::now();
-        ob = aruco.detect(img, t);
+        ob = aruco.detect(*img, t);
         res.stages.detection += since(t1);
-        if (video) {
-          auto tv = Clock::now();
-          cv::Mat head = img.clone();
-          for (const auto* o : {&ob.hand, &ob.object})
-            if (o->detected) drawAxes(head, K, o->cMm, 0.05);
-          cv::drawMarker(head, {int(K.cx), int(K.cy)}, {255, 255, 255}, cv::MARKER_CROSS, 20, 1);
-          if (ob.hand.detected && ob.object.detected) {
-            const Vec3 mid = 0.5 * (ob.hand.cMm.translation() + ob.object.cMm.translation());
-            const Vec2 p = K.project(mid);
-            cv::circle(head, {int(p.x()), int(p.y())}, 6, {0, 255, 255}, 2);
-          }
-          char buf[160];
-          std::snprintf(buf, sizeof buf, "t %.2f s  |e_t| %.1f mm  |e_r| %.2f deg  gaze %.1f px", t,
-                        1000 * last_row.e.head<3>().norm(), last_row.e.tail<3>().norm() * 180 / M_PI,
-                        last_row.gaze_e_px.norm());
-          cv::putText(head, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
-          const cv::Mat ext = renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).clone();
-          const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
-          trail.emplace_back(sim.siteWorldPose(hand_site).translation(), last_row.jla.size() && last_row.jla.maxCoeff() > 0);
-          for (size_t i = 1; i < trail.size(); ++i) {
-            const Vec3 a = wMe.inverse() * trail[i - 1].first, b = wMe.inverse() * trail[i].first;
-            if (a.z() <= 0 || b.z() <= 0) continue;
-            const Vec2 pa = Ke.project(a), pb = Ke.project(b);
-            cv::line(ext, {int(pa.x()), int(pa.y())}, {int(pb.x()), int(pb.y())},
-                     trail[i].second ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3, cv::LINE_AA);
-          }
-          video->write(head, ext, first_video);
-          first_video = false;
-          res.stages.video += since(tv);
-        }
       } else {
         const Pose cMm = wMc.inverse() * sim.siteWorldPose(hand_site);
         const Pose cMo = wMc.inverse() * sim.siteWorldPose(object_site);
@@ -225,6 +198,37 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       }
       if (hidden(s, "hand", t)) ob.hand.detected = false, ob.hand.status = MarkerStatus::Lost;
       if (hidden(s, "object", t)) ob.object.detected = false, ob.object.status = MarkerStatus::Lost;
+      if (video) {
+        // What the controllers see: the image and the observations as masked.
+        auto tv = Clock::now();
+        cv::Mat head = img->clone();
+        for (const auto* o : {&ob.hand, &ob.object})
+          if (o->detected) drawAxes(head, K, o->cMm, 0.05);
+        cv::drawMarker(head, {int(K.cx), int(K.cy)}, {255, 255, 255}, cv::MARKER_CROSS, 20, 1);
+        if (ob.hand.detected && ob.object.detected) {
+          const Vec3 mid = 0.5 * (ob.hand.cMm.translation() + ob.object.cMm.translation());
+          const Vec2 p = K.project(mid);
+          cv::circle(head, {int(p.x()), int(p.y())}, 6, {0, 255, 255}, 2);
+        }
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "t %.2f s  |e_t| %.1f mm  |e_r| %.2f deg  gaze %.1f px", t,
+                      1000 * last_row.e.head<3>().norm(), last_row.e.tail<3>().norm() * 180 / M_PI,
+                      last_row.gaze_e_px.norm());
+        cv::putText(head, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+        const cv::Mat ext = renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).clone();
+        const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
+        trail.emplace_back(sim.siteWorldPose(hand_site).translation(), last_row.jla.size() && last_row.jla.maxCoeff() > 0);
+        for (size_t i = 1; i < trail.size(); ++i) {
+          const Vec3 a = wMe.inverse() * trail[i - 1].first, b = wMe.inverse() * trail[i].first;
+          if (a.z() <= 0 || b.z() <= 0) continue;
+          const Vec2 pa = Ke.project(a), pb = Ke.project(b);
+          cv::line(ext, {int(pa.x()), int(pa.y())}, {int(pb.x()), int(pb.y())},
+                   trail[i].second ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3, cv::LINE_AA);
+        }
+        video->write(head, ext, first_video);
+        first_video = false;
+        res.stages.video += since(tv);
+      }
       ++res.frames;
       pending.emplace_back(k + latency_steps, ob);
     }
