@@ -27,7 +27,7 @@
   <visual>
     <!-- At least as large as every camera rendered: head 656x492, external 960x720. -->
     <global offwidth="1280" offheight="960"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="2048" offsamples="0"/>
   </visual>
 
   <default>

@@ -2,6 +2,7 @@
 //   reemvs run SCENARIO.yaml [--out DIR] [--video] [--perception aruco|ideal]
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
+//   reemvs bench [SCENARIO.yaml] [--duration S] [--json FILE]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/version.hpp"
+#include "reemvs/run/bench.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -87,6 +89,13 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a scenario file and exit");
   check->add_option("scenario", check_file, "scenario YAML file")->required();
 
+  std::string bench_file = std::string(reemvs::kSourceDir) + "/scenarios/pregrasp.yaml", bench_json;
+  double bench_duration = 10.0;
+  auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
+  bench->add_option("scenario", bench_file, "scenario YAML file (default scenarios/pregrasp.yaml)");
+  bench->add_option("--duration", bench_duration, "simulated seconds per configuration")->check(CLI::PositiveNumber);
+  bench->add_option("--json", bench_json, "also write the figures as JSON to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +110,15 @@ int main(int argc, char** argv) {
     if (*check) {
       const auto s = reemvs::loadScenario(check_file);
       std::cout << check_file << ": ok (" << s.name << ")\n";
+      return 0;
+    }
+    if (*bench) {
+      const auto s = reemvs::loadScenario(bench_file);
+      reemvs::BenchOptions bo;
+      bo.duration_s = bench_duration;
+      const auto b = reemvs::runBenchmark(s, bo);
+      std::cout << reemvs::benchTable(b);
+      if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");
       return 0;
     }
     if (*run) return runCommand(file, out, video, perception, duration, seed, quiet, no_plots);

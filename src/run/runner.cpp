@@ -2,7 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
+#include <array>
+#include <condition_variable>
 #include <deque>
+#include <mutex>
+#include <thread>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -55,34 +60,94 @@ bool hidden(const Scenario& s, const std::string& marker, double t) {
   return false;
 }
 
-// Video: head-camera pane with detections and errors, external pane with the hand's trail.
+// Video: head-camera pane with detections and errors, external pane with the
+// hand's trail.  Frames are composed in place in a small ring of preallocated
+// buffers (no allocation or copy per frame beyond the two panes) and encoded by
+// a worker thread, in order, so the loop does not wait for the H.264 encoder.
 class VideoOut {
  public:
+  static constexpr int kBuffers = 4;
+
   VideoOut(const std::filesystem::path& path, double fps, cv::Size head, cv::Size ext)
-      : path_(path), size_(head.width + ext.width, std::max(head.height, ext.height)) {
+      : path_(path), head_(head), ext_(ext), size_(head.width + ext.width, std::max(head.height, ext.height)) {
     writer_.open(path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size_);
     if (!writer_.isOpened()) throw std::runtime_error("cannot open video writer for " + path.string());
-    frame_.create(size_, CV_8UC3);
+    for (auto& b : buffers_) b = cv::Mat::zeros(size_, CV_8UC3);
+    worker_ = std::thread([this] { encode(); });
   }
-  void write(const cv::Mat& head, const cv::Mat& ext, bool first) {
-    frame_.setTo(cv::Scalar(0, 0, 0));
-    head.copyTo(frame_(cv::Rect(0, 0, head.cols, head.rows)));
-    ext.copyTo(frame_(cv::Rect(head.cols, 0, ext.cols, ext.rows)));
-    writer_.write(frame_);
-    if (first) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), frame_);
+  ~VideoOut() { finish(); }
+
+  // The next frame to fill: waits until the encoder has released a buffer.
+  cv::Mat headPane() { return current()(cv::Rect(0, 0, head_.width, head_.height)); }
+  cv::Mat extPane() { return current()(cv::Rect(head_.width, 0, ext_.width, ext_.height)); }
+  void commit(bool first) {
+    if (first) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), buffers_[next_]);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(next_);
+      have_current_ = false;
+    }
+    last_ = next_;
+    next_ = (next_ + 1) % kBuffers;
     ++frames_;
+    cv_.notify_all();
   }
   void finish() {
-    if (frames_ > 0) cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), frame_);
+    if (!worker_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    worker_.join();
+    if (frames_ > 0) cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), buffers_[last_]);
     writer_.release();
   }
 
  private:
+  cv::Mat& current() {
+    if (!have_current_) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      // Buffer next_ is free when it is neither queued nor being encoded.
+      cv_.wait(lock, [this] {
+        return std::find(queue_.begin(), queue_.end(), next_) == queue_.end() && encoding_ != next_;
+      });
+      have_current_ = true;
+    }
+    return buffers_[next_];
+  }
+  void encode() {
+    for (;;) {
+      int idx;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return;
+        idx = queue_.front();
+        queue_.pop_front();
+        encoding_ = idx;
+      }
+      writer_.write(buffers_[idx]);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        encoding_ = -1;
+      }
+      cv_.notify_all();
+    }
+  }
+
   std::filesystem::path path_;
-  cv::Size size_;
+  cv::Size head_, ext_, size_;
   cv::VideoWriter writer_;
-  cv::Mat frame_;
-  int frames_ = 0;
+  std::array<cv::Mat, kBuffers> buffers_;
+  int next_ = 0, last_ = 0, frames_ = 0;
+  bool have_current_ = false;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<int> queue_;
+  int encoding_ = -1;
+  bool done_ = false;
+  std::thread worker_;
 };
 
 void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double len) {
@@ -201,7 +266,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       if (video) {
         // What the controllers see: the image and the observations as masked.
         auto tv = Clock::now();
-        cv::Mat head = img->clone();
+        cv::Mat head = video->headPane();
+        img->copyTo(head);
         for (const auto* o : {&ob.hand, &ob.object})
           if (o->detected) drawAxes(head, K, o->cMm, 0.05);
         cv::drawMarker(head, {int(K.cx), int(K.cy)}, {255, 255, 255}, cv::MARKER_CROSS, 20, 1);
@@ -215,7 +281,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
                       1000 * last_row.e.head<3>().norm(), last_row.e.tail<3>().norm() * 180 / M_PI,
                       last_row.gaze_e_px.norm());
         cv::putText(head, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
-        const cv::Mat ext = renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).clone();
+        cv::Mat ext = video->extPane();
+        renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).copyTo(ext);
         const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
         trail.emplace_back(sim.siteWorldPose(hand_site).translation(), last_row.jla.size() && last_row.jla.maxCoeff() > 0);
         for (size_t i = 1; i < trail.size(); ++i) {
@@ -225,7 +292,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
           cv::line(ext, {int(pa.x()), int(pa.y())}, {int(pb.x()), int(pb.y())},
                    trail[i].second ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3, cv::LINE_AA);
         }
-        video->write(head, ext, first_video);
+        video->commit(first_video);
         first_video = false;
         res.stages.video += since(tv);
       }

@@ -15,7 +15,7 @@ MarkerRig::MarkerRig(const RigOptions& opt) {
   std::ostringstream x;
   x << "<mujoco model='marker_rig'>\n"
     << "<compiler angle='radian' texturedir='" << tex << "'/>\n"
-    << "<visual><global offwidth='" << kWidth << "' offheight='" << kHeight << "'/>"
+    << "<visual><global offwidth='" << kWidth << "' offheight='" << kHeight << "'/><quality offsamples='0'/>"
     << "<headlight ambient='0.4 0.4 0.4' diffuse='0.6 0.6 0.6' specular='0 0 0'/></visual>\n"
     << "<asset><texture name='t582' type='2d' file='aruco_582.png'/><material name='m582' texture='t582'/>"
     << "<texture name='t26' type='2d' file='aruco_26.png'/><material name='m26' texture='t26'/>"

@@ -1,0 +1,26 @@
+#pragma once
+// `reemvs bench`: what the closed loop costs, measured side by side on one
+// machine (a benchmark, never a test: nothing fails because a machine is slow).
+//   rtf_aruco        the scenario as written (ArUco on rendered images), no video
+//   rtf_aruco_video  the same with --video
+//   rtf_ideal        ideal perception (no rendering)
+//   rtf_physics_only bare World::step of the same model, zero torques
+//   overhead_ratio   wall time of the ArUco run / sum of its stages' times
+//   stage_time_s     seconds of wall time per simulated second, per stage (ArUco run)
+//   per_call_ms      mean cost of one physics step, render, readback, detection
+#include <nlohmann/json.hpp>
+
+#include "reemvs/scenario/scenario.hpp"
+
+namespace reemvs {
+
+struct BenchOptions {
+  double duration_s = 10.0;  // simulated seconds per configuration
+};
+
+nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt);
+
+// The table printed by `reemvs bench`.
+std::string benchTable(const nlohmann::json& b);
+
+}  // namespace reemvs

@@ -1,0 +1,115 @@
+#include "reemvs/run/bench.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+#include "reemvs/run/runner.hpp"
+#include "reemvs/sim/world.hpp"
+
+namespace reemvs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+nlohmann::json stagesPerSimSecond(const StageTimes& st, double sim) {
+  const double k = sim > 0 ? 1.0 / sim : 0.0;
+  return {{"physics", st.physics * k},     {"motors", st.motors * k},   {"render", st.render * k},
+          {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
+          {"recording", st.recording * k}, {"video", st.video * k}};
+}
+
+double stageSum(const StageTimes& st) {
+  return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video;
+}
+
+// A run that does not stop early: convergence would shorten it and skew the comparison.
+RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video) {
+  s.stop.duration_s = duration;
+  s.stop.converged_hold_s = 1e9;
+  s.perception.mode = mode;
+  RunOptions opt;
+  opt.video = video;
+  const auto path = std::filesystem::temp_directory_path() / ("reemvs_bench_" + std::to_string(::getpid()) + ".mp4");
+  opt.video_path = path;
+  RunResult r = runScenario(s, opt);
+  std::filesystem::remove(path);
+  return r;
+}
+
+}  // namespace
+
+nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
+  nlohmann::json b;
+  b["scenario"] = s.name;
+  b["duration_s"] = opt.duration_s;
+  b["camera"] = {{"width", s.camera.width}, {"height", s.camera.height}, {"rate_hz", s.camera.rate_hz}};
+
+  const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
+  const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
+  const RunResult ideal = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
+
+  // Bare physics: the same model at the scenario's timestep, nothing else.
+  ModelPtr model = loadModel(s.modelPath());
+  World w(model);
+  w.reset(s.initialQ());
+  const long steps = std::lround(opt.duration_s / s.timestep_s);
+  const auto t0 = Clock::now();
+  for (long k = 0; k < steps; ++k) w.step();
+  const double physics_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  b["rtf_aruco"] = aruco.sim_time_s / aruco.wall_time_s;
+  b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;
+  b["rtf_ideal"] = ideal.sim_time_s / ideal.wall_time_s;
+  b["rtf_physics_only"] = opt.duration_s / physics_wall;
+  b["overhead_ratio"] = aruco.wall_time_s / stageSum(aruco.stages);
+  b["stage_time_s"] = stagesPerSimSecond(aruco.stages, aruco.sim_time_s);
+  b["stage_time_s_video"] = stagesPerSimSecond(video.stages, video.sim_time_s);
+  b["stage_time_s_ideal"] = stagesPerSimSecond(ideal.stages, ideal.sim_time_s);
+  const double frames = std::max(1, aruco.frames), physics_steps = std::max(1.0, aruco.sim_time_s / s.timestep_s);
+  b["per_call_ms"] = {{"physics_step", 1e3 * aruco.stages.physics / physics_steps},
+                      {"motor_loops", 1e3 * aruco.stages.motors / physics_steps},
+                      {"render", 1e3 * aruco.stages.render / frames},
+                      {"readback", 1e3 * aruco.stages.readback / frames},
+                      {"detection_and_pose", 1e3 * aruco.stages.detection / frames},
+                      {"control", 1e3 * aruco.stages.control / frames},
+                      {"video_frame", 1e3 * video.stages.video / std::max(1, video.frames)}};
+  // The loop's floor: the stages nothing can remove.
+  const StageTimes& st = aruco.stages;
+  b["irreducible_ratio"] = aruco.wall_time_s / (st.render + st.readback + st.detection + st.physics);
+  b["ideal_over_physics"] = (ideal.wall_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  b["machine"] = {{"host", host}, {"cpus", static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))}};
+  return b;
+}
+
+std::string benchTable(const nlohmann::json& b) {
+  std::ostringstream o;
+  char line[160];
+  auto row = [&](const char* name, double v, const char* unit) {
+    std::snprintf(line, sizeof line, "  %-28s %10.3f %s\n", name, v, unit);
+    o << line;
+  };
+  o << "reemvs bench: " << b["scenario"].get<std::string>() << ", " << b["duration_s"].get<double>()
+    << " s simulated per configuration\n";
+  o << "real-time factor (simulated / wall)\n";
+  row("aruco", b["rtf_aruco"], "x");
+  row("aruco + video", b["rtf_aruco_video"], "x");
+  row("ideal perception", b["rtf_ideal"], "x");
+  row("physics only", b["rtf_physics_only"], "x");
+  o << "loop\n";
+  row("wall / sum of stages", b["overhead_ratio"], "");
+  row("wall / irreducible stages", b["irreducible_ratio"], "(render, readback, detection, physics)");
+  row("ideal / physics only", b["ideal_over_physics"], "(wall per simulated second)");
+  o << "cost per call (aruco run; video frame from the video run)\n";
+  for (const auto& [k, v] : b["per_call_ms"].items()) row(k.c_str(), v.get<double>(), "ms");
+  o << "stage time per simulated second (aruco run)\n";
+  for (const auto& [k, v] : b["stage_time_s"].items()) row(k.c_str(), v.get<double>(), "s/s");
+  return o.str();
+}
+
+}  // namespace reemvs
