@@ -31,22 +31,10 @@ GazeCommand computeGazeCommand(const Vec3& cPm, const Vec3& cPo, const Kinematic
   const MatX Jn = L * model.cameraJacobian(p.joints);
   Vec2 rhs = -p.lambda * out.e;
   if (p.feed_forward != FeedForward::None && hand_joints.size() > 0) {
-    // Torso joints among the hand controller's joints: they move the camera (J_t).
-    std::vector<std::string> torso_names;
-    VecX qdot_t;
-    {
-      std::vector<double> v;
-      for (int k = 0; k < hand_joints.size(); ++k)
-        if (model.robot().joint(hand_joints[k]).group == JointGroup::Torso) {
-          torso_names.push_back(hand_joints.names()[static_cast<size_t>(k)]);
-          v.push_back(qdot_h[k]);
-        }
-      qdot_t = Eigen::Map<VecX>(v.data(), static_cast<Eigen::Index>(v.size()));
-    }
-    if (!torso_names.empty()) {
-      const MatX Jt = L * model.cameraJacobian(JointSet(torso_names));
-      rhs -= Jt * qdot_t;
-    }
+    // J_t qdot_t: the camera moves with the torso joints among the hand task's
+    // joints; the arm joints' columns of the camera Jacobian are zero, so the
+    // whole hand-joint velocity can be used as it is (no per-cycle subset).
+    rhs -= L * (model.cameraJacobian(hand_joints) * qdot_h);
     if (p.feed_forward == FeedForward::TorsoArm) {
       // The midpoint moves at half the hand-marker origin's velocity (eq. 10, J_h).
       const Mat3 cRw = model.cameraPose().linear().transpose();
