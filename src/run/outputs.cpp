@@ -14,8 +14,10 @@ namespace {
 // value between two control cycles (ArUco pose noise at 0.4-0.6 m is ~0.1 % of the
 // distance, i.e. well under 1 % of the error norms that matter here).
 constexpr double kNormRiseRelative = 0.01;
-// ... and by more than this absolute amount (m-and-rad units of e).
-constexpr double kNormRiseAbsolute = 1e-4;
+// ... and by more than this absolute amount (m-and-rad units of e): about 3.5x the
+// cycle-to-cycle standard deviation of ||e|| with ArUco once converged (1.4e-4,
+// measured on pregrasp.yaml).
+constexpr double kNormRiseAbsolute = 5e-4;
 // Error values below this are noise, not decay: they are left out of the decay fit.
 constexpr double kDecayFitFloor = 2e-3;
 

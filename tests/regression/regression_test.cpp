@@ -23,13 +23,13 @@ namespace {
 
 // --- thresholds --------------------------------------------------------------
 // Issue "regression suite" / paper Sec. IV: the pre-grasp pose is reached to
-// within 5 mm and 1 deg (measured with ArUco: 1.9 mm, 0.28 deg).
+// within 5 mm and 1 deg (measured with ArUco: 2.0 mm, 0.32 deg).
 constexpr double kFinalTranslation = 0.005;
 constexpr double kFinalRotation = 1.0 * M_PI / 180.0;
 // Both markers detected and in view in at least 99 % of the frames (measured: 100 %).
 constexpr double kMinVisibleFraction = 0.99;
 // The fitted decay rate of ||e|| within 20 % of lambda (paper Fig. 9a: exponential
-// decay at the gain; measured 0.195 for lambda 0.2, i.e. 2.3 % off).
+// decay at the gain; measured 0.196 for lambda 0.2, i.e. 2 % off).
 constexpr double kDecayRateTolerance = 0.20;
 // Paper Fig. 9c: without feed-forward the gaze error grows at the start; the
 // issue asks for a peak at least twice the one with feed-forward (measured
@@ -37,14 +37,15 @@ constexpr double kDecayRateTolerance = 0.20;
 constexpr double kFeedForwardPeakRatio = 2.0;
 // Paper Fig. 11-12: with the encoder biases the servo still ends within 5 mm
 // (kFinalTranslation) while the open-loop baseline misses by at least 2 cm
-// (measured 3.6 cm) ...
+// (measured 3.8 cm with ArUco) ...
 constexpr double kOpenLoopMinMiss = 0.02;
 // ... because the biases put the believed hand at least 3 cm off (measured 3.5 cm).
 constexpr double kMinBeliefOffset = 0.03;
 // "The joint reaches its limit": within 1e-3 rad (issue).
 constexpr double kAtLimit = 1e-3;
 // ||e|| "keeps decreasing": the share of control cycles where it rose beyond
-// noise (metrics norm_rise_fraction) stays below 5 % (pregrasp measured 1.3 %).
+// noise (metrics norm_rise_fraction) stays below 5 % (measured with ArUco:
+// pregrasp 2.1 %, hand_only_joint_limit 0.7 %).
 constexpr double kMaxNormRiseFraction = 0.05;
 // MuJoCo's joint limits are soft constraints: a joint its controller drives into
 // the stop goes that far past it (measured: head_2 under the gaze task, which
