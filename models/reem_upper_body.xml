@@ -25,9 +25,15 @@
   <option timestep="0.001" integrator="implicit" gravity="0 0 -9.81"/>
 
   <visual>
-    <!-- At least as large as every camera rendered: head 656x492, external 960x720. -->
-    <global offwidth="1280" offheight="960"/>
-    <quality shadowsize="2048" offsamples="0"/>
+    <!-- The off-screen buffer must hold every camera rendered (head 656x492, the
+         video's external view 640x480); a larger one costs render time.  A
+         scenario asking for a larger image is refused with the model's size.
+         Rendering settings measured with `reemvs bench` on Mesa's software
+         rasteriser: no multisampling (18 -> 10.6 ms per frame, same marker pose
+         accuracy), coarser primitives (cylinders 12 slices, one quad per box face)
+         and the floor grid of scene_pregrasp.xml: 10.6 -> about 5 ms. -->
+    <global offwidth="656" offheight="492"/>
+    <quality shadowsize="2048" offsamples="0" numslices="12" numstacks="6" numquads="1"/>
   </visual>
 
   <default>

@@ -28,7 +28,8 @@
   <worldbody>
     <light name="key" pos="0.6 -0.6 2.6" dir="-0.2 0.2 -1" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="fill" pos="-0.5 0.8 2.2" dir="0.3 -0.3 -1" diffuse="0.3 0.3 0.3" specular="0 0 0" castshadow="false"/>
-    <geom name="floor" type="plane" size="3 3 0.05" material="floor"/>
+    <!-- size[2] is the spacing of the plane's render grid: 1 m, not 5 cm (14400 quads for llvmpipe). -->
+    <geom name="floor" type="plane" size="3 3 1" material="floor"/>
 
     <!-- table (a counter): top surface at z = 0.85 m, front edge at x = 0.05 m -->
     <body name="table" pos="0.35 -0.2 0">
