@@ -1,5 +1,6 @@
 #include "reemvs/perception/aruco_perception.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -17,13 +18,37 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& ha
 void ArucoPerception::reset() {
   prev_hand_.reset();
   prev_object_.reset();
+  last_box_ = cv::Rect();
 }
 
-Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
-  cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
+bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
+  cv::cvtColor(bgr(roi), gray_, cv::COLOR_BGR2GRAY);
   corners_.clear();
   ids_.clear();
   cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
+  if (roi.x != 0 || roi.y != 0)
+    for (auto& c : corners_)
+      for (auto& p : c) p += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+  const bool hand = std::find(ids_.begin(), ids_.end(), hand_.id) != ids_.end();
+  const bool object = std::find(ids_.begin(), ids_.end(), object_.id) != ids_.end();
+  return hand && object;
+}
+
+Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
+  const cv::Rect full(0, 0, bgr.cols, bgr.rows);
+  // Region of interest: both markers' last corners, grown by kRoiGrowth of
+  // their extent and kRoiMarginPx; if either marker is not found there, the
+  // whole image is searched.
+  bool found = false;
+  if (roi_enabled_ && last_box_.area() > 0) {
+    const int grow_x = static_cast<int>(kRoiGrowth * last_box_.width) + kRoiMarginPx;
+    const int grow_y = static_cast<int>(kRoiGrowth * last_box_.height) + kRoiMarginPx;
+    const cv::Rect roi = cv::Rect(last_box_.x - grow_x, last_box_.y - grow_y, last_box_.width + 2 * grow_x,
+                                  last_box_.height + 2 * grow_y) & full;
+    found = roi.area() > 0 && roi != full && findBoth(bgr, roi);
+    if (found) ++roi_hits_;
+  }
+  if (!found) findBoth(bgr, full);
   Observations out;
   out.hand.id = hand_.id;
   out.object.id = object_.id;
@@ -32,6 +57,12 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
     if (ids_[k] == hand_.id && !out.hand.detected) out.hand = estimate(hand_.id, hand_.side, corners_[k], stamp, prev_hand_);
     else if (ids_[k] == object_.id && !out.object.detected)
       out.object = estimate(object_.id, object_.side, corners_[k], stamp, prev_object_);
+  }
+  last_box_ = cv::Rect();
+  if (out.hand.detected && out.object.detected) {
+    std::vector<cv::Point2f> pts(out.hand.corners.begin(), out.hand.corners.end());
+    pts.insert(pts.end(), out.object.corners.begin(), out.object.corners.end());
+    last_box_ = cv::boundingRect(pts);
   }
   return out;
 }

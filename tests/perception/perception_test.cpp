@@ -300,3 +300,31 @@ TEST(IdealPerception, NoiseFollowsTheSeedAndZeroNoiseIsExact) {
   EXPECT_FALSE(ob.hand.cMm.isApprox(od.hand.cMm, 1e-9));
   EXPECT_GT(poseError(ob.hand.cMm, cMm).t, 0.0);
 }
+
+// The search region is an optimisation only: on a moving sequence it is used,
+// and it finds what a whole-image search finds.
+TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {
+  MarkerRig rig;
+  ArucoPerception with_roi(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  ArucoPerception whole(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  whole.setRegionOfInterest(false);
+  double worst = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double s = k / 29.0;
+    rig.place("hand", facingPose(Vec3(-0.1 + 0.2 * s, -0.08, 0.6), 0.3 + 0.2 * s, 0.4, 0.1 * s));
+    rig.place("object", facingPose(Vec3(0.12 - 0.1 * s, 0.12, 0.8), 0.5, 1.0 + s, -0.3));
+    const cv::Mat& img = rig.render();
+    const Observations a = with_roi.detect(img, k * 0.04), b = whole.detect(img, k * 0.04);
+    ASSERT_EQ(a.hand.detected, b.hand.detected) << k;
+    ASSERT_EQ(a.object.detected, b.object.detected) << k;
+    ASSERT_TRUE(a.hand.detected && a.object.detected) << "image " << k << ": hand " << a.hand.detected << " object " << a.object.detected;
+    for (size_t i = 0; i < 4; ++i) {
+      worst = std::max<double>(worst, cv::norm(a.hand.corners[i] - b.hand.corners[i]));
+      worst = std::max<double>(worst, cv::norm(a.object.corners[i] - b.object.corners[i]));
+    }
+  }
+  EXPECT_GE(with_roi.regionOfInterestHits(), 25);  // every image after the first (a few may fall back)
+  EXPECT_EQ(whole.regionOfInterestHits(), 0);
+  // Corner refinement sees the same pixels: the corners agree to rounding.
+  EXPECT_LT(worst, 1e-3) << "worst corner difference " << worst << " px";
+}

@@ -32,6 +32,11 @@ class ArucoPerception {
   static constexpr double kAmbiguityRatio = 1.5;
   // ... or whose errors differ by less than this (px): about the corner noise on rendered images.
   static constexpr double kAmbiguityPixels = 0.5;
+  // Search region: the previous image's box around both markers, grown on each
+  // side by this share of its size plus kRoiMarginPx (at 25 Hz a marker moves a
+  // few px per image at the 0.2 rad/s velocity bound).
+  static constexpr double kRoiGrowth = 0.25;
+  static constexpr int kRoiMarginPx = 24;
 
   ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object);
 
@@ -39,13 +44,19 @@ class ArucoPerception {
   // (or partly outside, or occluded) comes back with detected = false.
   Observations detect(const cv::Mat& bgr, double stamp);
 
-  // Forget the previous estimates (the ambiguity memory).
+  // Forget the previous estimates (the ambiguity memory and the search region).
   void reset();
+  // Search first around where both markers were in the previous image (on by
+  // default; the whole image when either is not found there).
+  void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }
+  int regionOfInterestHits() const { return roi_hits_; }
   const CameraIntrinsics& intrinsics() const { return K_; }
 
  private:
   MarkerObservation estimate(int id, double side, const std::vector<cv::Point2f>& corners, double stamp,
                              std::optional<Pose>& previous);
+  // Detect in bgr(roi) into corners_/ids_ (full-image coordinates); true if both ids were found.
+  bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
 
   CameraIntrinsics K_;
   MarkerSpec hand_, object_;
@@ -55,6 +66,9 @@ class ArucoPerception {
   cv::Mat gray_;
   std::vector<std::vector<cv::Point2f>> corners_, rejected_;
   std::vector<int> ids_;
+  bool roi_enabled_ = true;
+  cv::Rect last_box_;
+  int roi_hits_ = 0;
 };
 
 }  // namespace reemvs
