@@ -232,7 +232,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   bool have_new = false;
   MarkerTrack hand_track, object_track;
   VecX qdot_cmd = VecX::Zero(n);
-  MeasuredJoints q_meas = encoders.read(sim.trueJointPositions(), 0.0);
+  VecX q_true = sim.trueJointPositions();
+  MeasuredJoints q_meas = encoders.read(q_true, 0.0);
   bool kinematic_goal_set = false;
   Pose wMmstar_believed = Pose::Identity();
   double converged_since = -1;
@@ -306,7 +307,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     }
 
     // --- encoders (every step: the motor loops read them)
-    q_meas = encoders.read(sim.trueJointPositions(), t);
+    robot.jointPositions(sim.data(), q_true);
+    encoders.read(q_true, t, q_meas);
 
     // --- control cycle
     const bool control_tick = control_every > 0 ? (k % control_every == 0) : have_new;
@@ -319,7 +321,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       belief.update(q_meas);
       TraceRow row;
       row.t = t;
-      row.q_true = sim.trueJointPositions();
+      row.q_true = q_true;
       row.q_meas = q_meas.q();
       row.jla = VecX::Zero(n);
       row.hand_status = hand_ob.status;

@@ -52,8 +52,12 @@ VecX Robot::velocityLimits() const {
 
 VecX Robot::jointPositions(const mjData& d) const {
   VecX q(size());
-  for (int i = 0; i < size(); ++i) q[i] = d.qpos[joint(i).qpos_adr];
+  jointPositions(d, q);
   return q;
+}
+void Robot::jointPositions(const mjData& d, VecX& out) const {
+  out.resize(size());
+  for (int i = 0; i < size(); ++i) out[i] = d.qpos[joint(i).qpos_adr];
 }
 VecX Robot::jointVelocities(const mjData& d) const {
   VecX v(size());

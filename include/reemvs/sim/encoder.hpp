@@ -32,6 +32,8 @@ class Encoders {
  public:
   Encoders(int n_joints, EncoderParams params, Rng rng);
   MeasuredJoints read(const VecX& q_true, double stamp);
+  // The same into an existing reading (no allocation: the motor loops read every step).
+  void read(const VecX& q_true, double stamp, MeasuredJoints& out);
   const EncoderParams& params() const { return params_; }
 
  private:

@@ -39,6 +39,7 @@ class Robot {
 
   // Read the robot's joint positions / velocities from an mjData.
   VecX jointPositions(const mjData& d) const;
+  void jointPositions(const mjData& d, VecX& out) const;  // into out (resized once)
   VecX jointVelocities(const mjData& d) const;
   // Write joint positions into an mjData (does not run kinematics).
   void setJointPositions(mjData& d, const VecX& q) const;
