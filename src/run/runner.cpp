@@ -208,7 +208,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
                                        cv::Size(ext_w, ext_h));
   }
   const CameraIntrinsics Ke = ext_cam >= 0 ? intrinsicsFromModel(m, ext_cam, ext_w, ext_h) : CameraIntrinsics{};
-  std::vector<std::pair<Vec3, bool>> trail;  // hand marker world positions, JLA active
+  struct TrailPoint {
+    Vec3 world;         // hand marker position
+    bool jla;           // joint-limit avoidance active then
+    cv::Point px;       // in the external image
+    bool in_front;      // in front of the external camera
+  };
+  std::vector<TrailPoint> trail;
 
   const Pose oMmstar = s.goal();
   const double dt = s.timestep_s;
@@ -285,14 +291,24 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
         cv::Mat ext = video->extPane();
         renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).copyTo(ext);
         const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
-        trail.emplace_back(sim.siteWorldPose(hand_site).translation(), last_row.jla.size() && last_row.jla.maxCoeff() > 0);
-        for (size_t i = 1; i < trail.size(); ++i) {
-          const Vec3 a = wMe.inverse() * trail[i - 1].first, b = wMe.inverse() * trail[i].first;
-          if (a.z() <= 0 || b.z() <= 0) continue;
-          const Vec2 pa = Ke.project(a), pb = Ke.project(b);
-          cv::line(ext, {int(pa.x()), int(pa.y())}, {int(pb.x()), int(pb.y())},
-                   trail[i].second ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3, cv::LINE_AA);
+        // The trail in the external image: each position projected once when
+        // recorded (the external camera is fixed in the world; re-projected
+        // every frame only if it is not).
+        const bool jla_on = last_row.jla.size() && last_row.jla.maxCoeff() > 0;
+        trail.push_back({sim.siteWorldPose(hand_site).translation(), jla_on, {}, false});
+        const bool ext_fixed = m.cam_bodyid[ext_cam] == 0;
+        for (size_t i = ext_fixed ? trail.size() - 1 : 0; i < trail.size(); ++i) {
+          const Vec3 c = wMe.inverse() * trail[i].world;
+          trail[i].in_front = c.z() > 0;
+          if (trail[i].in_front) {
+            const Vec2 p = Ke.project(c);
+            trail[i].px = cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+          }
         }
+        for (size_t i = 1; i < trail.size(); ++i)
+          if (trail[i - 1].in_front && trail[i].in_front)
+            cv::line(ext, trail[i - 1].px, trail[i].px, trail[i].jla ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3,
+                     cv::LINE_AA);
         video->commit(first_video);
         first_video = false;
         res.stages.video += since(tv);
