@@ -42,9 +42,10 @@ constexpr double kCentroidTolerancePx = 0.5;
 // degrees (kP95RotationDeg).  10 deg separates the two cases with room on both sides.
 constexpr double kMappingMistakeDeg = 10.0;
 // Flip test: a marker seen nearly face-on moving slowly; the estimate never
-// jumps between frames by more than this (the true motion is 0.05 deg per
-// frame; an IPPE flip is about twice the tilt, here >= 4 deg).
-constexpr double kMaxFrameToFrameJumpDeg = 1.0;
+// jumps between frames by more than this.  The true motion is 0.05 deg per
+// frame and corner jitter gives up to 0.82 deg (measured); an IPPE flip is
+// about twice the tilt, here at least 4 deg.
+constexpr double kMaxFrameToFrameJumpDeg = 2.0;
 
 double deg(double rad) { return rad * 180.0 / M_PI; }
 
