@@ -42,7 +42,7 @@ goal:                              # oMm*: the hand marker's goal pose in the ob
 camera:
   name: head_camera                # camera in the MJCF that the controllers see through
   rate_hz: 25                      # 0 < rate <= 1000
-  width: 656                       # px, 16..4096
+  width: 656                       # px, 16..4096 and at most the model's offwidth (656 here)
   height: 492
   latency_s: 0                     # image time to availability (simulated time)
   render:

@@ -44,3 +44,9 @@ set_tests_properties(cli.check_shipped_scenarios PROPERTIES LABELS unit)
 add_test(NAME cli.run_outputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_outputs.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.run_outputs PROPERTIES LABELS unit TIMEOUT 300)
+
+# A scenario that asks more of its model than it has (an image larger than the
+# off-screen buffer) is bad input: exit 2, file:line and key named, nothing written.
+add_test(NAME cli.camera_larger_than_model_exits_2
+         COMMAND bash -c "d=$(mktemp -d) && printf 'name: big\\nmodel: ${CMAKE_SOURCE_DIR}/models/scene_pregrasp.xml\\ncamera:\\n  width: 1280\\n' > $d/big.yaml && $<TARGET_FILE:reemvs> run $d/big.yaml --out $d/out 2> $d/err; rc=$?; cat $d/err; test $rc -eq 2 && grep -q 'big.yaml:4' $d/err && grep -q camera.width $d/err && test ! -e $d/out; r=$?; rm -rf $d; exit $r")
+set_tests_properties(cli.camera_larger_than_model_exits_2 PROPERTIES LABELS unit)

@@ -13,6 +13,7 @@
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
 #include "reemvs/run/outputs.hpp"
+#include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
 
@@ -25,6 +26,7 @@ int runCommand(const std::string& file, std::string out, bool video, const std::
   if (duration > 0) s.stop.duration_s = duration;
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
   if (out.empty()) out = "runs/" + s.name;
+  reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));  // before anything is written
   reemvs::RunDirectory dir(out);
   reemvs::writeFileAtomic(dir.path() / "scenario.resolved.yaml", reemvs::toYaml(s));
   reemvs::RunOptions opt;
@@ -109,6 +111,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) {
       const auto s = reemvs::loadScenario(check_file);
+      reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));
       std::cout << check_file << ": ok (" << s.name << ")\n";
       return 0;
     }

@@ -1,14 +1,14 @@
 #include "reemvs/run/runner.hpp"
 
-#include <chrono>
-#include <cmath>
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <thread>
-#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -165,12 +165,32 @@ void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double l
 
 }  // namespace
 
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m) {
+  const std::string file = s.file.string();
+  if (mj_name2id(&m, mjOBJ_CAMERA, s.camera.name.c_str()) < 0)
+    throw InputError(file, "camera.name", s.lineOf("camera.name"), "no camera '" + s.camera.name + "' in " + s.modelPath().string());
+  if (s.camera.width > m.vis.global.offwidth)
+    throw InputError(file, "camera.width", s.lineOf("camera.width"),
+                     std::to_string(s.camera.width) + " px is wider than the model's off-screen buffer (visual/global offwidth " +
+                         std::to_string(m.vis.global.offwidth) + ")");
+  if (s.camera.height > m.vis.global.offheight)
+    throw InputError(file, "camera.height", s.lineOf("camera.height"),
+                     std::to_string(s.camera.height) + " px is taller than the model's off-screen buffer (visual/global offheight " +
+                         std::to_string(m.vis.global.offheight) + ")");
+  try {
+    for (const MarkerSpec& spec : {handMarkerSpec(m), objectMarkerSpec(m)}) requireId(m, mjOBJ_SITE, spec.site);
+  } catch (const std::exception& e) {
+    throw InputError(file, "model", s.lineOf("model"), e.what());
+  }
+}
+
 RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   const auto wall0 = Clock::now();
   RunResult res;
   // The true world runs on its own copy of the model, at the scenario's timestep;
   // the controllers' nominal model is the file as compiled.
   ModelPtr model = loadModel(s.modelPath());
+  checkScenarioAgainstModel(s, *model);
   std::shared_ptr<mjModel> physics_model(mj_copyModel(nullptr, model.get()), MjModelDeleter{});
   physics_model->opt.timestep = s.timestep_s;
   World sim(physics_model);

@@ -221,7 +221,21 @@ GainParams readGain(Reader& r, const GainParams& def) {
   return g;
 }
 
+void recordKeyLines(const YAML::Node& node, const std::string& prefix, std::map<std::string, int>& out) {
+  if (!node.IsMap()) return;
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    out[key] = kv.first.Mark().line + 1;
+    recordKeyLines(kv.second, key, out);
+  }
+}
+
 }  // namespace
+
+int Scenario::lineOf(const std::string& key) const {
+  const auto it = key_lines.find(key);
+  return it == key_lines.end() ? 0 : it->second;
+}
 
 Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file) {
   const std::string fname = file.string();
@@ -363,6 +377,7 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
     st.finish();
   }
   r.finish();
+  recordKeyLines(root, "", s.key_lines);
   if (!std::filesystem::exists(s.modelPath()))
     throw InputError(fname, "model", root["model"] ? root["model"].Mark().line + 1 : 0,
                      "model file not found: " + s.modelPath().string());

@@ -61,4 +61,9 @@ struct RunOptions {
 
 RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 
+// What a scenario asks of its model, checked before anything runs or is
+// written: the camera exists and fits the model's off-screen buffer, the
+// markers' sites and plates exist.  Throws InputError (file, key, line).
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m);
+
 }  // namespace reemvs

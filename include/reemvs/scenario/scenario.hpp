@@ -93,8 +93,12 @@ struct Scenario {
   std::vector<Event> events;
   StopConfig stop{};
   std::uint64_t seed = 1;
+  // Line of every key the file set, by key path ("camera.width"), for checks
+  // made after parsing (against the model); empty for defaults.
+  std::map<std::string, int> key_lines;
 
   std::filesystem::path modelPath() const;
+  int lineOf(const std::string& key) const;
   Pose goal() const;         // oMm*
   Pose objectPose() const;   // wMo
   VecX initialQ() const;     // full joint vector
