@@ -53,7 +53,9 @@ namespace {
 // error for every key that nobody asked for.
 class Reader {
  public:
-  Reader(YAML::Node node, std::string path, const std::string& file) : node_(node), path_(std::move(path)), file_(file) {
+  // queried: if given, every key path looked up is added to it (scenarioKeys()).
+  Reader(YAML::Node node, std::string path, const std::string& file, std::set<std::string>* queried = nullptr)
+      : node_(node), path_(std::move(path)), file_(file), queried_(queried) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) fail(path_, node_, "expected a mapping");
   }
 
@@ -67,6 +69,7 @@ class Reader {
 
   YAML::Node raw(const std::string& key) {
     used_.insert(key);
+    if (queried_) queried_->insert(keyPath(key));
     return has(key) ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
   }
 
@@ -183,7 +186,7 @@ class Reader {
     return out;
   }
 
-  Reader child(const std::string& key) { return Reader(raw(key), keyPath(key), file_); }
+  Reader child(const std::string& key) { return Reader(raw(key), keyPath(key), file_, queried_); }
 
   void finish() const {
     if (!node_ || !node_.IsMap()) return;
@@ -197,6 +200,7 @@ class Reader {
   YAML::Node node_;
   std::string path_;
   const std::string& file_;
+  std::set<std::string>* queried_ = nullptr;
   std::set<std::string> used_;
 };
 
@@ -237,7 +241,20 @@ int Scenario::lineOf(const std::string& key) const {
   return it == key_lines.end() ? 0 : it->second;
 }
 
-Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file) {
+namespace {
+Scenario parse(const std::string& yaml, const std::filesystem::path& file, std::set<std::string>* queried);
+}
+
+Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file) { return parse(yaml, file, nullptr); }
+
+std::set<std::string> scenarioKeys() {
+  std::set<std::string> keys;
+  parse("name: keys\n", "keys.yaml", &keys);
+  return keys;
+}
+
+namespace {
+Scenario parse(const std::string& yaml, const std::filesystem::path& file, std::set<std::string>* queried) {
   const std::string fname = file.string();
   YAML::Node root;
   try {
@@ -249,7 +266,7 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
   s.file = file;
   s.initial_q = initialGraspPoseStep2();
   if (!root || root.IsNull()) return s;
-  Reader r(root, "", fname);
+  Reader r(root, "", fname, queried);
   s.name = r.text("name", file.stem().string());
   s.model = r.text("model", s.model.string());
   s.timestep_s = r.number("timestep_s", s.timestep_s, [](double v) { return v > 0 && v <= 0.01; }, "0 < dt <= 0.01");
@@ -378,11 +395,13 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
   }
   r.finish();
   recordKeyLines(root, "", s.key_lines);
-  if (!std::filesystem::exists(s.modelPath()))
+  if (!queried && !std::filesystem::exists(s.modelPath()))
     throw InputError(fname, "model", root["model"] ? root["model"].Mark().line + 1 : 0,
                      "model file not found: " + s.modelPath().string());
   return s;
 }
+
+}  // namespace
 
 Scenario loadScenario(const std::filesystem::path& file) {
   std::ifstream f(file);

@@ -1,5 +1,8 @@
 // Malformed scenarios are rejected with the file, key path and line.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
 
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/version.hpp"
@@ -85,4 +88,38 @@ TEST(Scenario, ReferenceFileSetsEveryKeyToItsDefault) {
   const Scenario r = loadScenario(ref);
   const Scenario d = parseScenario("name: reference\n", ref);
   EXPECT_EQ(toYaml(r), toYaml(d));
+}
+
+// The reader, the writer (toYaml) and the documented schema (reference.yaml)
+// name the same keys: a key added to one and not the others fails here.
+namespace {
+void collectKeys(const YAML::Node& n, const std::string& prefix, std::set<std::string>& out) {
+  if (!n.IsMap()) return;
+  for (const auto& kv : n) {
+    const std::string k = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    out.insert(k);
+    collectKeys(kv.second, k, out);
+  }
+}
+// Joint maps list joints, not schema keys; the adaptive gain is an optional
+// section (written only when enabled, documented as a comment).
+std::set<std::string> schemaOnly(const std::set<std::string>& keys) {
+  std::set<std::string> out;
+  for (const auto& k : keys)
+    if (k.rfind("initial_q.", 0) != 0 && k.rfind("encoders.bias.", 0) != 0 && k.rfind("hand.adaptive_gain", 0) != 0)
+      out.insert(k);
+  return out;
+}
+}  // namespace
+
+TEST(Scenario, ReaderWriterAndReferenceNameTheSameKeys) {
+  const std::set<std::string> read = schemaOnly(scenarioKeys());
+  std::set<std::string> written, documented;
+  collectKeys(YAML::Load(toYaml(parseScenario("name: x\n", fakeFile()))), "", written);
+  collectKeys(YAML::LoadFile(std::string(kSourceDir) + "/scenarios/reference.yaml"), "", documented);
+  written = schemaOnly(written);
+  documented = schemaOnly(documented);
+  EXPECT_EQ(read, written);
+  EXPECT_EQ(read, documented);
+  EXPECT_GT(read.size(), 40u);
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -112,5 +113,9 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
 
 // The scenario with every default filled in, as YAML.
 std::string toYaml(const Scenario& s);
+
+// Every key path the reader looks up ("camera.width"), for the test that keeps
+// the reader, toYaml and scenarios/reference.yaml in step.
+std::set<std::string> scenarioKeys();
 
 }  // namespace reemvs
