@@ -168,6 +168,44 @@ TEST(Regression, ProjectorAblationOnTheJointLimitScenario) {
   EXPECT_NEAR(closestApproachToLimit(large.r, elbow), closestApproachToLimit(classical.r, elbow), kAlikeMargin);
 }
 
+// The same scenario started with the elbow inside its avoidance zone (2.1 rad,
+// head turned to see the hand; ideal perception).  Here the difference the
+// paper claims shows, in a form it does not name: with the classical projector
+// P_e leaves the elbow almost no freedom, the Marey-Chaumette gain
+// b_i = |qdot1_i| / (P g_i)_i grows without bound, and velocity scaling then
+// slows the whole command (measured: down to 0.0021 of the law's speed, 10 % of
+// the cycles below half; converged at 26.1 s).  The large operator leaves the
+// avoidance room: the command is never scaled below 0.64 and the task converges
+// at 23.4 s, with the elbow in its zone 17.7 s against 3.5 s.
+constexpr double kStalledScale = 0.1;    // classical measured 0.0021
+constexpr double kFreeScale = 0.5;       // large measured 0.64
+TEST(Regression, LargeOperatorLeavesTheAvoidanceRoomWhereClassicalStalls) {
+  auto with = [](ProjectorType t) {
+    return [t](Scenario& s) {
+      s.perception.mode = PerceptionMode::Ideal;
+      s.hand.params.projector.type = t;
+      s.initial_q["arm_right_4"] = 2.1;
+      s.initial_q["head_1"] = -0.5;
+      s.initial_q["head_2"] = 0.7;
+    };
+  };
+  auto minScale = [](const RunResult& r) {
+    double m = 1.0;
+    for (const auto& row : r.trace)
+      if (row.hand_active) m = std::min(m, row.hand_scale);
+    return m;
+  };
+  const RunRecord classical = run("hand_only_joint_limit", with(ProjectorType::Classical));
+  const RunRecord large = run("hand_only_joint_limit", with(ProjectorType::Large));
+  ASSERT_EQ(classical.r.status, RunStatus::Converged);
+  ASSERT_EQ(large.r.status, RunStatus::Converged);
+  EXPECT_LT(minScale(classical.r), kStalledScale);
+  EXPECT_GE(minScale(large.r), kFreeScale);
+  EXPECT_LT(large.r.time_to_converge_s, classical.r.time_to_converge_s);
+  const int elbow = reemJointIndex("arm_right_4");
+  EXPECT_GE(closestApproachToLimit(large.r, elbow), closestApproachToLimit(classical.r, elbow) - kAlikeMargin);
+}
+
 // --- Fig. 9c: feed-forward in the gaze task (ideal perception: the gaze
 // feature's response to the hand's motion does not need images) -------------
 TEST(Regression, GazeFeedForwardHalvesThePeakGazeError) {
