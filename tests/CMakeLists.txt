@@ -51,6 +51,11 @@ add_test(NAME cli.camera_larger_than_model_exits_2
          COMMAND bash -c "d=$(mktemp -d) && printf 'name: big\\nmodel: ${CMAKE_SOURCE_DIR}/models/scene_pregrasp.xml\\ncamera:\\n  width: 1280\\n' > $d/big.yaml && $<TARGET_FILE:reemvs> run $d/big.yaml --out $d/out 2> $d/err; rc=$?; cat $d/err; test $rc -eq 2 && grep -q 'big.yaml:4' $d/err && grep -q camera.width $d/err && test ! -e $d/out; r=$?; rm -rf $d; exit $r")
 set_tests_properties(cli.camera_larger_than_model_exits_2 PROPERTIES LABELS unit)
 
+# An invalid --set override is bad input like a bad file: exit 2, the argument named, nothing written.
+add_test(NAME cli.bad_override_exits_2
+         COMMAND bash -c "d=$(mktemp -d); $<TARGET_FILE:reemvs> run ${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml --set camera.width=1280 --out $d/out 2> $d/err; rc=$?; cat $d/err; test $rc -eq 2 && grep -q -- '--set camera.width=1280: key .camera.width.' $d/err && test ! -e $d/out; r=$?; rm -rf $d; exit $r")
+set_tests_properties(cli.bad_override_exits_2 PROPERTIES LABELS unit)
+
 # Progress output: plain lines when stderr is not a terminal; nothing at all with --quiet.
 add_test(NAME cli.progress_plain_and_quiet
          COMMAND bash -c "d=$(mktemp -d); s=${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml; $<TARGET_FILE:reemvs> run $s --perception ideal --duration 1.2 --no-plots --out $d/a > $d/a.out 2> $d/a.err; $<TARGET_FILE:reemvs> run $s --perception ideal --duration 1.2 --no-plots --quiet --out $d/b > $d/b.out 2> $d/b.err; grep -Eq '^t [0-9.]+ / 1.2 s  rtf [0-9.]+  .e. [0-9.]+$' $d/a.err && ! grep -q $'\\r' $d/a.err && grep -q '^status ' $d/a.out && test ! -s $d/b.out && test ! -s $d/b.err; r=$?; rm -rf $d; exit $r")

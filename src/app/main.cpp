@@ -1,12 +1,14 @@
 // reemvs: the command-line front end.  Thin: parse, load, run, write.
-//   reemvs run SCENARIO.yaml [--out DIR] [--video] [--perception aruco|ideal]
+//   reemvs run SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--video] [--perception aruco|ideal]
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
-//   reemvs bench [SCENARIO.yaml] [--duration S] [--json FILE]
+//   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--json FILE]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "reemvs/core/errors.hpp"
@@ -19,9 +21,9 @@
 
 namespace {
 
-int runCommand(const std::string& file, std::string out, bool video, const std::string& perception, double duration,
-               long long seed, bool quiet, bool no_plots) {
-  reemvs::Scenario s = reemvs::loadScenario(file);
+int runCommand(const std::string& file, const std::vector<std::string>& sets, std::string out, bool video,
+               const std::string& perception, double duration, long long seed, bool quiet, bool no_plots) {
+  reemvs::Scenario s = reemvs::loadScenario(file, sets);
   if (!perception.empty()) s.perception.mode = perception == "ideal" ? reemvs::PerceptionMode::Ideal : reemvs::PerceptionMode::Aruco;
   if (duration > 0) s.stop.duration_s = duration;
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
@@ -79,6 +81,8 @@ int main(int argc, char** argv) {
   long long seed = -1;
   auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
   run->add_option("scenario", file, "scenario YAML file")->required();
+  std::vector<std::string> sets;
+  run->add_option("--set", sets, "override a scenario key, e.g. --set hand.projector=classical (repeatable)");
   run->add_option("--out", out, "output directory (default runs/<scenario name>)");
   run->add_flag("--video", video, "write video.mp4 (head camera + external view)");
   run->add_option("--perception", perception, "override perception mode")->check(CLI::IsMember({"aruco", "ideal"}));
@@ -97,6 +101,8 @@ int main(int argc, char** argv) {
   bench->add_option("scenario", bench_file, "scenario YAML file (default scenarios/pregrasp.yaml)");
   bench->add_option("--duration", bench_duration, "simulated seconds per configuration")->check(CLI::PositiveNumber);
   bench->add_option("--json", bench_json, "also write the figures as JSON to this file");
+  std::vector<std::string> bench_sets;
+  bench->add_option("--set", bench_sets, "override a scenario key (repeatable)");
 
   try {
     app.parse(argc, argv);
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) {
-      const auto s = reemvs::loadScenario(bench_file);
+      const auto s = reemvs::loadScenario(bench_file, bench_sets);
       reemvs::BenchOptions bo;
       bo.duration_s = bench_duration;
       const auto b = reemvs::runBenchmark(s, bo);
@@ -124,7 +130,7 @@ int main(int argc, char** argv) {
       if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");
       return 0;
     }
-    if (*run) return runCommand(file, out, video, perception, duration, seed, quiet, no_plots);
+    if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots);
     std::cout << app.help();
     return 0;
   } catch (const reemvs::InputError& e) {

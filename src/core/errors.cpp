@@ -21,6 +21,7 @@ InputError::InputError(std::string file, std::string key, int line, const std::s
     : std::runtime_error(formatInputError(file, key, line, what)),
       file_(std::move(file)),
       key_(std::move(key)),
-      line_(line) {}
+      line_(line),
+      detail_(what) {}
 
 }  // namespace reemvs

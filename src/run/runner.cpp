@@ -166,21 +166,20 @@ void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double l
 }  // namespace
 
 void checkScenarioAgainstModel(const Scenario& s, const mjModel& m) {
-  const std::string file = s.file.string();
   if (mj_name2id(&m, mjOBJ_CAMERA, s.camera.name.c_str()) < 0)
-    throw InputError(file, "camera.name", s.lineOf("camera.name"), "no camera '" + s.camera.name + "' in " + s.modelPath().string());
+    throw s.errorAt("camera.name", "no camera '" + s.camera.name + "' in " + s.modelPath().string());
   if (s.camera.width > m.vis.global.offwidth)
-    throw InputError(file, "camera.width", s.lineOf("camera.width"),
+    throw s.errorAt("camera.width",
                      std::to_string(s.camera.width) + " px is wider than the model's off-screen buffer (visual/global offwidth " +
                          std::to_string(m.vis.global.offwidth) + ")");
   if (s.camera.height > m.vis.global.offheight)
-    throw InputError(file, "camera.height", s.lineOf("camera.height"),
+    throw s.errorAt("camera.height",
                      std::to_string(s.camera.height) + " px is taller than the model's off-screen buffer (visual/global offheight " +
                          std::to_string(m.vis.global.offheight) + ")");
   try {
     for (const MarkerSpec& spec : {handMarkerSpec(m), objectMarkerSpec(m)}) requireId(m, mjOBJ_SITE, spec.site);
   } catch (const std::exception& e) {
-    throw InputError(file, "model", s.lineOf("model"), e.what());
+    throw s.errorAt("model", e.what());
   }
 }
 

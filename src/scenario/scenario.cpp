@@ -241,6 +241,13 @@ int Scenario::lineOf(const std::string& key) const {
   return it == key_lines.end() ? 0 : it->second;
 }
 
+InputError Scenario::errorAt(const std::string& key, const std::string& what) const {
+  // An override of the key or of a mapping above it ("camera={width: 1280}").
+  for (const auto& [k, arg] : key_overrides)
+    if (key == k || key.rfind(k + ".", 0) == 0) return InputError(arg, key, 0, what);
+  return InputError(file.string(), key, lineOf(key), what);
+}
+
 namespace {
 Scenario parse(const std::string& yaml, const std::filesystem::path& file, std::set<std::string>* queried);
 }
@@ -409,6 +416,63 @@ Scenario loadScenario(const std::filesystem::path& file) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parseScenario(ss.str(), file);
+}
+
+Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  Scenario base = loadScenario(file);
+  if (overrides.empty()) return base;
+  YAML::Node root = YAML::LoadFile(file.string());
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  std::vector<std::pair<std::string, std::string>> applied;  // (key path, the argument)
+  for (const std::string& ov : overrides) {
+    const std::string arg = "--set " + ov;
+    const auto eq = ov.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError(arg, "", 0, "expected KEY=VALUE, e.g. hand.lambda=0.3");
+    const std::string key = ov.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(ov.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw InputError(arg, key, 0, std::string("value is not YAML: ") + e.what());
+    }
+    std::vector<std::string> parts;
+    for (size_t p = 0, q; p <= key.size(); p = q + 1) {
+      q = key.find('.', p);
+      if (q == std::string::npos) q = key.size();
+      if (q == p) throw InputError(arg, key, 0, "empty key part");
+      parts.push_back(key.substr(p, q - p));
+    }
+    YAML::Node cur;
+    cur.reset(root);
+    std::string prefix;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      if (!cur.IsMap()) throw InputError(arg, key, 0, "'" + prefix + "' is not a mapping");
+      if (!cur[parts[i]] || cur[parts[i]].IsNull()) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node next = cur[parts[i]];
+      cur.reset(next);
+      prefix += (prefix.empty() ? "" : ".") + parts[i];
+    }
+    if (!cur.IsMap()) throw InputError(arg, key, 0, "the parent of '" + parts.back() + "' is not a mapping");
+    cur[parts.back()] = value;
+    applied.emplace_back(key, arg);
+  }
+  YAML::Emitter out;
+  out << root;
+  try {
+    Scenario s = parseScenario(out.c_str(), file);
+    s.key_lines = base.key_lines;  // lines in the file; overridden keys have none
+    for (const auto& [key, arg] : applied) {
+      s.key_lines.erase(key);
+      s.key_overrides[key] = arg;
+    }
+    return s;
+  } catch (const InputError& e) {
+    // The file was valid, so the error is in an override: name the argument.
+    std::string arg = "--set";
+    for (const auto& [key, a] : applied)
+      if (e.key() == key || e.key().rfind(key + ".", 0) == 0 || key.rfind(e.key() + ".", 0) == 0) arg = a;
+    throw InputError(arg, e.key(), 0, e.detail());
+  }
 }
 
 std::string toYaml(const Scenario& s) {

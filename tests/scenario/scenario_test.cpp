@@ -123,3 +123,49 @@ TEST(Scenario, ReaderWriterAndReferenceNameTheSameKeys) {
   EXPECT_EQ(read, documented);
   EXPECT_GT(read.size(), 40u);
 }
+
+// --set KEY=VALUE overrides: applied over the file, validated as the file is,
+// and an invalid one is reported as the argument, not as a line of the file.
+namespace {
+std::filesystem::path pregrasp() { return std::filesystem::path(kSourceDir) / "scenarios" / "pregrasp.yaml"; }
+std::string overrideError(const std::vector<std::string>& sets) {
+  try {
+    loadScenario(pregrasp(), sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+}  // namespace
+
+TEST(Scenario, OverridesChangeOnlyTheKeysTheyName) {
+  const Scenario base = loadScenario(pregrasp());
+  const Scenario s = loadScenario(pregrasp(), {"hand.projector=classical", "encoders.bias={arm_right_1: 0.05}",
+                                               "object.position=[0.4, -0.06, 1.08]", "hand.lambda=0.3"});
+  EXPECT_EQ(s.hand.params.projector.type, ProjectorType::Classical);
+  EXPECT_EQ(s.hand.params.gain.lambda, 0.3);
+  EXPECT_EQ(s.encoderBias()[reemJointIndex("arm_right_1")], 0.05);
+  EXPECT_EQ(s.object_position, Vec3(0.4, -0.06, 1.08));
+  // Everything else as in the file.
+  Scenario t = s;
+  t.hand = base.hand;
+  t.encoders = base.encoders;
+  t.object_position = base.object_position;
+  EXPECT_EQ(toYaml(t), toYaml(base));
+  // Later overrides win; the overridden keys no longer point at file lines.
+  EXPECT_EQ(loadScenario(pregrasp(), {"hand.lambda=0.3", "hand.lambda=0.4"}).hand.params.gain.lambda, 0.4);
+  EXPECT_EQ(s.errorAt("hand.lambda", "x").file(), "--set hand.lambda=0.3");
+  EXPECT_EQ(s.errorAt("name", "x").file(), pregrasp().string());
+}
+
+TEST(Scenario, InvalidOverridesNameTheArgument) {
+  EXPECT_NE(overrideError({"hand.lambda=-1"}).find("--set hand.lambda=-1: key 'hand.lambda'"), std::string::npos);
+  EXPECT_NE(overrideError({"hand.lamda=0.3"}).find("--set hand.lamda=0.3: key 'hand.lamda': unknown key"),
+            std::string::npos);
+  EXPECT_NE(overrideError({"hand.lambda"}).find("expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(overrideError({"hand..lambda=1"}).find("empty key part"), std::string::npos);
+  EXPECT_NE(overrideError({"object.position=[0.1, 0.2"}).find("not YAML"), std::string::npos);
+  EXPECT_NE(overrideError({"hand.lambda=0.3", "gaze.feed_forward=arm"}).find("--set gaze.feed_forward=arm"),
+            std::string::npos);
+  EXPECT_NE(overrideError({"name.x=1"}).find("not a mapping"), std::string::npos);
+}

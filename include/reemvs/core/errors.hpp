@@ -15,10 +15,12 @@ class InputError : public std::runtime_error {
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
   int line() const { return line_; }
+  const std::string& detail() const { return detail_; }  // the message without file, line and key
 
  private:
   std::string file_, key_;
   int line_;
+  std::string detail_;
 };
 
 // A MuJoCo model that fails to compile or misses what reemvs needs.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "reemvs/control/gaze_task.hpp"
+#include "reemvs/core/errors.hpp"
 #include "reemvs/control/hand_task.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/sim/encoder.hpp"
@@ -97,9 +98,14 @@ struct Scenario {
   // Line of every key the file set, by key path ("camera.width"), for checks
   // made after parsing (against the model); empty for defaults.
   std::map<std::string, int> key_lines;
+  // Keys set by a `--set KEY=VALUE` override, with that argument.
+  std::map<std::string, std::string> key_overrides;
 
   std::filesystem::path modelPath() const;
   int lineOf(const std::string& key) const;
+  // The error for a key found wrong after parsing: names the override that set
+  // it, or the file and the key's line.
+  InputError errorAt(const std::string& key, const std::string& what) const;
   Pose goal() const;         // oMm*
   Pose objectPose() const;   // wMo
   VecX initialQ() const;     // full joint vector
@@ -108,6 +114,11 @@ struct Scenario {
 
 // Read and validate a scenario.  Throws InputError naming the file, key path and line.
 Scenario loadScenario(const std::filesystem::path& file);
+// The same with overrides "key.path=value" (the value in YAML: 0.3, classical,
+// [0.3, -0.1, 1.08], {arm_right_1: 0.05}), applied in order, as `reemvs run
+// --set` does for comparisons and sweeps.  The file is validated first (its
+// errors name its lines); an invalid override is reported as "--set K=V".
+Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 // Parse from text (tests); `file` is used in messages and for relative paths.
 Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file);
 
