@@ -22,6 +22,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# H.264 video through libavcodec directly, for control of x264's preset (src/run/h264_writer.hpp).
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 
 set(REEMVS_WARNINGS -Wall -Wextra -Wpedantic)
 if(REEMVS_SANITIZE)
@@ -43,7 +45,7 @@ target_include_directories(reemvs_lib PUBLIC include "${CMAKE_CURRENT_BINARY_DIR
 target_compile_options(reemvs_lib PRIVATE ${REEMVS_WARNINGS})
 target_link_libraries(reemvs_lib PUBLIC
   mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json
-  PkgConfig::OSMESA Threads::Threads)
+  PkgConfig::OSMESA PkgConfig::LIBAV Threads::Threads)
 add_library(reemvs::reemvs ALIAS reemvs_lib)
 
 # --- The CLI -------------------------------------------------------------

@@ -26,6 +26,9 @@ file(GLOB PERCEPTION_TESTS CONFIGURE_DEPENDS perception/*.cpp)
 reemvs_test(perception_tests unit ${PERCEPTION_TESTS})
 file(GLOB SCENARIO_TESTS CONFIGURE_DEPENDS scenario/*_test.cpp)
 reemvs_test(scenario_tests unit ${SCENARIO_TESTS})
+file(GLOB RUN_TESTS CONFIGURE_DEPENDS run/*_test.cpp)
+reemvs_test(run_tests unit ${RUN_TESTS})
+target_include_directories(run_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)  # the video's internal headers
 file(GLOB REGRESSION_TESTS CONFIGURE_DEPENDS regression/*_test.cpp)
 reemvs_test(regression_tests regression ${REGRESSION_TESTS})
 

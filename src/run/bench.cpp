@@ -19,7 +19,8 @@ nlohmann::json stagesPerSimSecond(const StageTimes& st, double sim) {
   const double k = sim > 0 ? 1.0 / sim : 0.0;
   return {{"physics", st.physics * k},     {"motors", st.motors * k},   {"render", st.render * k},
           {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
-          {"recording", st.recording * k}, {"video", st.video * k}};
+          {"recording", st.recording * k}, {"video", st.video * k},
+          {"video_external", st.video_external * k}, {"video_encode", st.video_encode * k}};
 }
 
 double stageSum(const StageTimes& st) {
@@ -76,7 +77,9 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
                       {"readback", 1e3 * aruco.stages.readback / frames},
                       {"detection_and_pose", 1e3 * aruco.stages.detection / frames},
                       {"control", 1e3 * aruco.stages.control / frames},
-                      {"video_frame", 1e3 * video.stages.video / std::max(1, video.frames)}};
+                      {"video_frame", 1e3 * video.stages.video / std::max(1, video.frames)},
+                      {"video_external_frame", 1e3 * video.stages.video_external / std::max(1, video.frames)},
+                      {"video_encode_frame", 1e3 * video.stages.video_encode / std::max(1, video.frames)}};
   // The loop's floor: the stages nothing can remove.
   const StageTimes& st = aruco.stages;
   b["irreducible_ratio"] = aruco.wall_time_s / (st.render + st.readback + st.detection + st.physics);

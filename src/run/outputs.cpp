@@ -150,7 +150,8 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["stage_time_s"] = {{"physics", r.stages.physics / st},     {"motors", r.stages.motors / st},
                        {"render", r.stages.render / st},       {"readback", r.stages.readback / st},
                        {"detection", r.stages.detection / st}, {"control", r.stages.control / st},
-                       {"recording", r.stages.recording / st}, {"video", r.stages.video / st}};
+                       {"recording", r.stages.recording / st}, {"video", r.stages.video / st},
+                       {"video_external", r.stages.video_external / st}, {"video_encode", r.stages.video_encode / st}};
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   return j;
 }

@@ -1,17 +1,11 @@
 #include "reemvs/run/runner.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <deque>
 #include <memory>
-#include <mutex>
-#include <thread>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "reemvs/core/errors.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
@@ -19,6 +13,7 @@
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 #include "reemvs/sim/world.hpp"
+#include "video_out.hpp"
 
 namespace reemvs {
 
@@ -35,6 +30,8 @@ const char* toString(RunStatus s) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// The external view in the video (the pane beside the head camera's).
+constexpr int kExternalWidth = 640, kExternalHeight = 480;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Holds the last fresh estimate of one marker for hold_time, then reports it lost.
@@ -59,96 +56,6 @@ bool hidden(const Scenario& s, const std::string& marker, double t) {
     if (e.type == "hide_marker" && e.marker == marker && t >= e.start_s && t < e.end_s) return true;
   return false;
 }
-
-// Video: head-camera pane with detections and errors, external pane with the
-// hand's trail.  Frames are composed in place in a small ring of preallocated
-// buffers (no allocation or copy per frame beyond the two panes) and encoded by
-// a worker thread, in order, so the loop does not wait for the H.264 encoder.
-class VideoOut {
- public:
-  static constexpr int kBuffers = 4;
-
-  VideoOut(const std::filesystem::path& path, double fps, cv::Size head, cv::Size ext)
-      : path_(path), head_(head), ext_(ext), size_(head.width + ext.width, std::max(head.height, ext.height)) {
-    writer_.open(path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size_);
-    if (!writer_.isOpened()) throw std::runtime_error("cannot open video writer for " + path.string());
-    for (auto& b : buffers_) b = cv::Mat::zeros(size_, CV_8UC3);
-    worker_ = std::thread([this] { encode(); });
-  }
-  ~VideoOut() { finish(); }
-
-  // The next frame to fill: waits until the encoder has released a buffer.
-  cv::Mat headPane() { return current()(cv::Rect(0, 0, head_.width, head_.height)); }
-  cv::Mat extPane() { return current()(cv::Rect(head_.width, 0, ext_.width, ext_.height)); }
-  void commit(bool first) {
-    if (first) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), buffers_[next_]);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(next_);
-      have_current_ = false;
-    }
-    last_ = next_;
-    next_ = (next_ + 1) % kBuffers;
-    ++frames_;
-    cv_.notify_all();
-  }
-  void finish() {
-    if (!worker_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    worker_.join();
-    if (frames_ > 0) cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), buffers_[last_]);
-    writer_.release();
-  }
-
- private:
-  cv::Mat& current() {
-    if (!have_current_) {
-      std::unique_lock<std::mutex> lock(mutex_);
-      // Buffer next_ is free when it is neither queued nor being encoded.
-      cv_.wait(lock, [this] {
-        return std::find(queue_.begin(), queue_.end(), next_) == queue_.end() && encoding_ != next_;
-      });
-      have_current_ = true;
-    }
-    return buffers_[next_];
-  }
-  void encode() {
-    for (;;) {
-      int idx;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait(lock, [this] { return !queue_.empty() || done_; });
-        if (queue_.empty()) return;
-        idx = queue_.front();
-        queue_.pop_front();
-        encoding_ = idx;
-      }
-      writer_.write(buffers_[idx]);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        encoding_ = -1;
-      }
-      cv_.notify_all();
-    }
-  }
-
-  std::filesystem::path path_;
-  cv::Size head_, ext_, size_;
-  cv::VideoWriter writer_;
-  std::array<cv::Mat, kBuffers> buffers_;
-  int next_ = 0, last_ = 0, frames_ = 0;
-  bool have_current_ = false;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<int> queue_;
-  int encoding_ = -1;
-  bool done_ = false;
-  std::thread worker_;
-};
 
 void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double len) {
   const Vec3 o = cMx.translation();
@@ -219,21 +126,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   IdealPerception ideal(K, hand_spec, object_spec, s.perception.ideal, s.seed);
 
   std::unique_ptr<VideoOut> video;
-  const int ext_cam = mj_name2id(&m, mjOBJ_CAMERA, "external_camera");
-  const int ext_w = 640, ext_h = 480;
   if (opt.video) {
+    const int ext_cam = mj_name2id(&m, mjOBJ_CAMERA, "external_camera");
     if (ext_cam < 0) throw ModelError("--video needs a camera named 'external_camera' in the model");
-    video = std::make_unique<VideoOut>(opt.video_path, s.camera.rate_hz, cv::Size(s.camera.width, s.camera.height),
-                                       cv::Size(ext_w, ext_h));
+    video = std::make_unique<VideoOut>(opt.video_path, s.camera.rate_hz, m, ext_cam,
+                                       cv::Size(s.camera.width, s.camera.height), cv::Size(kExternalWidth, kExternalHeight));
   }
-  const CameraIntrinsics Ke = ext_cam >= 0 ? intrinsicsFromModel(m, ext_cam, ext_w, ext_h) : CameraIntrinsics{};
-  struct TrailPoint {
-    Vec3 world;         // hand marker position
-    bool jla;           // joint-limit avoidance active then
-    cv::Point px;       // in the external image
-    bool in_front;      // in front of the external camera
-  };
-  std::vector<TrailPoint> trail;
 
   const Pose oMmstar = s.goal();
   const double dt = s.timestep_s;
@@ -264,7 +162,6 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   double converged_since = -1;
   double last_progress = -1;
   TraceRow last_row;
-  bool first_video = true;
 
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
@@ -307,29 +204,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
                       1000 * last_row.e.head<3>().norm(), last_row.e.tail<3>().norm() * 180 / M_PI,
                       last_row.gaze_e_px.norm());
         cv::putText(head, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
-        cv::Mat ext = video->extPane();
-        renderer->render(m, sim.data(), ext_cam, ext_w, ext_h, {}).copyTo(ext);
-        const Pose wMe = opticalCameraPose(sim.data(), ext_cam);
-        // The trail in the external image: each position projected once when
-        // recorded (the external camera is fixed in the world; re-projected
-        // every frame only if it is not).
         const bool jla_on = last_row.jla.size() && last_row.jla.maxCoeff() > 0;
-        trail.push_back({sim.siteWorldPose(hand_site).translation(), jla_on, {}, false});
-        const bool ext_fixed = m.cam_bodyid[ext_cam] == 0;
-        for (size_t i = ext_fixed ? trail.size() - 1 : 0; i < trail.size(); ++i) {
-          const Vec3 c = wMe.inverse() * trail[i].world;
-          trail[i].in_front = c.z() > 0;
-          if (trail[i].in_front) {
-            const Vec2 p = Ke.project(c);
-            trail[i].px = cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
-          }
-        }
-        for (size_t i = 1; i < trail.size(); ++i)
-          if (trail[i - 1].in_front && trail[i].in_front)
-            cv::line(ext, trail[i - 1].px, trail[i].px, trail[i].jla ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0), 3,
-                     cv::LINE_AA);
-        video->commit(first_video);
-        first_video = false;
+        video->commit(sim.data(), sim.siteWorldPose(hand_site).translation(), jla_on);
         res.stages.video += since(tv);
       }
       ++res.frames;
@@ -468,7 +344,11 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       res.message = "a marker was lost at the end of the run";
     }
   }
-  if (video) video->finish();
+  if (video) {
+    video->finish();
+    res.stages.video_external = video->externalSeconds();
+    res.stages.video_encode = video->encodeSeconds();
+  }
   res.wall_time_s = since(wall0);
   return res;
 }

@@ -47,10 +47,23 @@ OffscreenRenderer::~OffscreenRenderer() {
 
 const cv::Mat& OffscreenRenderer::render(const mjModel& m, mjData& d, int cam_id, int width, int height,
                                          const RenderFlags& flags) {
-  if (width > max_w_ || height > max_h_)
+  checkSize(width, height);
+  bgr_.create(height, width, CV_8UC3);
+  renderInto(m, d, cam_id, bgr_, flags);
+  return bgr_;
+}
+
+void OffscreenRenderer::checkSize(int width, int height) const {
+  if (width <= 0 || height <= 0 || width > max_w_ || height > max_h_)
     throw std::invalid_argument("render " + std::to_string(width) + "x" + std::to_string(height) +
                                 " exceeds the model's offwidth x offheight " + std::to_string(max_w_) + "x" +
                                 std::to_string(max_h_));
+}
+
+void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags) {
+  const int width = dst.cols, height = dst.rows;
+  checkSize(width, height);
+  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
   if (cam_id < 0 || cam_id >= m.ncam) throw std::invalid_argument("render: bad camera id");
   gl_->makeCurrent();
   const auto t0 = std::chrono::steady_clock::now();
@@ -65,16 +78,13 @@ const cv::Mat& OffscreenRenderer::render(const mjModel& m, mjData& d, int cam_id
   mjr_render(viewport, &scene_, &context_);
   const auto t1 = std::chrono::steady_clock::now();
   mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
-  // OpenGL rows are bottom-up: flip once, and convert RGB to BGR, into the reused image.
+  // OpenGL rows are bottom-up: flip once, and convert RGB to BGR, in place in dst.
   const cv::Mat rgb(height, width, CV_8UC3, rgb_.data());
-  bgr_.create(height, width, CV_8UC3);
-  cv::Mat flipped = bgr_;  // shares data
-  cv::flip(rgb, flipped, 0);
-  cv::cvtColor(flipped, bgr_, cv::COLOR_RGB2BGR);
+  cv::flip(rgb, dst, 0);
+  cv::cvtColor(dst, dst, cv::COLOR_RGB2BGR);
   const auto t2 = std::chrono::steady_clock::now();
   last_draw_s_ = std::chrono::duration<double>(t1 - t0).count();
   last_readback_s_ = std::chrono::duration<double>(t2 - t1).count();
-  return bgr_;
 }
 
 }  // namespace reemvs

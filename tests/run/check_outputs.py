@@ -27,7 +27,8 @@ REQUIRED_METRICS = {
     "peak_velocity_ratio": float, "decay_rate_norm": float, "norm_rise_fraction": float,
     "wall_time_s": float, "sim_time_s": float, "real_time_factor": float, "stage_time_s": dict,
 }
-STAGES = ["physics", "motors", "render", "readback", "detection", "control", "recording", "video"]
+STAGES = ["physics", "motors", "render", "readback", "detection", "control", "recording", "video",
+          "video_external", "video_encode"]
 # Values recomputed from the trace agree with metrics.json to the trace's
 # printed precision (the CSV carries about 9 significant digits).
 REL_TOL = 1e-6

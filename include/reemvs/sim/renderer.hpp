@@ -46,12 +46,16 @@ class OffscreenRenderer {
   // exceeds the model's off-screen buffer.
   const cv::Mat& render(const mjModel& m, mjData& d, int cam_id, int width, int height,
                         const RenderFlags& flags = {});
+  // The same into `dst` (CV_8UC3 of the size to render; may be a view into a
+  // larger image, as a pane of a video frame), without an intermediate copy.
+  void renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags = {});
 
   // The last render split in its two stages (for benchmarks), seconds.
   double lastDrawSeconds() const { return last_draw_s_; }
   double lastReadbackSeconds() const { return last_readback_s_; }
 
  private:
+  void checkSize(int width, int height) const;
   std::unique_ptr<OsmesaContext> gl_;
   mjvScene scene_;
   mjrContext context_;

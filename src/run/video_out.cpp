@@ -1,0 +1,220 @@
+#include "video_out.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "reemvs/sim/camera.hpp"
+#include "reemvs/sim/mujoco.hpp"
+#include "reemvs/sim/renderer.hpp"
+
+namespace reemvs {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr int kTrailWidthPx = 3;
+const cv::Scalar kTrailColor(0, 200, 0), kTrailJlaColor(0, 0, 255);  // BGR: green; red while JLA acts
+}  // namespace
+
+VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel& m, int ext_cam, cv::Size head,
+                   cv::Size ext)
+    : path_(path), m_(m), ext_cam_(ext_cam), head_(head), ext_(ext) {
+  if (ext_cam < 0 || ext_cam >= m.ncam) throw std::invalid_argument("video: bad external camera id");
+  const auto even = [](int v) { return v + (v & 1); };
+  const cv::Size size(even(head.width + ext.width), even(std::max(head.height, ext.height)));
+  writer_ = std::make_unique<H264Writer>(path, size, fps);
+  for (auto& s : slots_) {
+    s.frame = cv::Mat::zeros(size, CV_8UC3);
+    s.qpos.resize(static_cast<size_t>(m.nq));
+  }
+  trail_color_ = cv::Mat::zeros(ext, CV_8UC3);
+  trail_alpha_ = cv::Mat::zeros(ext, CV_8UC1);
+  worker_ = std::thread([this] { work(); });
+  // Wait until the worker has its GL context, so that a failure is reported here.
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return started_; });
+  if (worker_error_) {
+    lock.unlock();
+    worker_.join();
+    writer_.reset();
+    std::rethrow_exception(worker_error_);
+  }
+}
+
+VideoOut::~VideoOut() {
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; finish() reports the failure to callers that ask.
+  }
+}
+
+void VideoOut::rethrowWorkerError() {
+  if (worker_error_) std::rethrow_exception(worker_error_);
+}
+
+cv::Mat VideoOut::headPane() {
+  if (!have_current_) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    // Slot next_ is free when it is neither queued nor being worked on.
+    cv_.wait(lock, [this] {
+      return worker_error_ || (std::find(queue_.begin(), queue_.end(), next_) == queue_.end() && busy_ != next_);
+    });
+    rethrowWorkerError();
+    have_current_ = true;
+  }
+  return slots_[next_].frame(cv::Rect(0, 0, head_.width, head_.height));
+}
+
+void VideoOut::commit(const mjData& d, const Vec3& hand_world, bool jla_active) {
+  headPane();  // makes sure slot next_ is ours
+  Slot& s = slots_[next_];
+  std::copy(d.qpos, d.qpos + m_.nq, s.qpos.begin());
+  s.hand = hand_world;
+  s.jla = jla_active;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    rethrowWorkerError();
+    queue_.push_back(next_);
+  }
+  have_current_ = false;
+  next_ = (next_ + 1) % kBuffers;
+  cv_.notify_all();
+}
+
+void VideoOut::finish() {
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    worker_.join();
+    if (!worker_error_) {
+      try {
+        writer_->close();
+      } catch (...) {
+        worker_error_ = std::current_exception();
+      }
+    }
+    if (!worker_error_ && last_ >= 0)
+      cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), slots_[last_].frame);
+  }
+  rethrowWorkerError();
+}
+
+void VideoOut::work() {
+  std::unique_ptr<OffscreenRenderer> renderer;
+  DataPtr data;
+  try {
+    renderer = std::make_unique<OffscreenRenderer>(m_);  // its context is current on this thread
+    data = makeData(m_);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    worker_error_ = std::current_exception();
+    started_ = true;
+    cv_.notify_all();
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    started_ = true;
+  }
+  cv_.notify_all();
+  for (;;) {
+    int idx;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [this] { return !queue_.empty() || done_; });
+      if (queue_.empty()) return;
+      idx = queue_.front();
+      queue_.pop_front();
+      busy_ = idx;
+    }
+    try {
+      Slot& s = slots_[idx];
+      const auto t0 = Clock::now();
+      composeExternal(*renderer, *data, s);
+      external_s_ += since(t0);
+      if (frames_written_ == 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
+      const auto t1 = Clock::now();
+      writer_->write(s.frame);
+      encode_s_ += since(t1);
+      ++frames_written_;
+      last_ = idx;
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      worker_error_ = std::current_exception();
+      busy_ = -1;
+      cv_.notify_all();
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      busy_ = -1;
+    }
+    cv_.notify_all();
+  }
+}
+
+void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
+  // The external view at the state the loop handed over: positions only.
+  std::copy(s.qpos.begin(), s.qpos.end(), d.qpos);
+  mj_kinematics(&m_, &d);
+  mj_camlight(&m_, &d);
+  cv::Mat ext = s.frame(cv::Rect(head_.width, 0, ext_.width, ext_.height));
+  r.renderInto(m_, d, ext_cam_, ext);
+
+  // The trail: each segment drawn once into a colour layer and an
+  // anti-aliased coverage mask, then blended over the bounding box of what is
+  // drawn.  A camera on a moving body needs every point re-projected: redraw.
+  const CameraIntrinsics K = intrinsicsFromModel(m_, ext_cam_, ext_.width, ext_.height);
+  const Pose eMw = opticalCameraPose(d, ext_cam_).inverse();
+  const bool fixed = m_.cam_bodyid[ext_cam_] == 0;
+  trail_.push_back({s.hand, s.jla});
+  if (!fixed) {
+    trail_color_.setTo(cv::Scalar::all(0));
+    trail_alpha_.setTo(cv::Scalar::all(0));
+    trail_box_ = cv::Rect();
+  }
+  const auto pixel = [&](const Vec3& w, cv::Point& px) {
+    const Vec3 c = eMw * w;
+    if (c.z() <= 0) return false;
+    const Vec2 p = K.project(c);
+    px = cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+    return true;
+  };
+  for (size_t i = fixed ? trail_.size() - 1 : 1; i < trail_.size() && i > 0; ++i) {
+    cv::Point a, b;
+    if (!pixel(trail_[i - 1].world, a) || !pixel(trail_[i].world, b)) continue;
+    // The colour layer is drawn wider than the mask so that the mask's
+    // anti-aliased edge blends with the colour, not with black.
+    cv::line(trail_color_, a, b, trail_[i].jla ? kTrailJlaColor : kTrailColor, kTrailWidthPx + 2, cv::LINE_8);
+    cv::line(trail_alpha_, a, b, cv::Scalar(255), kTrailWidthPx, cv::LINE_AA);
+    const cv::Rect seg = cv::Rect(a, b) + cv::Size(1, 1);
+    const cv::Rect grown(seg.x - kTrailWidthPx, seg.y - kTrailWidthPx, seg.width + 2 * kTrailWidthPx,
+                         seg.height + 2 * kTrailWidthPx);
+    trail_box_ = trail_box_.area() ? (trail_box_ | grown) : grown;
+  }
+  const cv::Rect box = trail_box_ & cv::Rect(0, 0, ext_.width, ext_.height);
+  if (box.area() == 0) return;
+  cv::Mat dst = ext(box);
+  const cv::Mat col = trail_color_(box), alpha = trail_alpha_(box);
+  for (int y = 0; y < box.height; ++y) {
+    auto* o = dst.ptr<cv::Vec3b>(y);
+    const auto* c = col.ptr<cv::Vec3b>(y);
+    const auto* a = alpha.ptr<unsigned char>(y);
+    for (int x = 0; x < box.width; ++x) {
+      if (!a[x]) continue;
+      const int w = a[x];
+      for (int ch = 0; ch < 3; ++ch) o[x][ch] = static_cast<unsigned char>((o[x][ch] * (255 - w) + c[x][ch] * w + 127) / 255);
+    }
+  }
+}
+
+}  // namespace reemvs

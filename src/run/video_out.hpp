@@ -1,0 +1,99 @@
+#pragma once
+// The run's video: head-camera pane (what the controllers saw, annotated by the
+// loop) beside an external view of the robot with the hand's trail.
+//
+// The loop only fills the head pane and hands over the joint positions; the
+// external view is rendered, the trail drawn and the frame encoded on a worker
+// thread with its own OSMesa context and its own mjData, in frame order.  The
+// video is an output only: nothing the worker does feeds back into the
+// simulation, so runs stay deterministic with or without it.
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <thread>
+#include <vector>
+
+#include "h264_writer.hpp"
+#include "reemvs/core/pose.hpp"
+
+namespace reemvs {
+
+class OffscreenRenderer;
+
+class VideoOut {
+ public:
+  static constexpr int kBuffers = 4;  // frames in flight between the loop and the encoder
+
+  // Opens `path` (H.264 MP4) at `fps`, the frame's size rounded up to even
+  // (4:2:0) with black; `ext_cam` is the external camera's id in m,
+  // which must outlive this object.  Throws if the writer or the worker's GL
+  // context cannot be created.
+  VideoOut(const std::filesystem::path& path, double fps, const mjModel& m, int ext_cam, cv::Size head, cv::Size ext);
+  ~VideoOut();
+  VideoOut(const VideoOut&) = delete;
+  VideoOut& operator=(const VideoOut&) = delete;
+
+  // The head pane of the next frame, to draw into; waits for a free buffer.
+  cv::Mat headPane();
+  // Hands the frame over: the external view is rendered at d's joint positions;
+  // `hand_world` (the true hand-marker position) extends the trail, red while
+  // joint-limit avoidance acts.  Rethrows a failure of the worker.
+  void commit(const mjData& d, const Vec3& hand_world, bool jla_active);
+  // Encodes what is queued and closes the file, then writes the first and last
+  // frames as PNG beside it.  Rethrows a failure of the worker.  Idempotent.
+  void finish();
+
+  // Worker seconds, final after finish(): rendering and drawing the external
+  // pane, and the H.264 encoder.
+  double externalSeconds() const { return external_s_; }
+  double encodeSeconds() const { return encode_s_; }
+
+ private:
+  struct Slot {
+    cv::Mat frame;              // head pane | external pane
+    std::vector<mjtNum> qpos;   // the state to render the external view at
+    Vec3 hand = Vec3::Zero();
+    bool jla = false;
+  };
+  void work();
+  void composeExternal(OffscreenRenderer& r, mjData& d, Slot& slot);
+  void rethrowWorkerError();  // caller holds mutex_
+
+  std::filesystem::path path_;
+  const mjModel& m_;
+  int ext_cam_;
+  cv::Size head_, ext_;
+  std::unique_ptr<H264Writer> writer_;
+  std::array<Slot, kBuffers> slots_;
+  int next_ = 0, last_ = -1;
+  bool have_current_ = false;
+
+  // The trail, kept as an overlay drawn once per segment (the external camera
+  // is fixed in the world; if it moves, the overlay is redrawn each frame).
+  struct TrailPoint {
+    Vec3 world;
+    bool jla;
+  };
+  std::vector<TrailPoint> trail_;
+  cv::Mat trail_color_, trail_alpha_;
+  cv::Rect trail_box_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<int> queue_;
+  int busy_ = -1;  // slot the worker is on
+  bool started_ = false, done_ = false;
+  int frames_written_ = 0;  // worker only until joined
+  std::exception_ptr worker_error_;
+  double external_s_ = 0, encode_s_ = 0;  // written by the worker only
+  std::thread worker_;
+};
+
+}  // namespace reemvs
