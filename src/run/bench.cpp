@@ -66,7 +66,10 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;
   b["rtf_ideal"] = ideal.sim_time_s / ideal.wall_time_s;
   b["rtf_physics_only"] = opt.duration_s / physics_wall;
-  b["overhead_ratio"] = aruco.wall_time_s / stageSum(aruco.stages);
+  // The loop's ratios use the loop's own wall time: setup (model compile, GL
+  // context, textures) is paid once per run, not per simulated second.
+  b["overhead_ratio"] = aruco.loop_time_s / stageSum(aruco.stages);
+  b["setup_s"] = {{"aruco", aruco.setup_time_s}, {"aruco_video", video.setup_time_s}, {"ideal", ideal.setup_time_s}};
   b["stage_time_s"] = stagesPerSimSecond(aruco.stages, aruco.sim_time_s);
   b["stage_time_s_video"] = stagesPerSimSecond(video.stages, video.sim_time_s);
   b["stage_time_s_ideal"] = stagesPerSimSecond(ideal.stages, ideal.sim_time_s);
@@ -82,8 +85,9 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
                       {"video_encode_frame", 1e3 * video.stages.video_encode / std::max(1, video.frames)}};
   // The loop's floor: the stages nothing can remove.
   const StageTimes& st = aruco.stages;
-  b["irreducible_ratio"] = aruco.wall_time_s / (st.render + st.readback + st.detection + st.physics);
-  b["ideal_over_physics"] = (ideal.wall_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
+  b["irreducible_ratio"] = aruco.loop_time_s / (st.render + st.readback + st.detection + st.physics);
+  // Loop against loop: bare stepping has no setup in its timing either.
+  b["ideal_over_physics"] = (ideal.loop_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   b["machine"] = {{"host", host}, {"cpus", static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))}};
@@ -105,9 +109,11 @@ std::string benchTable(const nlohmann::json& b) {
   row("ideal perception", b["rtf_ideal"], "x");
   row("physics only", b["rtf_physics_only"], "x");
   o << "loop\n";
-  row("wall / sum of stages", b["overhead_ratio"], "");
-  row("wall / irreducible stages", b["irreducible_ratio"], "(render, readback, detection, physics)");
-  row("ideal / physics only", b["ideal_over_physics"], "(wall per simulated second)");
+  row("loop wall / sum of stages", b["overhead_ratio"], "");
+  row("loop wall / irreducible stages", b["irreducible_ratio"], "(render, readback, detection, physics)");
+  row("ideal / physics only", b["ideal_over_physics"], "(loop wall per simulated second)");
+  o << "setup per run (model, GL context, video writer; in the real-time factors, not in the loop ratios)\n";
+  for (const auto& [k, v] : b["setup_s"].items()) row(k.c_str(), v.get<double>(), "s");
   o << "cost per call (aruco run; video frame from the video run)\n";
   for (const auto& [k, v] : b["per_call_ms"].items()) row(k.c_str(), v.get<double>(), "ms");
   o << "stage time per simulated second (aruco run)\n";

@@ -143,6 +143,8 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
     limits[std::string(kReemJointNames[static_cast<size_t>(q)])] = {r.lower[q], r.upper[q]};
   j["joint_limits"] = limits;
   j["wall_time_s"] = r.wall_time_s;
+  j["setup_time_s"] = r.setup_time_s;
+  j["loop_time_s"] = r.loop_time_s;
   j["sim_time_s"] = r.sim_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   j["frames"] = r.frames;

@@ -163,6 +163,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   double last_progress = -1;
   TraceRow last_row;
 
+  const auto loop0 = Clock::now();
+  res.setup_time_s = since(wall0);
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
     // --- camera: image of the current true state, available after the latency
@@ -349,6 +351,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     res.stages.video_external = video->externalSeconds();
     res.stages.video_encode = video->encodeSeconds();
   }
+  res.loop_time_s = since(loop0);
   res.wall_time_s = since(wall0);
   return res;
 }

@@ -5,9 +5,15 @@
 //   rtf_aruco_video  the same with --video
 //   rtf_ideal        ideal perception (no rendering)
 //   rtf_physics_only bare World::step of the same model, zero torques
-//   overhead_ratio   wall time of the ArUco run / sum of its stages' times
-//   stage_time_s     seconds of wall time per simulated second, per stage (ArUco run)
-//   per_call_ms      mean cost of one physics step, render, readback, detection
+//   (the rtf_* are simulated / wall time of the whole run, setup included)
+//   overhead_ratio   loop wall time of the ArUco run / sum of its stages' times
+//   irreducible_ratio  the same / (render + readback + detection + physics)
+//   ideal_over_physics loop wall per simulated second, ideal run / bare stepping
+//   setup_s          per configuration: model, GL context, video writer (s)
+//   stage_time_s     seconds of wall time per simulated second, per stage (ArUco run;
+//                    _video, _ideal for the others; video_external and video_encode
+//                    are on the video's worker thread, concurrent with the loop)
+//   per_call_ms      mean cost of one physics step, render, readback, detection, ...
 #include <nlohmann/json.hpp>
 
 #include "reemvs/scenario/scenario.hpp"

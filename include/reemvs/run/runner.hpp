@@ -47,6 +47,9 @@ struct RunResult {
   RunStatus status = RunStatus::Timeout;
   std::string message;
   double sim_time_s = 0, wall_time_s = 0;
+  // wall_time_s = setup_time_s (model, renderer, video writer) + loop_time_s
+  // (the stepping loop) + closing the video.
+  double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
   std::vector<TraceRow> trace;
   StageTimes stages;
