@@ -1,6 +1,5 @@
 #include "reemvs/run/bench.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -8,12 +7,11 @@
 
 #include "reemvs/run/runner.hpp"
 #include "reemvs/sim/world.hpp"
+#include "stopwatch.hpp"
 
 namespace reemvs {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 nlohmann::json stagesPerSimSecond(const StageTimes& st, double sim) {
   const double k = sim > 0 ? 1.0 / sim : 0.0;
@@ -60,7 +58,7 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   const long steps = std::lround(opt.duration_s / s.timestep_s);
   const auto t0 = Clock::now();
   for (long k = 0; k < steps; ++k) w.step();
-  const double physics_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double physics_wall = since(t0);
 
   b["rtf_aruco"] = aruco.sim_time_s / aruco.wall_time_s;
   b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;

@@ -1,7 +1,6 @@
 #include "reemvs/run/runner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -13,6 +12,7 @@
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 #include "reemvs/sim/world.hpp"
+#include "stopwatch.hpp"
 #include "video_out.hpp"
 
 namespace reemvs {
@@ -29,10 +29,8 @@ const char* toString(RunStatus s) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 // The external view in the video (the pane beside the head camera's).
 constexpr int kExternalWidth = 640, kExternalHeight = 480;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Holds the last fresh estimate of one marker for hold_time, then reports it lost.
 struct MarkerTrack {

@@ -1,7 +1,6 @@
 #include "video_out.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,13 +9,11 @@
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/renderer.hpp"
+#include "stopwatch.hpp"
 
 namespace reemvs {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 constexpr int kTrailWidthPx = 3;
 const cv::Scalar kTrailColor(0, 200, 0), kTrailJlaColor(0, 0, 255);  // BGR: green; red while JLA acts
 }  // namespace
@@ -25,6 +22,8 @@ VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel&
                    cv::Size ext)
     : path_(path), m_(m), ext_cam_(ext_cam), head_(head), ext_(ext) {
   if (ext_cam < 0 || ext_cam >= m.ncam) throw std::invalid_argument("video: bad external camera id");
+  ext_K_ = intrinsicsFromModel(m, ext_cam, ext.width, ext.height);
+  ext_fixed_ = m.cam_bodyid[ext_cam] == 0;
   const auto even = [](int v) { return v + (v & 1); };
   const cv::Size size(even(head.width + ext.width), even(std::max(head.height, ext.height)));
   writer_ = std::make_unique<H264Writer>(path, size, fps);
@@ -141,11 +140,10 @@ void VideoOut::work() {
       const auto t0 = Clock::now();
       composeExternal(*renderer, *data, s);
       external_s_ += since(t0);
-      if (frames_written_ == 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
+      if (last_ < 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
       const auto t1 = Clock::now();
       writer_->write(s.frame);
       encode_s_ += since(t1);
-      ++frames_written_;
       last_ = idx;
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -173,11 +171,9 @@ void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
   // The trail: each segment drawn once into a colour layer and an
   // anti-aliased coverage mask, then blended over the bounding box of what is
   // drawn.  A camera on a moving body needs every point re-projected: redraw.
-  const CameraIntrinsics K = intrinsicsFromModel(m_, ext_cam_, ext_.width, ext_.height);
   const Pose eMw = opticalCameraPose(d, ext_cam_).inverse();
-  const bool fixed = m_.cam_bodyid[ext_cam_] == 0;
   trail_.push_back({s.hand, s.jla});
-  if (!fixed) {
+  if (!ext_fixed_) {
     trail_color_.setTo(cv::Scalar::all(0));
     trail_alpha_.setTo(cv::Scalar::all(0));
     trail_box_ = cv::Rect();
@@ -185,11 +181,12 @@ void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
   const auto pixel = [&](const Vec3& w, cv::Point& px) {
     const Vec3 c = eMw * w;
     if (c.z() <= 0) return false;
-    const Vec2 p = K.project(c);
+    const Vec2 p = ext_K_.project(c);
     px = cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
     return true;
   };
-  for (size_t i = fixed ? trail_.size() - 1 : 1; i < trail_.size() && i > 0; ++i) {
+  // Segment i joins points i-1 and i: only the newest for a fixed camera, all otherwise.
+  for (size_t i = ext_fixed_ ? trail_.size() - 1 : 1; i >= 1 && i < trail_.size(); ++i) {
     cv::Point a, b;
     if (!pixel(trail_[i - 1].world, a) || !pixel(trail_[i].world, b)) continue;
     // The colour layer is drawn wider than the mask so that the mask's

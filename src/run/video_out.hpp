@@ -22,6 +22,7 @@
 
 #include "h264_writer.hpp"
 #include "reemvs/core/pose.hpp"
+#include "reemvs/sim/camera.hpp"
 
 namespace reemvs {
 
@@ -70,9 +71,12 @@ class VideoOut {
   const mjModel& m_;
   int ext_cam_;
   cv::Size head_, ext_;
+  CameraIntrinsics ext_K_;  // the external pane's camera model
+  bool ext_fixed_ = true;   // the external camera is fixed in the world
   std::unique_ptr<H264Writer> writer_;
   std::array<Slot, kBuffers> slots_;
-  int next_ = 0, last_ = -1;
+  int next_ = 0;
+  int last_ = -1;  // slot of the last frame written (worker only until joined); -1: none yet
   bool have_current_ = false;
 
   // The trail, kept as an overlay drawn once per segment (the external camera
@@ -90,7 +94,6 @@ class VideoOut {
   std::deque<int> queue_;
   int busy_ = -1;  // slot the worker is on
   bool started_ = false, done_ = false;
-  int frames_written_ = 0;  // worker only until joined
   std::exception_ptr worker_error_;
   double external_s_ = 0, encode_s_ = 0;  // written by the worker only
   std::thread worker_;
