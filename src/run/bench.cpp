@@ -5,6 +5,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/sim/world.hpp"
 #include "stopwatch.hpp"
@@ -12,14 +13,6 @@
 namespace reemvs {
 
 namespace {
-
-nlohmann::json stagesPerSimSecond(const StageTimes& st, double sim) {
-  const double k = sim > 0 ? 1.0 / sim : 0.0;
-  return {{"physics", st.physics * k},     {"motors", st.motors * k},   {"render", st.render * k},
-          {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
-          {"recording", st.recording * k}, {"video", st.video * k},
-          {"video_external", st.video_external * k}, {"video_encode", st.video_encode * k}};
-}
 
 double stageSum(const StageTimes& st) {
   return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video;
@@ -68,9 +61,9 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   // context, textures) is paid once per run, not per simulated second.
   b["overhead_ratio"] = aruco.loop_time_s / stageSum(aruco.stages);
   b["setup_s"] = {{"aruco", aruco.setup_time_s}, {"aruco_video", video.setup_time_s}, {"ideal", ideal.setup_time_s}};
-  b["stage_time_s"] = stagesPerSimSecond(aruco.stages, aruco.sim_time_s);
-  b["stage_time_s_video"] = stagesPerSimSecond(video.stages, video.sim_time_s);
-  b["stage_time_s_ideal"] = stagesPerSimSecond(ideal.stages, ideal.sim_time_s);
+  b["stage_time_s"] = stageTimesPerSimSecond(aruco.stages, aruco.sim_time_s);
+  b["stage_time_s_video"] = stageTimesPerSimSecond(video.stages, video.sim_time_s);
+  b["stage_time_s_ideal"] = stageTimesPerSimSecond(ideal.stages, ideal.sim_time_s);
   const double frames = std::max(1, aruco.frames), physics_steps = std::max(1.0, aruco.sim_time_s / s.timestep_s);
   b["per_call_ms"] = {{"physics_step", 1e3 * aruco.stages.physics / physics_steps},
                       {"motor_loops", 1e3 * aruco.stages.motors / physics_steps},

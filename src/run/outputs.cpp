@@ -62,6 +62,14 @@ std::string traceCsv(const RunResult& r, const Scenario&) {
   return o.str();
 }
 
+nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
+  const double k = 1.0 / std::max(sim_time_s, 1e-9);
+  return {{"physics", st.physics * k},     {"motors", st.motors * k},       {"render", st.render * k},
+          {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
+          {"recording", st.recording * k}, {"video", st.video * k},         {"video_external", st.video_external * k},
+          {"video_encode", st.video_encode * k}};
+}
+
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   using nlohmann::json;
   json j;
@@ -148,12 +156,7 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["sim_time_s"] = r.sim_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   j["frames"] = r.frames;
-  const double st = std::max(r.sim_time_s, 1e-9);
-  j["stage_time_s"] = {{"physics", r.stages.physics / st},     {"motors", r.stages.motors / st},
-                       {"render", r.stages.render / st},       {"readback", r.stages.readback / st},
-                       {"detection", r.stages.detection / st}, {"control", r.stages.control / st},
-                       {"recording", r.stages.recording / st}, {"video", r.stages.video / st},
-                       {"video_external", r.stages.video_external / st}, {"video_encode", r.stages.video_encode / st}};
+  j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   return j;
 }

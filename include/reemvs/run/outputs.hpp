@@ -12,6 +12,9 @@ namespace reemvs {
 // Header and rows of trace.csv.
 std::string traceCsv(const RunResult& r, const Scenario& s);
 
+// Wall seconds per simulated second, per stage: metrics.json's and bench's stage_time_s.
+nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s);
+
 // metrics.json (keys documented in README).
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s);
 
