@@ -241,10 +241,21 @@ int Scenario::lineOf(const std::string& key) const {
   return it == key_lines.end() ? 0 : it->second;
 }
 
+namespace {
+// The `--set` argument an error at `key` belongs to: the override of the key,
+// of a mapping above it ("camera={width: 1280}") or of a key below it
+// ("hand.lambda.x=1" makes hand.lambda a mapping).  The most specific wins
+// (map order puts "camera" before "camera.width"); nullptr when none.
+const std::string* overrideOf(const std::map<std::string, std::string>& overrides, const std::string& key) {
+  const std::string* found = nullptr;
+  for (const auto& [k, arg] : overrides)
+    if (key == k || key.rfind(k + ".", 0) == 0 || k.rfind(key + ".", 0) == 0) found = &arg;
+  return found;
+}
+}  // namespace
+
 InputError Scenario::errorAt(const std::string& key, const std::string& what) const {
-  // An override of the key or of a mapping above it ("camera={width: 1280}").
-  for (const auto& [k, arg] : key_overrides)
-    if (key == k || key.rfind(k + ".", 0) == 0) return InputError(arg, key, 0, what);
+  if (const std::string* arg = overrideOf(key_overrides, key)) return InputError(*arg, key, 0, what);
   return InputError(file.string(), key, lineOf(key), what);
 }
 
@@ -410,20 +421,25 @@ Scenario parse(const std::string& yaml, const std::filesystem::path& file, std::
 
 }  // namespace
 
-Scenario loadScenario(const std::filesystem::path& file) {
+namespace {
+std::string readScenarioText(const std::filesystem::path& file) {
   std::ifstream f(file);
   if (!f) throw InputError(file.string(), "", 0, "cannot read scenario file");
   std::stringstream ss;
   ss << f.rdbuf();
-  return parseScenario(ss.str(), file);
+  return ss.str();
 }
+}  // namespace
+
+Scenario loadScenario(const std::filesystem::path& file) { return parseScenario(readScenarioText(file), file); }
 
 Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  Scenario base = loadScenario(file);
+  const std::string text = readScenarioText(file);
+  Scenario base = parseScenario(text, file);
   if (overrides.empty()) return base;
-  YAML::Node root = YAML::LoadFile(file.string());
+  YAML::Node root = YAML::Load(text);
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  std::vector<std::pair<std::string, std::string>> applied;  // (key path, the argument)
+  std::map<std::string, std::string> applied;  // key path -> the argument that set it last
   for (const std::string& ov : overrides) {
     const std::string arg = "--set " + ov;
     const auto eq = ov.find('=');
@@ -454,24 +470,20 @@ Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::
     }
     if (!cur.IsMap()) throw InputError(arg, key, 0, "the parent of '" + parts.back() + "' is not a mapping");
     cur[parts.back()] = value;
-    applied.emplace_back(key, arg);
+    applied[key] = arg;
   }
   YAML::Emitter out;
   out << root;
   try {
     Scenario s = parseScenario(out.c_str(), file);
     s.key_lines = base.key_lines;  // lines in the file; overridden keys have none
-    for (const auto& [key, arg] : applied) {
-      s.key_lines.erase(key);
-      s.key_overrides[key] = arg;
-    }
+    for (const auto& [key, arg] : applied) s.key_lines.erase(key);
+    s.key_overrides = std::move(applied);
     return s;
   } catch (const InputError& e) {
     // The file was valid, so the error is in an override: name the argument.
-    std::string arg = "--set";
-    for (const auto& [key, a] : applied)
-      if (e.key() == key || e.key().rfind(key + ".", 0) == 0 || key.rfind(e.key() + ".", 0) == 0) arg = a;
-    throw InputError(arg, e.key(), 0, e.detail());
+    const std::string* arg = overrideOf(applied, e.key());
+    throw InputError(arg ? *arg : std::string("--set"), e.key(), 0, e.detail());
   }
 }
 
