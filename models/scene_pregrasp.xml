@@ -16,8 +16,12 @@
   </visual>
 
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.55 0.58" rgb2="0.45 0.45 0.48" width="256" height="256"/>
-    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0"/>
+    <!-- The floor's checkerboard as geometry, not a texture: the same squares at a
+         third of the software rasteriser's cost (tools/make_floor.py says why). -->
+    <mesh name="floor_light" file="floor_light.obj"/>
+    <mesh name="floor_dark" file="floor_dark.obj"/>
+    <material name="floor_light" rgba="0.55 0.55 0.58 1" reflectance="0"/>
+    <material name="floor_dark" rgba="0.45 0.45 0.48 1" reflectance="0"/>
     <material name="wood" rgba="0.62 0.45 0.3 1" specular="0.1"/>
     <material name="can" rgba="0.8 0.12 0.1 1" specular="0.3"/>
     <!-- ArUco id 26, DICT_ARUCO_ORIGINAL, made by reemvs_make_markers. -->
@@ -28,8 +32,11 @@
   <worldbody>
     <light name="key" pos="0.6 -0.6 2.6" dir="-0.2 0.2 -1" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="fill" pos="-0.5 0.8 2.2" dir="0.3 -0.3 -1" diffuse="0.3 0.3 0.3" specular="0 0 0" castshadow="false"/>
-    <!-- size[2] is the spacing of the plane's render grid: 1 m, not 5 cm (14400 quads for llvmpipe). -->
-    <geom name="floor" type="plane" size="3 3 1" material="floor"/>
+    <!-- The floor: a plane for contacts, in group 3 (not drawn), and the two
+         halves of its checkerboard, drawn and never in contact. -->
+    <geom name="floor" type="plane" size="3 3 1" group="3"/>
+    <geom name="floor_light" type="mesh" mesh="floor_light" material="floor_light" contype="0" conaffinity="0"/>
+    <geom name="floor_dark" type="mesh" mesh="floor_dark" material="floor_dark" contype="0" conaffinity="0"/>
 
     <!-- table (a counter): top surface at z = 0.85 m, front edge at x = 0.05 m -->
     <body name="table" pos="0.35 -0.2 0">

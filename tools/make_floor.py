@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""Write the floor checkerboard of scene_pregrasp.xml as two OBJ meshes.
+
+The floor used to be a plane with a checker texture.  Mesa's software
+rasteriser pays for texture sampling on every floor pixel (about 40 % of the
+head camera's image): 3.3-4.6 ms of rasterisation per 656 x 492 frame with the
+texture, 2.0-2.1 ms with the same squares as untextured geometry (measured with
+`reemvs bench`, see README).  The picture is the same: squares of the two
+colours the texture had, one draw call per colour.
+
+Each square is a box 1 mm thick whose top face is the floor (z = 0); a closed
+box gives MuJoCo's mesh compiler a volume.  Usage:
+
+    tools/make_floor.py models/meshes
+"""
+import pathlib
+import sys
+
+HALF_EXTENT = 3.0   # m: the floor spans [-3, 3] x [-3, 3], as the plane did
+SQUARES = 16        # per side: 0.375 m squares, the texture's 8 repeats of 2 x 2
+THICKNESS = 0.001   # m, below z = 0
+
+# Corner offsets of a box (unit square, bottom then top) and its 12 outward triangles.
+CORNERS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+TRIANGLES = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
+             (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7)]
+
+
+def squares_obj(parity):
+    side = 2 * HALF_EXTENT / SQUARES
+    lines = [f"# reemvs floor: the {'light' if parity == 0 else 'dark'} squares, "
+             f"written by tools/make_floor.py"]
+    faces = []
+    count = 0
+    for i in range(SQUARES):
+        for j in range(SQUARES):
+            if (i + j) % 2 != parity:
+                continue
+            x0, y0 = -HALF_EXTENT + side * i, -HALF_EXTENT + side * j
+            for cx, cy, cz in CORNERS:
+                lines.append(f"v {x0 + cx * side:.4f} {y0 + cy * side:.4f} {(cz - 1) * THICKNESS:.4f}")
+            faces += [f"f {count * 8 + a + 1} {count * 8 + b + 1} {count * 8 + c + 1}" for a, b, c in TRIANGLES]
+            count += 1
+    return "\n".join(lines + faces) + "\n"
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__.strip().splitlines()[-1].strip(), file=sys.stderr)
+        return 2
+    out = pathlib.Path(sys.argv[1])
+    out.mkdir(parents=True, exist_ok=True)
+    for parity, name in ((0, "floor_light.obj"), (1, "floor_dark.obj")):
+        (out / name).write_text(squares_obj(parity))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
