@@ -21,7 +21,7 @@
     simulation core (src/sim/motor_loop.cpp), which writes ctrl.
 -->
 <mujoco model="reem_upper_body">
-  <compiler angle="radian" eulerseq="XYZ" autolimits="true" texturedir="markers"/>
+  <compiler angle="radian" eulerseq="XYZ" autolimits="true" texturedir="markers" meshdir="meshes"/>
   <option timestep="0.001" integrator="implicit" gravity="0 0 -9.81"/>
 
   <visual>
@@ -31,9 +31,13 @@
          Rendering settings measured with `reemvs bench` on Mesa's software
          rasteriser: no multisampling (18 -> 10.6 ms per frame, same marker pose
          accuracy), coarser primitives (cylinders 12 slices, one quad per box face)
-         and the floor grid of scene_pregrasp.xml: 10.6 -> about 5 ms. -->
+         and the floor grid of scene_pregrasp.xml: 10.6 -> about 5 ms; the floor's
+         checkerboard as geometry instead of a texture (scene_pregrasp.xml):
+         rasterisation 3.3-4.6 -> 1.6-2.5 ms.  The shadow map is made with every
+         context, shadows on or off: 1024 instead of 2048 saves 33 ms of setup
+         per run (mjr_makeContext 147 -> 114 ms). -->
     <global offwidth="656" offheight="492"/>
-    <quality shadowsize="2048" offsamples="0" numslices="12" numstacks="6" numquads="1"/>
+    <quality shadowsize="1024" offsamples="0" numslices="12" numstacks="6" numquads="1"/>
   </visual>
 
   <default>
