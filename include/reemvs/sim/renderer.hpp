@@ -56,12 +56,14 @@ class OffscreenRenderer {
 
  private:
   void checkSize(int width, int height) const;
+  void readColour(int width, int height);  // the off-screen colour buffer into rgba_
   std::unique_ptr<OsmesaContext> gl_;
   mjvScene scene_;
   mjrContext context_;
   mjvOption option_;
   mjvCamera camera_;
-  std::vector<unsigned char> rgb_;
+  std::vector<unsigned char> rgba_;  // as read, rows bottom-up
+  cv::Mat flipped_;                  // rows top-down, still RGBA
   cv::Mat bgr_;
   int max_w_, max_h_;
   double last_draw_s_ = 0, last_readback_s_ = 0;
