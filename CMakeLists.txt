@@ -23,7 +23,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # H.264 video through libavcodec directly, for control of x264's preset (src/run/h264_writer.hpp).
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 
 set(REEMVS_WARNINGS -Wall -Wextra -Wpedantic)
 if(REEMVS_SANITIZE)

@@ -11,7 +11,7 @@ REEMVS_PACKAGES=(
   libeigen3-dev                       # Eigen 3.4
   libopencv-dev libopencv-contrib-dev # OpenCV 4.6 with aruco
   libosmesa6-dev                      # off-screen OpenGL
-  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libx264-164  # H.264 MP4 video
+  libavformat-dev libavcodec-dev libavutil-dev libx264-164  # H.264 MP4 video
   libvisp-dev                         # ViSP 3.5, the test oracle
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev

@@ -18,7 +18,6 @@ struct AVCodecContext;
 struct AVStream;
 struct AVFrame;
 struct AVPacket;
-struct SwsContext;
 
 namespace reemvs {
 
@@ -55,7 +54,7 @@ class H264Writer {
   AVStream* stream_ = nullptr;
   AVFrame* frame_ = nullptr;
   AVPacket* packet_ = nullptr;
-  SwsContext* sws_ = nullptr;
+  cv::Mat i420_;  // the frame in YUV 4:2:0, planes one after another (OpenCV's layout)
   long pts_ = 0;
   bool header_written_ = false, closed_ = false;
 };
