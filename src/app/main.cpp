@@ -2,7 +2,7 @@
 //   reemvs run SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--video] [--perception aruco|ideal]
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
-//   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--json FILE]
+//   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
   bench->add_option("scenario", bench_file, "scenario YAML file (default scenarios/pregrasp.yaml)");
   bench->add_option("--duration", bench_duration, "simulated seconds per configuration")->check(CLI::PositiveNumber);
+  int bench_repeat = 3;
+  bench->add_option("--repeat", bench_repeat, "rounds of the configurations, interleaved; medians are reported")
+      ->check(CLI::PositiveNumber);
   bench->add_option("--json", bench_json, "also write the figures as JSON to this file");
   std::vector<std::string> bench_sets;
   bench->add_option("--set", bench_sets, "override a scenario key (repeatable)");
@@ -125,6 +128,7 @@ int main(int argc, char** argv) {
       const auto s = reemvs::loadScenario(bench_file, bench_sets);
       reemvs::BenchOptions bo;
       bo.duration_s = bench_duration;
+      bo.repeat = bench_repeat;
       const auto b = reemvs::runBenchmark(s, bo);
       std::cout << reemvs::benchTable(b);
       if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");

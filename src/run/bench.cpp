@@ -1,6 +1,9 @@
 #include "reemvs/run/bench.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
+#include <vector>
 #include <filesystem>
 #include <sstream>
 #include <unistd.h>
@@ -13,6 +16,11 @@
 namespace reemvs {
 
 namespace {
+
+// The figures whose spread over the rounds is reported.
+constexpr const char* kHeadline[] = {"rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only",
+                                     "overhead_ratio", "irreducible_ratio", "ideal_over_physics",
+                                     "video_over_aruco"};
 
 double stageSum(const StageTimes& st) {
   return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video;
@@ -32,14 +40,10 @@ RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video)
   return r;
 }
 
-}  // namespace
-
-nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
+// One round: the four configurations one after another, and the figures that
+// compare them (side by side in time, so that a drifting machine moves them together).
+nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   nlohmann::json b;
-  b["scenario"] = s.name;
-  b["duration_s"] = opt.duration_s;
-  b["camera"] = {{"width", s.camera.width}, {"height", s.camera.height}, {"rate_hz", s.camera.rate_hz}};
-
   const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
   const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
   const RunResult ideal = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
@@ -57,6 +61,7 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;
   b["rtf_ideal"] = ideal.sim_time_s / ideal.wall_time_s;
   b["rtf_physics_only"] = opt.duration_s / physics_wall;
+  b["video_over_aruco"] = b["rtf_aruco_video"].get<double>() / b["rtf_aruco"].get<double>();
   // The loop's ratios use the loop's own wall time: setup (model compile, GL
   // context, textures) is paid once per run, not per simulated second.
   b["overhead_ratio"] = aruco.loop_time_s / stageSum(aruco.stages);
@@ -79,6 +84,58 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   b["irreducible_ratio"] = aruco.loop_time_s / (st.render + st.readback + st.detection + st.physics);
   // Loop against loop: bare stepping has no setup in its timing either.
   b["ideal_over_physics"] = (ideal.loop_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
+  return b;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Key by key, the median over the rounds (objects key by key, recursively).
+nlohmann::json medianOf(const std::vector<nlohmann::json>& rounds) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [key, first] : rounds.front().items()) {
+    std::vector<nlohmann::json> values;
+    for (const auto& r : rounds) values.push_back(r.at(key));
+    if (first.is_object()) {
+      out[key] = medianOf(values);
+    } else {
+      std::vector<double> v;
+      for (const auto& e : values) v.push_back(e.get<double>());
+      out[key] = median(v);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
+  if (opt.repeat < 1) throw std::invalid_argument("bench: repeat must be at least 1");
+  std::vector<nlohmann::json> rounds;
+  for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(s, opt));
+  nlohmann::json b = medianOf(rounds);
+  b["scenario"] = s.name;
+  b["duration_s"] = opt.duration_s;
+  b["repeat"] = opt.repeat;
+  b["camera"] = {{"width", s.camera.width}, {"height", s.camera.height}, {"rate_hz", s.camera.rate_hz}};
+  // The spread of the headline figures over the rounds.
+  for (const char* key : kHeadline) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& r : rounds) lo = std::min(lo, r[key].get<double>()), hi = std::max(hi, r[key].get<double>());
+    b["range"][key] = {lo, hi};
+  }
+  // The first round pays what a process pays once (the GL driver's start, its
+  // shader compiler): what a single `reemvs run` pays.
+  b["setup_s_first_round"] = rounds.front()["setup_s"];
+  b["rounds"] = nlohmann::json::array();
+  for (const auto& r : rounds) {
+    nlohmann::json brief;
+    for (const char* key : kHeadline) brief[key] = r[key];
+    b["rounds"].push_back(brief);
+  }
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   b["machine"] = {{"host", host}, {"cpus", static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))}};
@@ -92,19 +149,32 @@ std::string benchTable(const nlohmann::json& b) {
     std::snprintf(line, sizeof line, "  %-28s %10.3f %s\n", name, v, unit);
     o << line;
   };
+  // A headline figure: its median and its range over the rounds.
+  auto headline = [&](const char* name, const char* key, const char* unit) {
+    const auto& r = b["range"][key];
+    std::snprintf(line, sizeof line, "  %-32s %8.3f %-2s [%.3f - %.3f]\n", name, b[key].get<double>(), unit,
+                  r[0].get<double>(), r[1].get<double>());
+    o << line;
+  };
   o << "reemvs bench: " << b["scenario"].get<std::string>() << ", " << b["duration_s"].get<double>()
-    << " s simulated per configuration\n";
+    << " s simulated per configuration, " << b["repeat"].get<int>()
+    << " interleaved rounds: medians [min - max]; the rest are medians\n";
   o << "real-time factor (simulated / wall)\n";
-  row("aruco", b["rtf_aruco"], "x");
-  row("aruco + video", b["rtf_aruco_video"], "x");
-  row("ideal perception", b["rtf_ideal"], "x");
-  row("physics only", b["rtf_physics_only"], "x");
-  o << "loop\n";
-  row("loop wall / sum of stages", b["overhead_ratio"], "");
-  row("loop wall / irreducible stages", b["irreducible_ratio"], "(render, readback, detection, physics)");
-  row("ideal / physics only", b["ideal_over_physics"], "(loop wall per simulated second)");
+  headline("aruco", "rtf_aruco", "x");
+  headline("aruco + video", "rtf_aruco_video", "x");
+  headline("ideal perception", "rtf_ideal", "x");
+  headline("physics only", "rtf_physics_only", "x");
+  o << "ratios (each round's, side by side)\n";
+  headline("aruco + video / aruco", "video_over_aruco", "");
+  headline("loop wall / sum of stages", "overhead_ratio", "");
+  headline("loop wall / irreducible stages", "irreducible_ratio", "");
+  o << "    (irreducible: render, readback, detection, physics)\n";
+  headline("ideal / physics only", "ideal_over_physics", "");
+  o << "    (loop wall per simulated second)\n";
   o << "setup per run (model, GL context, video writer; in the real-time factors, not in the loop ratios)\n";
   for (const auto& [k, v] : b["setup_s"].items()) row(k.c_str(), v.get<double>(), "s");
+  o << "setup in the first round (the process's first GL context: what one `reemvs run` pays)\n";
+  for (const auto& [k, v] : b["setup_s_first_round"].items()) row(k.c_str(), v.get<double>(), "s");
   o << "cost per call (aruco run; video frame from the video run)\n";
   for (const auto& [k, v] : b["per_call_ms"].items()) row(k.c_str(), v.get<double>(), "ms");
   o << "stage time per simulated second (aruco run)\n";

@@ -10,10 +10,16 @@
 //   irreducible_ratio  the same / (render + readback + detection + physics)
 //   ideal_over_physics loop wall per simulated second, ideal run / bare stepping
 //   setup_s          per configuration: model, GL context, video writer (s)
+//   setup_s_first_round  the same in the first round, which pays the process's
+//                    first GL context (driver start): what a single run pays
 //   stage_time_s     seconds of wall time per simulated second, per stage (ArUco run;
 //                    _video, _ideal for the others; video_external and video_encode
 //                    are on the video's worker thread, concurrent with the loop)
 //   per_call_ms      mean cost of one physics step, render, readback, detection, ...
+//   video_over_aruco rtf_aruco_video / rtf_aruco
+// Each figure is the median over `repeat` rounds, each round running the four
+// configurations in turn; range gives the headline figures' min and max, rounds
+// each round's.
 #include <nlohmann/json.hpp>
 
 #include "reemvs/scenario/scenario.hpp"
@@ -22,6 +28,7 @@ namespace reemvs {
 
 struct BenchOptions {
   double duration_s = 10.0;  // simulated seconds per configuration
+  int repeat = 3;            // rounds of the four configurations, interleaved; figures are medians
 };
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt);

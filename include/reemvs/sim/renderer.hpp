@@ -63,7 +63,6 @@ class OffscreenRenderer {
   mjvOption option_;
   mjvCamera camera_;
   std::vector<unsigned char> rgba_;  // as read, rows bottom-up
-  cv::Mat flipped_;                  // rows top-down, still RGBA
   cv::Mat bgr_;
   int max_w_, max_h_;
   double last_draw_s_ = 0, last_readback_s_ = 0;
