@@ -42,6 +42,11 @@ add_test(NAME cli.check_shipped_scenarios
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.yaml; do $<TARGET_FILE:reemvs> check $f || exit 1; done")
 set_tests_properties(cli.check_shipped_scenarios PROPERTIES LABELS unit)
 
+# reemvs bench's JSON: every figure present, finite and consistent (no speed asserted).
+add_test(NAME cli.bench_json
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_bench.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.bench_json PROPERTIES LABELS unit TIMEOUT 300)
+
 # A short run's files as a user's script reads them: trace/metrics schema and
 # consistency, the video through ffprobe, the plots.
 add_test(NAME cli.run_outputs
