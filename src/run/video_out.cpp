@@ -30,6 +30,7 @@ VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel&
   for (auto& s : slots_) {
     s.frame = cv::Mat::zeros(size, CV_8UC3);
     s.qpos.resize(static_cast<size_t>(m.nq));
+    s.mocap.resize(static_cast<size_t>(7 * m.nmocap));
   }
   trail_color_ = cv::Mat::zeros(ext, CV_8UC3);
   trail_alpha_ = cv::Mat::zeros(ext, CV_8UC1);
@@ -74,6 +75,8 @@ void VideoOut::commit(const mjData& d, const Vec3& hand_world, bool jla_active) 
   headPane();  // makes sure slot next_ is ours
   Slot& s = slots_[next_];
   std::copy(d.qpos, d.qpos + m_.nq, s.qpos.begin());
+  std::copy(d.mocap_pos, d.mocap_pos + 3 * m_.nmocap, s.mocap.begin());
+  std::copy(d.mocap_quat, d.mocap_quat + 4 * m_.nmocap, s.mocap.begin() + 3 * m_.nmocap);
   s.hand = hand_world;
   s.jla = jla_active;
   {
@@ -163,6 +166,8 @@ void VideoOut::work() {
 void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
   // The external view at the state the loop handed over: positions only.
   std::copy(s.qpos.begin(), s.qpos.end(), d.qpos);
+  std::copy(s.mocap.begin(), s.mocap.begin() + 3 * m_.nmocap, d.mocap_pos);
+  std::copy(s.mocap.begin() + 3 * m_.nmocap, s.mocap.end(), d.mocap_quat);
   mj_kinematics(&m_, &d);
   mj_camlight(&m_, &d);
   cv::Mat ext = s.frame(cv::Rect(head_.width, 0, ext_.width, ext_.height));

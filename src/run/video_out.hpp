@@ -2,7 +2,7 @@
 // The run's video: head-camera pane (what the controllers saw, annotated by the
 // loop) beside an external view of the robot with the hand's trail.
 //
-// The loop only fills the head pane and hands over the joint positions; the
+// The loop only fills the head pane and hands over the positions; the
 // external view is rendered, the trail drawn and the frame encoded on a worker
 // thread with its own OSMesa context and its own mjData, in frame order.  The
 // video is an output only: nothing the worker does feeds back into the
@@ -43,7 +43,8 @@ class VideoOut {
 
   // The head pane of the next frame, to draw into; waits for a free buffer.
   cv::Mat headPane();
-  // Hands the frame over: the external view is rendered at d's joint positions;
+  // Hands the frame over: the external view is rendered at d's joint positions
+  // and mocap poses (the object);
   // `hand_world` (the true hand-marker position) extends the trail, red while
   // joint-limit avoidance acts.  Rethrows a failure of the worker.
   void commit(const mjData& d, const Vec3& hand_world, bool jla_active);
@@ -59,7 +60,8 @@ class VideoOut {
  private:
   struct Slot {
     cv::Mat frame;              // head pane | external pane
-    std::vector<mjtNum> qpos;   // the state to render the external view at
+    std::vector<mjtNum> qpos;   // the state to render the external view at:
+    std::vector<mjtNum> mocap;  // joint positions, and mocap bodies' poses (the object)
     Vec3 hand = Vec3::Zero();
     bool jla = false;
   };

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <unistd.h>
@@ -15,7 +16,9 @@
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/renderer.hpp"
+#include "reemvs/sim/world.hpp"
 #include "run/h264_writer.hpp"
+#include "run/video_out.hpp"
 
 using namespace reemvs;
 
@@ -121,4 +124,29 @@ TEST(Video, RecordingChangesNothingInTheRunAndHoldsEveryImage) {
   EXPECT_TRUE(std::filesystem::exists(d.path / "video_last_frame.png"));
   ASSERT_FALSE(frames.empty());
   EXPECT_EQ(frames[0].size(), cv::Size(s.camera.width + 640, s.camera.height));
+}
+
+TEST(Video, ExternalViewShowsTheObjectWhereTheWorldHasIt) {
+  // The worker renders from its own mjData: the object (a mocap body) must be
+  // handed over with the joints, or a scenario that moves it is filmed wrong.
+  TempDir d;
+  const ModelPtr m = loadModel(std::filesystem::path(kSourceDir) / "models" / "scene_pregrasp.xml");
+  World w(m);
+  const int object = requireId(*m, mjOBJ_BODY, "object");
+  Pose wMo = w.bodyWorldPose(object);
+  wMo.translation() += Vec3(-0.10, 0.15, 0.0);  // well away from the model's default place
+  w.setObjectPose(wMo);
+  const int ext = requireId(*m, mjOBJ_CAMERA, "external_camera");
+  const cv::Size head(64, 48), pane(320, 240);
+  {
+    VideoOut v(d.path / "video.mp4", 25.0, *m, ext, head, pane);
+    v.headPane().setTo(cv::Scalar::all(0));
+    v.commit(w.data(), Vec3::Zero(), false);  // one point: no trail segment drawn
+    v.finish();
+  }
+  const cv::Mat first = cv::imread((d.path / "video_first_frame.png").string());
+  ASSERT_FALSE(first.empty());
+  OffscreenRenderer r(*m);
+  const cv::Mat direct = r.render(*m, w.data(), ext, pane.width, pane.height);
+  EXPECT_EQ(cv::norm(first(cv::Rect(head.width, 0, pane.width, pane.height)), direct, cv::NORM_INF), 0.0);
 }
