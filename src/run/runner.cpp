@@ -168,6 +168,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     // --- camera: image of the current true state, available after the latency
     if (k % frame_every == 0) {
       Observations ob;
+      sim.syncPositions();  // the image is of the current joint positions, not the last step's start
       const Pose wMc = opticalCameraPose(sim.data(), cam);
       const cv::Mat* img = nullptr;
       if (renderer) {

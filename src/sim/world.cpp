@@ -14,6 +14,7 @@ void World::reset(const VecX& q) {
   mj_resetData(model_.get(), data_.get());
   robot_.setJointPositions(*data_, q);
   mj_forward(model_.get(), data_.get());
+  positions_stale_ = false;
   warnings_before_.fill(0);
 }
 
@@ -26,12 +27,22 @@ void World::setObjectPose(const Pose& wMo) {
   pos[0] = t.x(), pos[1] = t.y(), pos[2] = t.z();
   quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
   mj_forward(model_.get(), data_.get());
+  positions_stale_ = false;
+}
+
+void World::syncPositions() const {
+  if (!positions_stale_) return;
+  mj_kinematics(model_.get(), data_.get());
+  mj_comPos(model_.get(), data_.get());
+  mj_camlight(model_.get(), data_.get());
+  positions_stale_ = false;
 }
 
 std::optional<std::string> World::step() {
   for (int i = 0; i < mjNWARNING; ++i) warnings_before_[static_cast<size_t>(i)] = data_->warning[i].number;
   try {
     mj_step(model_.get(), data_.get());
+    positions_stale_ = true;
   } catch (const MujocoError& e) {
     return std::string(e.what());
   }
@@ -42,9 +53,11 @@ std::optional<std::string> World::step() {
 }
 
 Pose World::siteWorldPose(int site_id) const {
+  syncPositions();
   return poseFromMujoco(data_->site_xpos + 3 * site_id, data_->site_xmat + 9 * site_id);
 }
 Pose World::bodyWorldPose(int body_id) const {
+  syncPositions();
   return poseFromMujoco(data_->xpos + 3 * body_id, data_->xmat + 9 * body_id);
 }
 

@@ -113,6 +113,34 @@ TEST(Model, MarkersInsideTheImageAtStartPose) {
   }
 }
 
+TEST(World, TruthAfterAStepIsOfTheCurrentJointPositionsAndLeavesThePhysicsAlone) {
+  // mj_step leaves positions one step behind qpos; the World's truth must not be.
+  auto m = loadModel(scenePath());
+  World a(m), b(m);
+  a.reset(Scenario{}.initialQ());
+  b.reset(Scenario{}.initialQ());
+  const int tool = requireId(*m, mjOBJ_SITE, "arm_right_tool");
+  const int joint = 6;  // arm_right_3: moves the tool
+  DataPtr fresh = makeData(*m);
+  double lag = 0;
+  for (int k = 0; k < 200; ++k) {
+    a.data().ctrl[joint] = b.data().ctrl[joint] = 0.5;  // a velocity actuator: the arm moves
+    ASSERT_FALSE(a.step().has_value());
+    ASSERT_FALSE(b.step().has_value());
+    const Vec3 stale = Eigen::Map<const Vec3>(a.data().site_xpos + 3 * tool);
+    const Vec3 read = a.siteWorldPose(tool).translation();  // synchronises a, not b
+    std::copy(a.data().qpos, a.data().qpos + m->nq, fresh->qpos);
+    std::copy(a.data().mocap_pos, a.data().mocap_pos + 3 * m->nmocap, fresh->mocap_pos);
+    std::copy(a.data().mocap_quat, a.data().mocap_quat + 4 * m->nmocap, fresh->mocap_quat);
+    mj_kinematics(m.get(), fresh.get());
+    EXPECT_EQ(read, Vec3(Eigen::Map<const Vec3>(fresh->site_xpos + 3 * tool))) << "step " << k;
+    lag = std::max(lag, (stale - read).norm());
+  }
+  EXPECT_GT(lag, 0.0);  // without the synchronisation the tool would be read a step late
+  for (int i = 0; i < m->nq; ++i) EXPECT_EQ(a.data().qpos[i], b.data().qpos[i]) << "qpos " << i;
+  for (int i = 0; i < m->nv; ++i) EXPECT_EQ(a.data().qvel[i], b.data().qvel[i]) << "qvel " << i;
+}
+
 TEST(MotorLoops, HoldStillAtStartPoseForTenSeconds) {
   auto m = loadModel(scenePath());
   World w(m);

@@ -35,6 +35,14 @@ class World {
   // full buffers) or raised an error during the step; the state is then not to be trusted.
   std::optional<std::string> step();
 
+  // mj_step computes positions (body, site, camera frames) before it
+  // integrates, so after a step they are those of the step's start, one step
+  // behind qpos.  This recomputes them for the current qpos (once per step; a
+  // no-op until the next step).  The pose accessors below call it; call it
+  // before rendering data().  The physics does not depend on it: the next
+  // step recomputes everything from qpos.
+  void syncPositions() const;
+
   // Ground truth.
   VecX trueJointPositions() const { return robot_.jointPositions(*data_); }
   VecX trueJointVelocities() const { return robot_.jointVelocities(*data_); }
@@ -46,6 +54,7 @@ class World {
   Robot robot_;
   DataPtr data_;
   int object_mocap_ = -1;
+  mutable bool positions_stale_ = false;  // a step has run since positions were computed
   std::array<int, mjNWARNING> warnings_before_{};
 };
 
