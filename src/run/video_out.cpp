@@ -27,10 +27,10 @@ VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel&
   const auto even = [](int v) { return v + (v & 1); };
   const cv::Size size(even(head.width + ext.width), even(std::max(head.height, ext.height)));
   writer_ = std::make_unique<H264Writer>(path, size, fps);
-  for (auto& s : slots_) {
-    s.frame = cv::Mat::zeros(size, CV_8UC3);
-    s.qpos.resize(static_cast<size_t>(m.nq));
-    s.mocap.resize(static_cast<size_t>(7 * m.nmocap));
+  slots_.reserve(kBuffers);
+  for (int i = 0; i < kBuffers; ++i) {
+    slots_.emplace_back(m);
+    slots_.back().frame = cv::Mat::zeros(size, CV_8UC3);
   }
   trail_color_ = cv::Mat::zeros(ext, CV_8UC3);
   trail_alpha_ = cv::Mat::zeros(ext, CV_8UC1);
@@ -74,9 +74,7 @@ cv::Mat VideoOut::headPane() {
 void VideoOut::commit(const mjData& d, const Vec3& hand_world, bool jla_active) {
   headPane();  // makes sure slot next_ is ours
   Slot& s = slots_[next_];
-  std::copy(d.qpos, d.qpos + m_.nq, s.qpos.begin());
-  std::copy(d.mocap_pos, d.mocap_pos + 3 * m_.nmocap, s.mocap.begin());
-  std::copy(d.mocap_quat, d.mocap_quat + 4 * m_.nmocap, s.mocap.begin() + 3 * m_.nmocap);
+  s.state.capture(d);
   s.hand = hand_world;
   s.jla = jla_active;
   {
@@ -165,11 +163,7 @@ void VideoOut::work() {
 
 void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
   // The external view at the state the loop handed over: positions only.
-  std::copy(s.qpos.begin(), s.qpos.end(), d.qpos);
-  std::copy(s.mocap.begin(), s.mocap.begin() + 3 * m_.nmocap, d.mocap_pos);
-  std::copy(s.mocap.begin() + 3 * m_.nmocap, s.mocap.end(), d.mocap_quat);
-  mj_kinematics(&m_, &d);
-  mj_camlight(&m_, &d);
+  s.state.applyTo(m_, d);
   cv::Mat ext = s.frame(cv::Rect(head_.width, 0, ext_.width, ext_.height));
   r.renderInto(m_, d, ext_cam_, ext);
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "h264_writer.hpp"
+#include "position_snapshot.hpp"
 #include "reemvs/core/pose.hpp"
 #include "reemvs/sim/camera.hpp"
 
@@ -59,9 +60,9 @@ class VideoOut {
 
  private:
   struct Slot {
+    explicit Slot(const mjModel& m) : state(m) {}
     cv::Mat frame;              // head pane | external pane
-    std::vector<mjtNum> qpos;   // the state to render the external view at:
-    std::vector<mjtNum> mocap;  // joint positions, and mocap bodies' poses (the object)
+    PositionSnapshot state;     // the state to render the external view at
     Vec3 hand = Vec3::Zero();
     bool jla = false;
   };
@@ -76,7 +77,7 @@ class VideoOut {
   CameraIntrinsics ext_K_;  // the external pane's camera model
   bool ext_fixed_ = true;   // the external camera is fixed in the world
   std::unique_ptr<H264Writer> writer_;
-  std::array<Slot, kBuffers> slots_;
+  std::vector<Slot> slots_;  // kBuffers of them
   int next_ = 0;
   int last_ = -1;  // slot of the last frame written (worker only until joined); -1: none yet
   bool have_current_ = false;
