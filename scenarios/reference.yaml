@@ -44,7 +44,8 @@ camera:
   rate_hz: 25                      # 0 < rate <= 1000
   width: 656                       # px, 16..4096 and at most the model's offwidth (656 here)
   height: 492
-  latency_s: 0                     # image time to availability (simulated time)
+  latency_s: 0                     # image time to availability (simulated time); from one physics step, ArUco
+                                   # runs without video render it on a thread of their own meanwhile (same trace)
   render:
     shadows: false                 # triples the render cost with Mesa
     reflections: false

@@ -20,10 +20,11 @@ namespace {
 // The figures whose spread over the rounds is reported.
 constexpr const char* kHeadline[] = {"rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only",
                                      "overhead_ratio", "irreducible_ratio", "ideal_over_physics",
-                                     "video_over_aruco"};
+                                     "video_over_aruco", "rtf_aruco_pipelined"};
 
 double stageSum(const StageTimes& st) {
-  return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video;
+  return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video +
+         st.camera_wait;
 }
 
 // A run that does not stop early: convergence would shorten it and skew the comparison.
@@ -40,13 +41,18 @@ RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video)
   return r;
 }
 
-// One round: the four configurations one after another, and the figures that
+// One round: the five configurations one after another, and the figures that
 // compare them (side by side in time, so that a drifting machine moves them together).
 nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   nlohmann::json b;
   const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
   const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
   const RunResult ideal = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
+  // The same with the camera's images a frame late (at least): rendered on a
+  // thread of their own while the loop steps the physics (RunOptions::pipelined_camera).
+  Scenario late = s;
+  late.camera.latency_s = std::max(s.camera.latency_s, 1.0 / s.camera.rate_hz);
+  const RunResult piped = timedRun(late, opt.duration_s, PerceptionMode::Aruco, false);
 
   // Bare physics: the same model at the scenario's timestep, nothing else.
   ModelPtr model = loadModel(s.modelPath());
@@ -61,6 +67,8 @@ nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;
   b["rtf_ideal"] = ideal.sim_time_s / ideal.wall_time_s;
   b["rtf_physics_only"] = opt.duration_s / physics_wall;
+  b["rtf_aruco_pipelined"] = piped.sim_time_s / piped.wall_time_s;
+  b["camera_latency_pipelined_s"] = late.camera.latency_s;
   b["video_over_aruco"] = b["rtf_aruco_video"].get<double>() / b["rtf_aruco"].get<double>();
   // The loop's ratios use the loop's own wall time: setup (model compile, GL
   // context, textures) is paid once per run, not per simulated second.
@@ -69,6 +77,7 @@ nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   b["stage_time_s"] = stageTimesPerSimSecond(aruco.stages, aruco.sim_time_s);
   b["stage_time_s_video"] = stageTimesPerSimSecond(video.stages, video.sim_time_s);
   b["stage_time_s_ideal"] = stageTimesPerSimSecond(ideal.stages, ideal.sim_time_s);
+  b["stage_time_s_pipelined"] = stageTimesPerSimSecond(piped.stages, piped.sim_time_s);
   const double frames = std::max(1, aruco.frames), physics_steps = std::max(1.0, aruco.sim_time_s / s.timestep_s);
   b["per_call_ms"] = {{"physics_step", 1e3 * aruco.stages.physics / physics_steps},
                       {"motor_loops", 1e3 * aruco.stages.motors / physics_steps},
@@ -164,6 +173,10 @@ std::string benchTable(const nlohmann::json& b) {
   headline("aruco + video", "rtf_aruco_video", "x");
   headline("ideal perception", "rtf_ideal", "x");
   headline("physics only", "rtf_physics_only", "x");
+  headline("aruco, pipelined camera", "rtf_aruco_pipelined", "x");
+  std::snprintf(line, sizeof line, "    (images %.0f ms late, rendered while the loop steps)\n",
+                1e3 * b["camera_latency_pipelined_s"].get<double>());
+  o << line;
   o << "ratios (each round's, side by side)\n";
   headline("aruco + video / aruco", "video_over_aruco", "");
   headline("loop wall / sum of stages", "overhead_ratio", "");

@@ -67,7 +67,7 @@ nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
   return {{"physics", st.physics * k},     {"motors", st.motors * k},       {"render", st.render * k},
           {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
           {"recording", st.recording * k}, {"video", st.video * k},         {"video_external", st.video_external * k},
-          {"video_encode", st.video_encode * k}};
+          {"video_encode", st.video_encode * k}, {"camera_wait", st.camera_wait * k}};
 }
 
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
@@ -156,6 +156,7 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["sim_time_s"] = r.sim_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   j["frames"] = r.frames;
+  j["camera_pipelined"] = r.camera_pipelined;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   return j;

@@ -12,6 +12,7 @@
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 #include "reemvs/sim/world.hpp"
+#include "camera_worker.hpp"
 #include "stopwatch.hpp"
 #include "video_out.hpp"
 
@@ -117,9 +118,24 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   const CameraIntrinsics K = intrinsicsFromModel(m, cam, s.camera.width, s.camera.height);
   const MarkerSpec hand_spec = handMarkerSpec(m), object_spec = objectMarkerSpec(m);
   const int hand_site = requireId(m, mjOBJ_SITE, hand_spec.site), object_site = requireId(m, mjOBJ_SITE, object_spec.site);
-  const bool need_render = s.perception.mode == PerceptionMode::Aruco || opt.video;
+  const double dt = s.timestep_s;
+  const double frame_period = 1.0 / s.camera.rate_hz;
+  const long frame_every = std::max(1L, std::lround(frame_period / dt));
+  const long latency_steps = std::lround(s.camera.latency_s / dt);
+  // The image of a frame is due latency_steps after its capture: with one
+  // step or more, it can be rendered meanwhile on a thread of its own.
+  const bool pipelined =
+      opt.pipelined_camera && s.perception.mode == PerceptionMode::Aruco && !opt.video && latency_steps >= 1;
+  std::unique_ptr<CameraWorker> camera;
   std::unique_ptr<OffscreenRenderer> renderer;
-  if (need_render) renderer = std::make_unique<OffscreenRenderer>(m);
+  res.camera_pipelined = pipelined;
+  if (pipelined) {
+    const int in_flight = static_cast<int>((latency_steps + frame_every - 1) / frame_every) + 1;
+    camera = std::make_unique<CameraWorker>(m, cam, cv::Size(s.camera.width, s.camera.height), s.camera.render,
+                                            in_flight + 1);
+  } else if (s.perception.mode == PerceptionMode::Aruco || opt.video) {
+    renderer = std::make_unique<OffscreenRenderer>(m);
+  }
   ArucoPerception aruco(K, hand_spec, object_spec);
   IdealPerception ideal(K, hand_spec, object_spec, s.perception.ideal, s.seed);
 
@@ -132,13 +148,9 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   }
 
   const Pose oMmstar = s.goal();
-  const double dt = s.timestep_s;
-  const double frame_period = 1.0 / s.camera.rate_hz;
   const double control_period = s.control.rate_hz > 0 ? 1.0 / s.control.rate_hz : 0.0;
   const long steps = std::lround(s.stop.duration_s / dt);
-  const long frame_every = std::max(1L, std::lround(frame_period / dt));
   const long control_every = control_period > 0 ? std::max(1L, std::lround(control_period / dt)) : 0;
-  const long latency_steps = std::lround(s.camera.latency_s / dt);
 
   res.lower = robot.lower();
   res.upper = robot.upper();
@@ -148,7 +160,18 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   if (s.gaze.enabled)
     for (int j : s.gaze.params.joints.indices()) res.velocity_bounds[j] = s.gaze.params.max_velocity;
 
-  std::deque<std::pair<long, Observations>> pending;  // observations waiting for their latency
+  // Frames waiting for their latency: due step, capture time, observations
+  // (made at capture, or when due from a pipelined camera's image).
+  struct PendingFrame {
+    long due;
+    double stamp;
+    Observations ob;
+  };
+  std::deque<PendingFrame> pending;
+  const auto maskHidden = [&s](Observations& ob, double stamp) {
+    if (hidden(s, "hand", stamp)) ob.hand.detected = false, ob.hand.status = MarkerStatus::Lost;
+    if (hidden(s, "object", stamp)) ob.object.detected = false, ob.object.status = MarkerStatus::Lost;
+  };
   Observations latest;
   bool have_new = false;
   MarkerTrack hand_track, object_track;
@@ -166,7 +189,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
     // --- camera: image of the current true state, available after the latency
-    if (k % frame_every == 0) {
+    if (k % frame_every == 0 && camera) {
+      sim.syncPositions();
+      camera->submit(sim.data());
+      pending.push_back({k + latency_steps, t, {}});
+      ++res.frames;
+    } else if (k % frame_every == 0) {
       Observations ob;
       sim.syncPositions();  // the image is of the current joint positions, not the last step's start
       const Pose wMc = opticalCameraPose(sim.data(), cam);
@@ -185,8 +213,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
         const Pose cMo = wMc.inverse() * sim.siteWorldPose(object_site);
         ob = ideal.observe(cMm, cMo, t);
       }
-      if (hidden(s, "hand", t)) ob.hand.detected = false, ob.hand.status = MarkerStatus::Lost;
-      if (hidden(s, "object", t)) ob.object.detected = false, ob.object.status = MarkerStatus::Lost;
+      maskHidden(ob, t);
       if (video) {
         // What the controllers see: the image and the observations as masked.
         auto tv = Clock::now();
@@ -210,10 +237,19 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
         res.stages.video += since(tv);
       }
       ++res.frames;
-      pending.emplace_back(k + latency_steps, ob);
+      pending.push_back({k + latency_steps, t, ob});
     }
-    while (!pending.empty() && pending.front().first <= k) {
-      latest = pending.front().second;
+    while (!pending.empty() && pending.front().due <= k) {
+      PendingFrame& f = pending.front();
+      if (camera) {
+        const cv::Mat& img = camera->oldest();
+        const auto t1 = Clock::now();
+        f.ob = aruco.detect(img, f.stamp);
+        res.stages.detection += since(t1);
+        camera->release();
+        maskHidden(f.ob, f.stamp);
+      }
+      latest = f.ob;
       have_new = true;
       pending.pop_front();
     }
@@ -344,6 +380,11 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       res.status = RunStatus::Lost;
       res.message = "a marker was lost at the end of the run";
     }
+  }
+  if (camera) {
+    res.stages.render = camera->renderSeconds();
+    res.stages.readback = camera->readbackSeconds();
+    res.stages.camera_wait = camera->waitSeconds();
   }
   if (video) {
     video->finish();

@@ -9,7 +9,7 @@ import tempfile
 import pathlib
 
 REQUIRED = ["rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only", "overhead_ratio",
-            "irreducible_ratio", "ideal_over_physics", "video_over_aruco"]
+            "irreducible_ratio", "ideal_over_physics", "video_over_aruco", "rtf_aruco_pipelined"]
 STAGES = ["physics", "motors", "render", "readback", "detection", "control", "recording", "video"]
 REPEAT = 2
 

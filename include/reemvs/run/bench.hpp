@@ -5,6 +5,8 @@
 //   rtf_aruco_video  the same with --video
 //   rtf_ideal        ideal perception (no rendering)
 //   rtf_physics_only bare World::step of the same model, zero torques
+//   rtf_aruco_pipelined  ArUco with the camera latency at least one frame
+//                    (camera_latency_pipelined_s), rendered on its own thread
 //   (the rtf_* are simulated / wall time of the whole run, setup included)
 //   overhead_ratio   loop wall time of the ArUco run / sum of its stages' times
 //   irreducible_ratio  the same / (render + readback + detection + physics)
@@ -17,7 +19,7 @@
 //                    are on the video's worker thread, concurrent with the loop)
 //   per_call_ms      mean cost of one physics step, render, readback, detection, ...
 //   video_over_aruco rtf_aruco_video / rtf_aruco
-// Each figure is the median over `repeat` rounds, each round running the four
+// Each figure is the median over `repeat` rounds, each round running the five
 // configurations in turn; range gives the headline figures' min and max, rounds
 // each round's.
 #include <nlohmann/json.hpp>
@@ -28,7 +30,7 @@ namespace reemvs {
 
 struct BenchOptions {
   double duration_s = 10.0;  // simulated seconds per configuration
-  int repeat = 3;            // rounds of the four configurations, interleaved; figures are medians
+  int repeat = 3;            // rounds of the five configurations, interleaved; figures are medians
 };
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt);

@@ -41,6 +41,10 @@ struct StageTimes {
   // On the video's worker thread, concurrent with the loop, not part of the
   // loop's sum: the external view (render, trail) and the H.264 encoder.
   double video_external = 0, video_encode = 0;
+  // A pipelined camera (RunOptions::pipelined_camera): render and readback
+  // above are then on the camera's thread, concurrent with the loop, and this
+  // is the loop's wait for images not yet rendered when due.
+  double camera_wait = 0;
 };
 
 struct RunResult {
@@ -56,9 +60,15 @@ struct RunResult {
   VecX velocity_bounds;  // per joint: the bound of the controller that owns it (0: none)
   VecX lower, upper;     // joint limits (rad), from the model
   int frames = 0;
+  bool camera_pipelined = false;  // the head camera was rendered on its own thread
 };
 
 struct RunOptions {
+  // With a camera latency of at least one physics step and ArUco perception
+  // (no video), render the head camera on a thread of its own while the loop
+  // steps the physics of that latency; false renders in the loop.  The trace
+  // is the same either way (tested); only the speed differs.
+  bool pipelined_camera = true;
   bool video = false;
   std::filesystem::path video_path;  // required with video
   // Called about every 0.5 s of simulated time: (t, duration, |e|, rtf).
