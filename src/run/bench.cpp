@@ -10,6 +10,7 @@
 
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"
+#include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/world.hpp"
 #include "stopwatch.hpp"
 
@@ -41,27 +42,43 @@ RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video)
   return r;
 }
 
+// Bare physics: the same model at the scenario's timestep, nothing else; wall seconds.
+double barePhysicsWall(const Scenario& s, double duration) {
+  const ModelPtr compiled = loadModel(s.modelPath());
+  std::shared_ptr<mjModel> model(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
+  model->opt.timestep = s.timestep_s;
+  World w(model);
+  w.reset(s.initialQ());
+  const long steps = std::lround(duration / s.timestep_s);
+  const auto t0 = Clock::now();
+  for (long k = 0; k < steps; ++k) w.step();
+  return since(t0);
+}
+
+// Ideal perception and bare physics take under half a second each, and this
+// VM's speed drifts within seconds (single pairs gave ideal / physics from 0.62
+// to 1.51): each is run this many times, alternated, and the fastest of each kept.
+constexpr int kShortRepeats = 3;
+
 // One round: the five configurations one after another, and the figures that
 // compare them (side by side in time, so that a drifting machine moves them together).
 nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   nlohmann::json b;
   const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
   const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
-  const RunResult ideal = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
   // The same with the camera's images a frame late (at least): rendered on a
   // thread of their own while the loop steps the physics (RunOptions::pipelined_camera).
   Scenario late = s;
   late.camera.latency_s = std::max(s.camera.latency_s, 1.0 / s.camera.rate_hz);
   const RunResult piped = timedRun(late, opt.duration_s, PerceptionMode::Aruco, false);
-
-  // Bare physics: the same model at the scenario's timestep, nothing else.
-  ModelPtr model = loadModel(s.modelPath());
-  World w(model);
-  w.reset(s.initialQ());
-  const long steps = std::lround(opt.duration_s / s.timestep_s);
-  const auto t0 = Clock::now();
-  for (long k = 0; k < steps; ++k) w.step();
-  const double physics_wall = since(t0);
+  RunResult ideal;
+  double physics_wall = 0;
+  for (int i = 0; i < kShortRepeats; ++i) {
+    RunResult r = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
+    if (i == 0 || r.loop_time_s < ideal.loop_time_s) ideal = std::move(r);
+    const double p = barePhysicsWall(s, opt.duration_s);
+    physics_wall = i == 0 ? p : std::min(physics_wall, p);
+  }
 
   b["rtf_aruco"] = aruco.sim_time_s / aruco.wall_time_s;
   b["rtf_aruco_video"] = video.sim_time_s / video.wall_time_s;

@@ -5,6 +5,7 @@
 //   rtf_aruco_video  the same with --video
 //   rtf_ideal        ideal perception (no rendering)
 //   rtf_physics_only bare World::step of the same model, zero torques
+//                    (these two: the fastest of three, alternated, per round)
 //   rtf_aruco_pipelined  ArUco with the camera latency at least one frame
 //                    (camera_latency_pipelined_s), rendered on its own thread
 //   (the rtf_* are simulated / wall time of the whole run, setup included)
