@@ -1,6 +1,9 @@
 #include "reemvs/perception/aruco_perception.hpp"
 
+#include "reemvs/perception/edge_refine.hpp"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -26,6 +29,13 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   corners_.clear();
   ids_.clear();
   cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
+  if (edge_refine_)
+    for (size_t k = 0; k < ids_.size(); ++k) {
+      if ((ids_[k] != hand_.id && ids_[k] != object_.id) || corners_[k].size() != 4) continue;
+      std::array<cv::Point2f, 4> q;
+      std::copy(corners_[k].begin(), corners_[k].end(), q.begin());
+      if (refineQuadByEdges(gray_, q)) std::copy(q.begin(), q.end(), corners_[k].begin());
+    }
   if (roi.x != 0 || roi.y != 0)
     for (auto& c : corners_)
       for (auto& p : c) p += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
@@ -79,9 +89,21 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
   const std::vector<cv::Point3f> obj = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
   std::vector<cv::Mat> rvecs, tvecs;
   cv::Mat errs;
-  const int n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false,
-                                    cv::SOLVEPNP_IPPE_SQUARE, cv::noArray(), cv::noArray(), errs);
-  if (n <= 0) return ob;  // not detected
+  int n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE,
+                              cv::noArray(), cv::noArray(), errs);
+  // OpenCV 4.6's IPPE (square and general) returns NaN for some quads that
+  // are exactly symmetric about the principal point (seen: a plate centred on
+  // the optical axis, tilted about x; errors [nan, nan]).  SQPnP solves the
+  // same four points to the global minimum, one solution, no ambiguity pair.
+  const auto finite = [&] {
+    for (int i = 0; i < n; ++i)
+      if (!cv::checkRange(rvecs[static_cast<size_t>(i)]) || !cv::checkRange(tvecs[static_cast<size_t>(i)])) return false;
+    return n > 0 && cv::checkRange(errs);
+  };
+  if (!finite())
+    n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_SQPNP, cv::noArray(),
+                            cv::noArray(), errs);
+  if (n <= 0 || !finite()) return ob;  // not detected
   errs.convertTo(errs, CV_64F);  // solvePnPGeneric returns CV_32F reprojection errors
   auto toPose = [](const cv::Mat& r, const cv::Mat& t) {
     cv::Mat R;

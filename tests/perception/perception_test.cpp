@@ -13,6 +13,7 @@
 #include "reemvs/core/rng.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/edge_refine.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 
 using namespace reemvs;
@@ -25,15 +26,17 @@ namespace {
 // --- thresholds ----------------------------------------------------------------
 // Accuracy over 50 poses per marker, distances 0.4-1.2 m, tilts up to 60 deg.
 // The issue's goal: median translation <= 0.5 % of the distance, median
-// rotation <= 1 deg.  Measured when written (656 x 492, SUBPIX 2 px window):
-// translation median 0.47 % (hand) / 0.58 % (object), p95 1.4 % / 1.3 %;
-// rotation median 0.44 / 0.48 deg, p95 1.8 / 1.8 deg.  The object marker misses
-// the translation goal by 0.08 % (README says so); the thresholds are the
-// measurement with about 40 % margin.
-constexpr double kMedianTranslationShare = 0.008;
-constexpr double kP95TranslationShare = 0.02;
-constexpr double kMedianRotationDeg = 0.7;
-constexpr double kP95RotationDeg = 2.5;
+// rotation <= 1 deg.  Measured (656 x 492): with ArUco's SUBPIX corners alone,
+// translation median 0.47 % (hand) / 0.58 % (object), p95 1.7 % / 1.3 %,
+// rotation median 0.44 / 0.47 deg, p95 1.7 / 1.7 deg; with the corners refined
+// from the sides' edges (edge_refine.hpp), translation median 0.008 % /
+// 0.016 %, p95 0.27 % / 0.68 %, rotation median 0.034 / 0.056 deg, p95 0.43 /
+// 1.16 deg.  The thresholds are the refined measurement with margin, below
+// what SUBPIX alone gives for the medians, so that losing the refinement fails.
+constexpr double kMedianTranslationShare = 0.001;
+constexpr double kP95TranslationShare = 0.012;
+constexpr double kMedianRotationDeg = 0.25;
+constexpr double kP95RotationDeg = 2.0;
 // The renderer against the camera model: a sphere's image centroid within
 // 0.5 px of the projection of its centre (issue "simulation core").
 constexpr double kCentroidTolerancePx = 0.5;
@@ -43,7 +46,8 @@ constexpr double kCentroidTolerancePx = 0.5;
 constexpr double kMappingMistakeDeg = 10.0;
 // Flip test: a marker seen nearly face-on moving slowly; the estimate never
 // jumps between frames by more than this.  The true motion is 0.05 deg per
-// frame and corner jitter gives up to 0.82 deg (measured); an IPPE flip is
+// frame and corner jitter gives up to 0.21 deg (measured; 0.82 deg before the
+// edge refinement); an IPPE flip is
 // about twice the tilt, here at least 4 deg.
 constexpr double kMaxFrameToFrameJumpDeg = 2.0;
 
@@ -328,4 +332,93 @@ TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {
   EXPECT_EQ(whole.regionOfInterestHits(), 0);
   // Corner refinement sees the same pixels: the corners agree to rounding.
   EXPECT_LT(worst, 1e-3) << "worst corner difference " << worst << " px";
+}
+
+// --- corners from edges ------------------------------------------------------
+namespace {
+// A dark convex quad on white, rasterised as OpenGL does without
+// anti-aliasing: a pixel is dark when its centre (integer coordinates here) is
+// inside.
+cv::Mat aliasedQuad(const std::array<cv::Point2d, 4>& q, cv::Size size) {
+  cv::Mat img(size, CV_8UC1, cv::Scalar(255));
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      int left = 0;
+      for (size_t i = 0; i < 4; ++i) {
+        const cv::Point2d a = q[i], b = q[(i + 1) % 4];
+        left += (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x) > 0 ? 1 : 0;
+      }
+      if (left == 0 || left == 4) img.at<unsigned char>(y, x) = 20;
+    }
+  return img;
+}
+double percentileOf(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+}
+// Estimates handed in up to kPerturbPx off in x and y (SUBPIX left 0.1-0.35 px
+// on the rig); refined corners, measured over 80: median 0.087 px, p90 0.18 px
+// (from 0.41 and 0.57).  An aliased side that is exactly horizontal, vertical
+// or at 45 deg carries no more than its staircase, up to half a pixel: the
+// worst corners sit on such sides, so the test bounds the median and p90.
+constexpr double kPerturbPx = 0.5;
+constexpr double kRefinedMedianPx = 0.15;
+constexpr double kRefinedP90Px = 0.3;
+}  // namespace
+
+TEST(EdgeRefine, CornersOfAnAliasedQuadComeBackFromOffEstimates) {
+  Rng rng(7, 0);
+  std::vector<double> before, after;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A perspective-looking quad, 40-120 px across, at a random place and turn.
+    const cv::Point2d c(160 + 40 * rng.uniform(), 120 + 30 * rng.uniform());
+    const double r = 20 + 40 * rng.uniform(), a = 2 * M_PI * rng.uniform();
+    std::array<cv::Point2d, 4> truth;
+    for (size_t i = 0; i < 4; ++i) {
+      const double ang = a + static_cast<double>(i) * M_PI / 2 + 0.15 * (rng.uniform() - 0.5);
+      const double rad = r * (1 + 0.2 * (rng.uniform() - 0.5));
+      truth[i] = c + rad * cv::Point2d(std::cos(ang), std::sin(ang));
+    }
+    const cv::Mat img = aliasedQuad(truth, {320, 240});
+    std::array<cv::Point2f, 4> q;
+    for (size_t i = 0; i < 4; ++i) {
+      const cv::Point2d off(kPerturbPx * (2 * rng.uniform() - 1), kPerturbPx * (2 * rng.uniform() - 1));
+      q[i] = cv::Point2f(truth[i] + off);
+      before.push_back(cv::norm(cv::Point2d(q[i]) - truth[i]));
+    }
+    ASSERT_TRUE(refineQuadByEdges(img, q)) << "trial " << trial;
+    for (size_t i = 0; i < 4; ++i) after.push_back(cv::norm(cv::Point2d(q[i]) - truth[i]));
+  }
+  const double med = percentileOf(after, 0.5), p90 = percentileOf(after, 0.9);
+  std::printf("edge refinement, 80 corners: median %.3f px, p90 %.3f px (estimates: median %.3f, p90 %.3f)\n", med,
+              p90, percentileOf(before, 0.5), percentileOf(before, 0.9));
+  EXPECT_LT(med, kRefinedMedianPx);
+  EXPECT_LT(p90, kRefinedP90Px);
+}
+
+TEST(EdgeRefine, AShiftOfTheImageShiftsTheCornersAndNothingElse) {
+  const std::array<cv::Point2d, 4> quad = {cv::Point2d(100.3, 80.7), {160.9, 84.2}, {157.1, 141.6}, {97.8, 138.4}};
+  const cv::Mat img = aliasedQuad(quad, {320, 240});
+  std::array<cv::Point2f, 4> a, b;
+  for (int i = 0; i < 4; ++i) a[static_cast<size_t>(i)] = cv::Point2f(quad[static_cast<size_t>(i)]);
+  ASSERT_TRUE(refineQuadByEdges(img, a));
+  const cv::Rect roi(37, 21, 200, 180);  // the detector's search region is such a crop
+  for (int i = 0; i < 4; ++i) b[static_cast<size_t>(i)] = cv::Point2f(quad[static_cast<size_t>(i)]) - cv::Point2f(37, 21);
+  ASSERT_TRUE(refineQuadByEdges(img(roi).clone(), b));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_LT(cv::norm(a[static_cast<size_t>(i)] - (b[static_cast<size_t>(i)] + cv::Point2f(37, 21))), 1e-3) << i;
+}
+
+TEST(EdgeRefine, TooSmallOrFeaturelessQuadsAreLeftAlone) {
+  const std::array<cv::Point2d, 4> tiny = {cv::Point2d(50, 50), {56, 50}, {56, 56}, {50, 56}};
+  std::array<cv::Point2f, 4> q;
+  for (int i = 0; i < 4; ++i) q[static_cast<size_t>(i)] = cv::Point2f(tiny[static_cast<size_t>(i)]);
+  const auto before = q;
+  EXPECT_FALSE(refineQuadByEdges(aliasedQuad(tiny, {120, 120}), q));  // sides under 8 px
+  EXPECT_EQ(q, before);
+  const cv::Mat blank(120, 120, CV_8UC1, cv::Scalar(128));
+  std::array<cv::Point2f, 4> big = {cv::Point2f(20, 20), {90, 20}, {90, 90}, {20, 90}};
+  const auto big_before = big;
+  EXPECT_FALSE(refineQuadByEdges(blank, big));  // no edge anywhere
+  EXPECT_EQ(big, big_before);
 }

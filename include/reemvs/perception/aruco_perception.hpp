@@ -67,6 +67,7 @@ class ArucoPerception {
   std::vector<std::vector<cv::Point2f>> corners_, rejected_;
   std::vector<int> ids_;
   bool roi_enabled_ = true;
+  bool edge_refine_ = true;
   cv::Rect last_box_;
   int roi_hits_ = 0;
 };
