@@ -127,37 +127,68 @@ TEST(Aruco, CommittedTexturesAreTheGeneratedOnes) {
   }
 }
 
+// Median translation error (share of the distance) and rotation error (deg)
+// of one marker over 50 poses of the workspace, and the poses it missed.
+struct AccuracySample {
+  std::vector<double> t_share, r_deg;
+  int missed = 0;
+};
+
+AccuracySample accuracyOver50Poses(MarkerRig& rig, ArucoPerception& aruco, const char* body, Rng& rng) {
+  rig.park("occluder");
+  rig.park("ball");
+  rig.park("hand");
+  rig.park("object");
+  AccuracySample out;
+  for (int i = 0; i < 50; ++i) {
+    const double z = 0.4 + 0.8 * rng.uniform();
+    // Keep the whole plate inside the image: centre within the middle 60 %.
+    const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
+    const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
+    const double tilt = (M_PI / 3.0) * rng.uniform();
+    const Pose cMm = facingPose(Vec3(x, y, z), tilt, 2 * M_PI * rng.uniform(), 2 * M_PI * rng.uniform());
+    rig.place(body, cMm);
+    aruco.reset();  // each pose on its own: no memory of the previous one
+    const Observations ob = aruco.detect(rig.render(), 0.0);
+    const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
+    if (!o.detected) {
+      ++out.missed;
+      continue;
+    }
+    const PoseError e = poseError(o.cMm, rig.truth(body));
+    out.t_share.push_back(e.t / z);
+    out.r_deg.push_back(deg(e.r));
+  }
+  return out;
+}
+
+TEST(Aruco, EdgeRefinementAtLeastHalvesTheMedianPoseError) {
+  // What the refinement is for, side by side on the same 50 poses (measured:
+  // 0.47 -> 0.008 % and 0.44 -> 0.034 deg on the hand marker).
+  MarkerRig rig;
+  ArucoPerception refined(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  ArucoPerception plain(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  plain.setEdgeRefinement(false);
+  Rng rng_a(2013, 0), rng_b(2013, 0);  // the same poses for both
+  for (const char* body : {"hand", "object"}) {
+    const AccuracySample a = accuracyOver50Poses(rig, refined, body, rng_a);
+    const AccuracySample b = accuracyOver50Poses(rig, plain, body, rng_b);
+    EXPECT_LT(percentile(a.t_share, 0.5), 0.5 * percentile(b.t_share, 0.5)) << body;
+    EXPECT_LT(percentile(a.r_deg, 0.5), 0.5 * percentile(b.r_deg, 0.5)) << body;
+    EXPECT_LE(a.missed, b.missed + 1) << body;  // and it loses (almost) nothing
+  }
+}
+
 // 50 poses per marker over the workspace of the scenarios.
 TEST(Aruco, PoseAccuracyOverTheWorkspace) {
   MarkerRig rig;
   ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
-  Rng rng(2013, 0);
-  rig.park("occluder");
-  rig.park("ball");
+  Rng rng(2013, 0);  // one stream: the object's poses follow the hand's
   for (const char* body : {"hand", "object"}) {
-    rig.park("hand");
-    rig.park("object");
-    std::vector<double> t_share, r_deg;
-    int missed = 0;
-    for (int i = 0; i < 50; ++i) {
-      const double z = 0.4 + 0.8 * rng.uniform();
-      // Keep the whole plate inside the image: centre within the middle 60 %.
-      const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
-      const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
-      const double tilt = (M_PI / 3.0) * rng.uniform();
-      const Pose cMm = facingPose(Vec3(x, y, z), tilt, 2 * M_PI * rng.uniform(), 2 * M_PI * rng.uniform());
-      rig.place(body, cMm);
-      aruco.reset();  // each pose on its own: no memory of the previous one
-      const Observations ob = aruco.detect(rig.render(), 0.0);
-      const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
-      if (!o.detected) {
-        ++missed;
-        continue;
-      }
-      const PoseError e = poseError(o.cMm, rig.truth(body));
-      t_share.push_back(e.t / z);
-      r_deg.push_back(deg(e.r));
-    }
+    const AccuracySample sample = accuracyOver50Poses(rig, aruco, body, rng);
+    const std::vector<double>& t_share = sample.t_share;
+    const std::vector<double>& r_deg = sample.r_deg;
+    const int missed = sample.missed;
     ASSERT_GE(t_share.size(), 48u) << body << ": " << missed << " of 50 poses not detected";
     const double mt = percentile(t_share, 0.5), pt = percentile(t_share, 0.95);
     const double mr = percentile(r_deg, 0.5), pr = percentile(r_deg, 0.95);

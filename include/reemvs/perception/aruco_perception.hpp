@@ -50,6 +50,9 @@ class ArucoPerception {
   // default; the whole image when either is not found there).
   void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }
   int regionOfInterestHits() const { return roi_hits_; }
+  // Refine the markers' corners from their sides' edges (edge_refine.hpp; on
+  // by default); off leaves ArUco's SUBPIX corners, for comparison.
+  void setEdgeRefinement(bool enabled) { edge_refine_ = enabled; }
   const CameraIntrinsics& intrinsics() const { return K_; }
 
  private:
