@@ -69,9 +69,9 @@ bool refineQuadByEdges(const cv::Mat& gray, std::array<cv::Point2f, 4>& corners,
     // border (one module), then the code's bits; outside the white quiet zone.
     const double reach = std::min(p.search_px, p.search_modules * len / 7.0);
     const int half = std::max(2, static_cast<int>(reach / p.step_px));
-    // Half a pixel apart: on a 45 deg side one staircase period is 1.4 px, and
-    // samples that far apart would all meet it at the same phase (a bias of
-    // up to 0.35 px, measured on a synthetic quad).
+    // Half a pixel apart, so that the samples meet every phase of an aliased
+    // side's staircase (1.4 px long at 45 deg) instead of a few; on the rig
+    // this halved the median translation error against samples 2 px apart.
     const int samples = std::clamp(static_cast<int>((p.side_to - p.side_from) * len / p.spacing_px), 8, p.max_samples);
     edge.clear();
     for (int k = 0; k < samples; ++k) {
