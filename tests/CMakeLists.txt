@@ -42,6 +42,12 @@ add_test(NAME cli.check_shipped_scenarios
          COMMAND bash -c "for f in ${CMAKE_SOURCE_DIR}/scenarios/*.yaml; do $<TARGET_FILE:reemvs> check $f || exit 1; done")
 set_tests_properties(cli.check_shipped_scenarios PROPERTIES LABELS unit)
 
+# The floor meshes in models/meshes are what tools/make_floor.py writes (as the
+# marker textures are checked against reemvs_make_markers).
+add_test(NAME model.floor_meshes_current
+         COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/make_floor.py $d && cmp $d/floor_light.obj ${CMAKE_SOURCE_DIR}/models/meshes/floor_light.obj && cmp $d/floor_dark.obj ${CMAKE_SOURCE_DIR}/models/meshes/floor_dark.obj; r=$?; rm -rf $d; exit $r")
+set_tests_properties(model.floor_meshes_current PROPERTIES LABELS unit)
+
 # reemvs bench's JSON: every figure present, finite and consistent (no speed asserted).
 add_test(NAME cli.bench_json
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_bench.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})

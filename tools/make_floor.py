@@ -46,7 +46,7 @@ def squares_obj(parity):
 
 def main():
     if len(sys.argv) != 2:
-        print(__doc__.strip().splitlines()[-1].strip(), file=sys.stderr)
+        print("usage: tools/make_floor.py OUTPUT_DIR   (the shipped meshes: models/meshes)", file=sys.stderr)
         return 2
     out = pathlib.Path(sys.argv[1])
     out.mkdir(parents=True, exist_ok=True)
