@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "reemvs/sim/mujoco.hpp"
+
 namespace reemvs {
 
 struct PositionSnapshot {
@@ -23,15 +25,13 @@ struct PositionSnapshot {
     std::copy(d.mocap_quat, d.mocap_quat + mocap_quat.size(), mocap_quat.begin());
   }
 
-  // Writes them into d and computes what rendering reads: body, geom, site,
-  // camera and light frames, exactly as World::syncPositions does.
+  // Writes them into d and computes what rendering reads, as the World does
+  // (computePositions).
   void applyTo(const mjModel& m, mjData& d) const {
     std::copy(qpos.begin(), qpos.end(), d.qpos);
     std::copy(mocap_pos.begin(), mocap_pos.end(), d.mocap_pos);
     std::copy(mocap_quat.begin(), mocap_quat.end(), d.mocap_quat);
-    mj_kinematics(&m, &d);
-    mj_comPos(&m, &d);
-    mj_camlight(&m, &d);
+    computePositions(m, d);
   }
 };
 

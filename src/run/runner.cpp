@@ -189,14 +189,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
     // --- camera: image of the current true state, available after the latency
+    if (k % frame_every == 0) sim.syncPositions();  // the image is of the current joint positions
     if (k % frame_every == 0 && camera) {
-      sim.syncPositions();
-      camera->submit(sim.data());
+      camera->submit(sim.data());  // observations made when the image is due, below
       pending.push_back({k + latency_steps, t, {}});
       ++res.frames;
     } else if (k % frame_every == 0) {
       Observations ob;
-      sim.syncPositions();  // the image is of the current joint positions, not the last step's start
       const Pose wMc = opticalCameraPose(sim.data(), cam);
       const cv::Mat* img = nullptr;
       if (renderer) {

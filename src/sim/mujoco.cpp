@@ -93,6 +93,12 @@ DataPtr makeData(const mjModel& m) {
   return DataPtr(d);
 }
 
+void computePositions(const mjModel& m, mjData& d) {
+  mj_kinematics(&m, &d);
+  mj_comPos(&m, &d);
+  mj_camlight(&m, &d);
+}
+
 int requireId(const mjModel& m, mjtObj type, const std::string& name) {
   const int id = mj_name2id(&m, type, name.c_str());
   if (id < 0) throw ModelError("model has no " + std::string(mju_type2Str(type)) + " named '" + name + "'");

@@ -32,9 +32,7 @@ void World::setObjectPose(const Pose& wMo) {
 
 void World::syncPositions() const {
   if (!positions_stale_) return;
-  mj_kinematics(model_.get(), data_.get());
-  mj_comPos(model_.get(), data_.get());
-  mj_camlight(model_.get(), data_.get());
+  computePositions(*model_, *data_);
   positions_stale_ = false;
 }
 

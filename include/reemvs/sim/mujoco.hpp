@@ -42,6 +42,12 @@ ModelPtr loadModelFromString(const std::string& xml, const std::filesystem::path
 
 DataPtr makeData(const mjModel& m);
 
+// The frames that rendering and ground truth read (body, geom, site, camera,
+// light) for d's joint positions and mocap poses, without the dynamics:
+// mj_kinematics, mj_comPos, mj_camlight.  The one place both the World and
+// the render threads bring positions up to date.
+void computePositions(const mjModel& m, mjData& d);
+
 // Id of a named object or throws ModelError naming it.
 int requireId(const mjModel& m, mjtObj type, const std::string& name);
 
