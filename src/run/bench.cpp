@@ -42,11 +42,16 @@ RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video)
   return r;
 }
 
-// Bare physics: the same model at the scenario's timestep, nothing else; wall seconds.
-double barePhysicsWall(const Scenario& s, double duration) {
+// The scenario's model at the scenario's timestep, compiled once per benchmark.
+ModelPtr physicsModel(const Scenario& s) {
   const ModelPtr compiled = loadModel(s.modelPath());
   std::shared_ptr<mjModel> model(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
   model->opt.timestep = s.timestep_s;
+  return model;
+}
+
+// Bare physics: that model stepped from the scenario's start, nothing else; wall seconds.
+double barePhysicsWall(const ModelPtr& model, const Scenario& s, double duration) {
   World w(model);
   w.reset(s.initialQ());
   const long steps = std::lround(duration / s.timestep_s);
@@ -62,7 +67,7 @@ constexpr int kShortRepeats = 3;
 
 // One round: the five configurations one after another, and the figures that
 // compare them (side by side in time, so that a drifting machine moves them together).
-nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
+nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt, const ModelPtr& physics) {
   nlohmann::json b;
   const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
   const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
@@ -76,7 +81,7 @@ nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt) {
   for (int i = 0; i < kShortRepeats; ++i) {
     RunResult r = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
     if (i == 0 || r.loop_time_s < ideal.loop_time_s) ideal = std::move(r);
-    const double p = barePhysicsWall(s, opt.duration_s);
+    const double p = barePhysicsWall(physics, s, opt.duration_s);
     physics_wall = i == 0 ? p : std::min(physics_wall, p);
   }
 
@@ -140,8 +145,9 @@ nlohmann::json medianOf(const std::vector<nlohmann::json>& rounds) {
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   if (opt.repeat < 1) throw std::invalid_argument("bench: repeat must be at least 1");
+  const ModelPtr physics = physicsModel(s);
   std::vector<nlohmann::json> rounds;
-  for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(s, opt));
+  for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(s, opt, physics));
   nlohmann::json b = medianOf(rounds);
   b["scenario"] = s.name;
   b["duration_s"] = opt.duration_s;
