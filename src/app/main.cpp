@@ -24,11 +24,13 @@ namespace {
 int runCommand(const std::string& file, const std::vector<std::string>& sets, std::string out, bool video,
                const std::string& perception, double duration, long long seed, bool quiet, bool no_plots) {
   reemvs::Scenario s = reemvs::loadScenario(file, sets);
-  if (!perception.empty()) s.perception.mode = perception == "ideal" ? reemvs::PerceptionMode::Ideal : reemvs::PerceptionMode::Aruco;
+  if (!perception.empty()) s.perception.mode = *reemvs::enumFromName<reemvs::PerceptionMode>(perception);
   if (duration > 0) s.stop.duration_s = duration;
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
   if (out.empty()) out = "runs/" + s.name;
-  reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));  // before anything is written
+  // Compiled and checked once, before anything is written.
+  const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
+  reemvs::checkScenarioAgainstModel(s, *model);
   reemvs::RunDirectory dir(out);
   reemvs::writeFileAtomic(dir.path() / "scenario.resolved.yaml", reemvs::toYaml(s));
   reemvs::RunOptions opt;
@@ -46,7 +48,7 @@ int runCommand(const std::string& file, const std::vector<std::string>& sets, st
       }
     };
   }
-  const reemvs::RunResult r = reemvs::runScenario(s, opt);
+  const reemvs::RunResult r = reemvs::runScenario(model, s, opt);
   if (!quiet && tty) std::fprintf(stderr, "\n");
   reemvs::writeFileAtomic(dir.path() / "trace.csv", reemvs::traceCsv(r, s));
   const auto metrics = reemvs::computeMetrics(r, s);

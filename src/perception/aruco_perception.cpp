@@ -82,7 +82,7 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
   MarkerObservation ob;
   ob.id = id;
   ob.stamp = stamp;
-  ob.source = PerceptionSource::Aruco;
+  ob.source = PerceptionMode::Aruco;
   for (int i = 0; i < 4; ++i) ob.corners[static_cast<size_t>(i)] = corners[static_cast<size_t>(i)];
   // Object points in the ArUco marker frame, in the order IPPE_SQUARE requires.
   const float h = static_cast<float>(side / 2.0);
@@ -126,11 +126,11 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
       best = e1 < e0 ? 1 : 0;
     }
   }
-  ob.cMm = toPose(rvecs[static_cast<size_t>(best)], tvecs[static_cast<size_t>(best)]);
+  ob.cMx = ObservedPose::fromImage(toPose(rvecs[static_cast<size_t>(best)], tvecs[static_cast<size_t>(best)]));
   ob.reprojection_error = errs.at<double>(best);
-  ob.detected = ob.cMm.matrix().allFinite();
+  ob.detected = ob.cMx.allFinite();
   ob.status = ob.detected ? MarkerStatus::Fresh : MarkerStatus::Lost;
-  if (ob.detected) previous = ob.cMm;
+  if (ob.detected) previous = ob.cMx.cMx();
   return ob;
 }
 

@@ -30,7 +30,7 @@ MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, do
   MarkerObservation ob;
   ob.id = id;
   ob.stamp = stamp;
-  ob.source = PerceptionSource::Ideal;
+  ob.source = PerceptionMode::Ideal;
   ob.corners = projectMarkerCorners(K_, cMx, side);
   // Draw every random number whatever the outcome, so streams stay aligned across scenarios.
   const Vec3 dt(noise_.normal(), noise_.normal(), noise_.normal());
@@ -40,8 +40,8 @@ MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, do
   const bool facing = cMx.linear().col(2).dot(to_camera) > 0.1;  // > ~84 deg incidence is not seen
   const bool in_view = borderMargin(ob.corners, K_.width, K_.height) >= 0.0;
   if (dropped || !facing || !in_view) return ob;
-  ob.cMm = makePose(cMx.linear() * rotationFromThetaU(params_.rotation_noise_std * dr),
-                    cMx.translation() + params_.translation_noise_std * dt);
+  ob.cMx = ObservedPose::fromGroundTruth(makePose(cMx.linear() * rotationFromThetaU(params_.rotation_noise_std * dr),
+                                                  cMx.translation() + params_.translation_noise_std * dt));
   ob.detected = true;
   ob.status = MarkerStatus::Fresh;
   return ob;

@@ -29,7 +29,7 @@ double stageSum(const StageTimes& st) {
 }
 
 // A run that does not stop early: convergence would shorten it and skew the comparison.
-RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video) {
+RunResult timedRun(const ModelPtr& model, Scenario s, double duration, PerceptionMode mode, bool video) {
   s.stop.duration_s = duration;
   s.stop.converged_hold_s = 1e9;
   s.perception.mode = mode;
@@ -37,14 +37,13 @@ RunResult timedRun(Scenario s, double duration, PerceptionMode mode, bool video)
   opt.video = video;
   const auto path = std::filesystem::temp_directory_path() / ("reemvs_bench_" + std::to_string(::getpid()) + ".mp4");
   opt.video_path = path;
-  RunResult r = runScenario(s, opt);
+  RunResult r = runScenario(model, s, opt);
   std::filesystem::remove(path);
   return r;
 }
 
-// The scenario's model at the scenario's timestep, compiled once per benchmark.
-ModelPtr physicsModel(const Scenario& s) {
-  const ModelPtr compiled = loadModel(s.modelPath());
+// The compiled model at the scenario's timestep (copied once per benchmark).
+ModelPtr physicsModel(const ModelPtr& compiled, const Scenario& s) {
   std::shared_ptr<mjModel> model(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
   model->opt.timestep = s.timestep_s;
   return model;
@@ -67,19 +66,19 @@ constexpr int kShortRepeats = 3;
 
 // One round: the five configurations one after another, and the figures that
 // compare them (side by side in time, so that a drifting machine moves them together).
-nlohmann::json benchRound(const Scenario& s, const BenchOptions& opt, const ModelPtr& physics) {
+nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchOptions& opt, const ModelPtr& physics) {
   nlohmann::json b;
-  const RunResult aruco = timedRun(s, opt.duration_s, PerceptionMode::Aruco, false);
-  const RunResult video = timedRun(s, opt.duration_s, PerceptionMode::Aruco, true);
+  const RunResult aruco = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, false);
+  const RunResult video = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, true);
   // The same with the camera's images a frame late (at least): rendered on a
   // thread of their own while the loop steps the physics (RunOptions::pipelined_camera).
   Scenario late = s;
   late.camera.latency_s = std::max(s.camera.latency_s, 1.0 / s.camera.rate_hz);
-  const RunResult piped = timedRun(late, opt.duration_s, PerceptionMode::Aruco, false);
+  const RunResult piped = timedRun(model, late, opt.duration_s, PerceptionMode::Aruco, false);
   RunResult ideal;
   double physics_wall = 0;
   for (int i = 0; i < kShortRepeats; ++i) {
-    RunResult r = timedRun(s, opt.duration_s, PerceptionMode::Ideal, false);
+    RunResult r = timedRun(model, s, opt.duration_s, PerceptionMode::Ideal, false);
     if (i == 0 || r.loop_time_s < ideal.loop_time_s) ideal = std::move(r);
     const double p = barePhysicsWall(physics, s, opt.duration_s);
     physics_wall = i == 0 ? p : std::min(physics_wall, p);
@@ -145,9 +144,12 @@ nlohmann::json medianOf(const std::vector<nlohmann::json>& rounds) {
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   if (opt.repeat < 1) throw std::invalid_argument("bench: repeat must be at least 1");
-  const ModelPtr physics = physicsModel(s);
+  // Compiled and checked once: every run of the benchmark reuses it.
+  const ModelPtr model = loadModel(s.modelPath());
+  checkScenarioAgainstModel(s, *model);
+  const ModelPtr physics = physicsModel(model, s);
   std::vector<nlohmann::json> rounds;
-  for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(s, opt, physics));
+  for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(model, s, opt, physics));
   nlohmann::json b = medianOf(rounds);
   b["scenario"] = s.name;
   b["duration_s"] = opt.duration_s;

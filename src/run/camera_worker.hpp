@@ -12,14 +12,12 @@
 // frame order.  A run gives the same trace pipelined or not (tested).
 #include <mujoco/mujoco.h>
 
-#include <condition_variable>
-#include <exception>
-#include <mutex>
+#include <memory>
 #include <opencv2/core.hpp>
-#include <thread>
 #include <vector>
 
 #include "position_snapshot.hpp"
+#include "render_worker.hpp"
 #include "reemvs/sim/renderer.hpp"
 
 namespace reemvs {
@@ -30,9 +28,6 @@ class CameraWorker {
   // with `flags`; at most `depth` frames in flight.  Throws if the worker's
   // GL context cannot be made.
   CameraWorker(const mjModel& m, int cam, cv::Size size, const RenderFlags& flags, int depth);
-  ~CameraWorker();
-  CameraWorker(const CameraWorker&) = delete;
-  CameraWorker& operator=(const CameraWorker&) = delete;
 
   // Hands over the state to render (d's positions); waits if `depth` frames
   // are in flight.  Rethrows a failure of the worker.
@@ -41,12 +36,14 @@ class CameraWorker {
   // release().  Rethrows a failure of the worker.
   const cv::Mat& oldest();
   void release();
+  // Stops the worker (frames not yet taken are dropped); the totals below are final after it.
+  void stop() { worker_->stop(); }
 
   // Totals over the frames rendered so far, on the worker's thread: drawing,
   // and waiting for the rasteriser plus the readback (as OffscreenRenderer
-  // splits them); and the loop's time waiting in oldest().
-  double renderSeconds() const;
-  double readbackSeconds() const;
+  // splits them); and the loop's time waiting in oldest().  Read them after stop().
+  double renderSeconds() const { return render_s_; }
+  double readbackSeconds() const { return readback_s_; }
   double waitSeconds() const { return wait_s_; }
 
  private:
@@ -55,21 +52,14 @@ class CameraWorker {
     PositionSnapshot state;
     cv::Mat image;
   };
-  void work();
 
   const mjModel& m_;
   int cam_;
-  cv::Size size_;
   RenderFlags flags_;
   std::vector<Slot> slots_;
-  // Frames ever submitted, rendered, released: released <= rendered <= submitted.
-  long submitted_ = 0, rendered_ = 0, released_ = 0;
-  bool started_ = false, stop_ = false;
-  std::exception_ptr error_;
-  double render_s_ = 0, readback_s_ = 0, wait_s_ = 0;
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::thread thread_;
+  double render_s_ = 0, readback_s_ = 0;  // written by the worker's job only
+  double wait_s_ = 0;
+  std::unique_ptr<RenderWorker> worker_;  // last: stopped before the slots go
 };
 
 }  // namespace reemvs

@@ -76,7 +76,7 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["status"] = toString(r.status);
   j["message"] = r.message;
   j["scenario"] = s.name;
-  j["perception"] = s.perception.mode == PerceptionMode::Ideal ? "ideal" : "aruco";
+  j["perception"] = toString(s.perception.mode);
   j["seed"] = s.seed;
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
   const TraceRow* last_hand = nullptr;

@@ -34,16 +34,8 @@ VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel&
   }
   trail_color_ = cv::Mat::zeros(ext, CV_8UC3);
   trail_alpha_ = cv::Mat::zeros(ext, CV_8UC1);
-  worker_ = std::thread([this] { work(); });
-  // Wait until the worker has its GL context, so that a failure is reported here.
-  std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait(lock, [this] { return started_; });
-  if (worker_error_) {
-    lock.unlock();
-    worker_.join();
-    writer_.reset();
-    std::rethrow_exception(worker_error_);
-  }
+  worker_ = std::make_unique<RenderWorker>(m, kBuffers, RenderWorker::Results::Consumed,
+                                           [this](OffscreenRenderer& r, mjData& d, int i) { job(r, d, i); });
 }
 
 VideoOut::~VideoOut() {
@@ -54,111 +46,66 @@ VideoOut::~VideoOut() {
   }
 }
 
-void VideoOut::rethrowWorkerError() {
-  if (worker_error_) std::rethrow_exception(worker_error_);
-}
-
 cv::Mat VideoOut::headPane() {
-  if (!have_current_) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    // Slot next_ is free when it is neither queued nor being worked on.
-    cv_.wait(lock, [this] {
-      return worker_error_ || (std::find(queue_.begin(), queue_.end(), next_) == queue_.end() && busy_ != next_);
-    });
-    rethrowWorkerError();
-    have_current_ = true;
-  }
-  return slots_[next_].frame(cv::Rect(0, 0, head_.width, head_.height));
+  return slots_[static_cast<size_t>(worker_->acquire())].frame(cv::Rect(0, 0, head_.width, head_.height));
 }
 
 void VideoOut::commit(const mjData& d, const Vec3& hand_world, bool jla_active) {
-  headPane();  // makes sure slot next_ is ours
-  Slot& s = slots_[next_];
+  Slot& s = slots_[static_cast<size_t>(worker_->acquire())];  // the slot headPane() gave
   s.state.capture(d);
   s.hand = hand_world;
   s.jla = jla_active;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    rethrowWorkerError();
-    queue_.push_back(next_);
+  worker_->submit();
+}
+
+namespace {
+void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double len) {
+  const Vec3 o = cMx.translation();
+  if (o.z() <= 0.01) return;
+  const Vec2 po = K.project(o);
+  const cv::Scalar colors[3] = {{0, 0, 255}, {0, 255, 0}, {255, 0, 0}};
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 p = o + len * cMx.linear().col(a);
+    if (p.z() <= 0.01) continue;
+    const Vec2 pp = K.project(p);
+    cv::line(img, {int(po.x()), int(po.y())}, {int(pp.x()), int(pp.y())}, colors[a], 2, cv::LINE_AA);
   }
-  have_current_ = false;
-  next_ = (next_ + 1) % kBuffers;
-  cv_.notify_all();
+}
+}  // namespace
+
+void VideoOut::addFrame(const cv::Mat& image, const Observations& ob, const CameraIntrinsics& K,
+                        const std::string& caption, const mjData& d, const Vec3& hand_world, bool jla_active) {
+  cv::Mat head = headPane();
+  image.copyTo(head);
+  for (const auto* o : {&ob.hand, &ob.object})
+    if (o->detected) drawAxes(head, K, o->cMx.cMx(), 0.05);
+  cv::drawMarker(head, {int(K.cx), int(K.cy)}, {255, 255, 255}, cv::MARKER_CROSS, 20, 1);
+  if (ob.hand.detected && ob.object.detected) {
+    const Vec2 p = K.project(0.5 * (ob.hand.cMx.translation() + ob.object.cMx.translation()));
+    cv::circle(head, {int(p.x()), int(p.y())}, 6, {0, 255, 255}, 2);
+  }
+  cv::putText(head, caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+  commit(d, hand_world, jla_active);
 }
 
 void VideoOut::finish() {
-  if (worker_.joinable()) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    worker_.join();
-    if (!worker_error_) {
-      try {
-        writer_->close();
-      } catch (...) {
-        worker_error_ = std::current_exception();
-      }
-    }
-    if (!worker_error_ && last_ >= 0)
-      cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), slots_[last_].frame);
-  }
-  rethrowWorkerError();
+  if (finished_) return;
+  finished_ = true;
+  worker_->finish();  // rethrows a failure of the worker
+  writer_->close();
+  if (last_ >= 0) cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), slots_[static_cast<size_t>(last_)].frame);
 }
 
-void VideoOut::work() {
-  std::unique_ptr<OffscreenRenderer> renderer;
-  DataPtr data;
-  try {
-    renderer = std::make_unique<OffscreenRenderer>(m_);  // its context is current on this thread
-    data = makeData(m_);
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    worker_error_ = std::current_exception();
-    started_ = true;
-    cv_.notify_all();
-    return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    started_ = true;
-  }
-  cv_.notify_all();
-  for (;;) {
-    int idx;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait(lock, [this] { return !queue_.empty() || done_; });
-      if (queue_.empty()) return;
-      idx = queue_.front();
-      queue_.pop_front();
-      busy_ = idx;
-    }
-    try {
-      Slot& s = slots_[idx];
-      const auto t0 = Clock::now();
-      composeExternal(*renderer, *data, s);
-      external_s_ += since(t0);
-      if (last_ < 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
-      const auto t1 = Clock::now();
-      writer_->write(s.frame);
-      encode_s_ += since(t1);
-      last_ = idx;
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      worker_error_ = std::current_exception();
-      busy_ = -1;
-      cv_.notify_all();
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      busy_ = -1;
-    }
-    cv_.notify_all();
-  }
+void VideoOut::job(OffscreenRenderer& r, mjData& d, int idx) {
+  Slot& s = slots_[static_cast<size_t>(idx)];
+  const auto t0 = Clock::now();
+  composeExternal(r, d, s);
+  external_s_ += since(t0);
+  if (last_ < 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
+  const auto t1 = Clock::now();
+  writer_->write(s.frame);
+  encode_s_ += since(t1);
+  last_ = idx;
 }
 
 void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {

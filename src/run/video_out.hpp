@@ -10,19 +10,16 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <filesystem>
-#include <mutex>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <thread>
 #include <vector>
 
 #include "h264_writer.hpp"
 #include "position_snapshot.hpp"
+#include "render_worker.hpp"
 #include "reemvs/core/pose.hpp"
+#include "reemvs/perception/observation.hpp"
 #include "reemvs/sim/camera.hpp"
 
 namespace reemvs {
@@ -49,6 +46,11 @@ class VideoOut {
   // `hand_world` (the true hand-marker position) extends the trail, red while
   // joint-limit avoidance acts.  Rethrows a failure of the worker.
   void commit(const mjData& d, const Vec3& hand_world, bool jla_active);
+  // The loop's whole frame: the head pane shows `image` (what the controllers
+  // saw) with the observed marker frames, the image centre, the gaze target
+  // and `caption`; then commit(d, hand_world, jla_active).
+  void addFrame(const cv::Mat& image, const Observations& ob, const CameraIntrinsics& K, const std::string& caption,
+                const mjData& d, const Vec3& hand_world, bool jla_active);
   // Encodes what is queued and closes the file, then writes the first and last
   // frames as PNG beside it.  Rethrows a failure of the worker.  Idempotent.
   void finish();
@@ -66,9 +68,8 @@ class VideoOut {
     Vec3 hand = Vec3::Zero();
     bool jla = false;
   };
-  void work();
+  void job(OffscreenRenderer& r, mjData& d, int slot);  // on the worker: external view, trail, encode
   void composeExternal(OffscreenRenderer& r, mjData& d, Slot& slot);
-  void rethrowWorkerError();  // caller holds mutex_
 
   std::filesystem::path path_;
   const mjModel& m_;
@@ -78,9 +79,8 @@ class VideoOut {
   bool ext_fixed_ = true;   // the external camera is fixed in the world
   std::unique_ptr<H264Writer> writer_;
   std::vector<Slot> slots_;  // kBuffers of them
-  int next_ = 0;
-  int last_ = -1;  // slot of the last frame written (worker only until joined); -1: none yet
-  bool have_current_ = false;
+  int last_ = -1;  // slot of the last frame written (worker only until finished); -1: none yet
+  bool finished_ = false;
 
   // The trail, kept as an overlay drawn once per segment (the external camera
   // is fixed in the world; if it moves, the overlay is redrawn each frame).
@@ -92,14 +92,8 @@ class VideoOut {
   cv::Mat trail_color_, trail_alpha_;
   cv::Rect trail_box_;
 
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<int> queue_;
-  int busy_ = -1;  // slot the worker is on
-  bool started_ = false, done_ = false;
-  std::exception_ptr worker_error_;
   double external_s_ = 0, encode_s_ = 0;  // written by the worker only
-  std::thread worker_;
+  std::unique_ptr<RenderWorker> worker_;  // last: stopped before what its job uses goes
 };
 
 }  // namespace reemvs

@@ -23,9 +23,7 @@ KinematicModel::KinematicModel(ModelPtr nominal, const std::string& hand_site, c
 void KinematicModel::update(const MeasuredJoints& meas) {
   q_ = meas.q();
   robot_.setJointPositions(*data_, q_);
-  mj_kinematics(model_.get(), data_.get());
-  mj_comPos(model_.get(), data_.get());
-  mj_camlight(model_.get(), data_.get());  // camera poses (not part of mj_kinematics)
+  computePositions(*model_, *data_);  // frames, Jacobian anchors and camera poses, as the World computes them
 }
 
 Pose KinematicModel::handPose() const {

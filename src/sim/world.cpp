@@ -30,7 +30,7 @@ void World::setObjectPose(const Pose& wMo) {
   positions_stale_ = false;
 }
 
-void World::syncPositions() const {
+void World::refreshPositions() const {
   if (!positions_stale_) return;
   computePositions(*model_, *data_);
   positions_stale_ = false;
@@ -51,11 +51,11 @@ std::optional<std::string> World::step() {
 }
 
 Pose World::siteWorldPose(int site_id) const {
-  syncPositions();
+  refreshPositions();
   return poseFromMujoco(data_->site_xpos + 3 * site_id, data_->site_xmat + 9 * site_id);
 }
 Pose World::bodyWorldPose(int body_id) const {
-  syncPositions();
+  refreshPositions();
   return poseFromMujoco(data_->xpos + 3 * body_id, data_->xmat + 9 * body_id);
 }
 

@@ -40,7 +40,7 @@ struct PregraspSetup {
 };
 
 Vec6 handError(KinematicModel& km, const VecX& q, const Pose& wMmstar) {
-  km.update(MeasuredJoints::exact(q, 0.0));
+  km.update(MeasuredJoints::fromReadings(q, 0.0));
   return pbvsError(wMmstar.inverse() * km.handMarkerPose()).e;
 }
 
@@ -54,7 +54,7 @@ TEST(HandTask, TaskJacobianMatchesFiniteDifferencesOfTheError) {
   for (int trial = 0; trial < 5; ++trial) {
     VecX q = st.s.initialQ();
     for (int j : joints.indices()) q[j] += 0.2 * (rng.uniform() - 0.5);
-    km.update(MeasuredJoints::exact(q, 0.0));
+    km.update(MeasuredJoints::fromReadings(q, 0.0));
     const PbvsError err = pbvsError(st.wMmstar.inverse() * km.handMarkerPose());
     const MatX J = handTaskJacobian(err, km, joints);
     for (int k = 0; k < joints.size(); ++k) {
@@ -80,7 +80,7 @@ TEST(HandTask, KinematicLoopDecaysAtLambda) {
   const double e_start = handError(km, q, st.wMmstar).norm();
   double worst = 0;
   for (int k = 1; k <= 10000; ++k) {  // 10 s: ||e|| falls by exp(-2)
-    km.update(MeasuredJoints::exact(q, 0.0));
+    km.update(MeasuredJoints::fromReadings(q, 0.0));
     const HandCommand c = computeHandCommand(st.wMmstar.inverse() * km.handMarkerPose(), km, p);
     ASSERT_TRUE(c.finite);
     for (int i = 0; i < p.joints.size(); ++i) q[p.joints[i]] += kDt * c.qdot[i];
@@ -114,14 +114,14 @@ TEST(HandTask, AvoidanceKeepsJointsInsideWhileTheErrorDecreases) {
   VecX q_goal = st.s.initialQ();
   const double goal_arm[7] = {0.061, 0.892, -0.129, 2.069, -0.677, -0.323, 0.077};
   for (int i = 0; i < 7; ++i) q_goal[p.joints[i]] = goal_arm[i];
-  km.update(MeasuredJoints::exact(q_goal, 0.0));
+  km.update(MeasuredJoints::fromReadings(q_goal, 0.0));
   const Pose wMmstar = km.handMarkerPose();
   VecX q = st.s.initialQ();
   double previous = handError(km, q, wMmstar).norm();
   const double start = previous;
   bool avoided = false;
   for (int k = 0; k < 30000; ++k) {
-    km.update(MeasuredJoints::exact(q, 0.0));
+    km.update(MeasuredJoints::fromReadings(q, 0.0));
     const HandCommand c = computeHandCommand(wMmstar.inverse() * km.handMarkerPose(), km, p);
     ASSERT_TRUE(c.finite);
     avoided |= c.jla_activation.maxCoeff() > 0;
@@ -157,7 +157,7 @@ TEST_P(GazeFeedForward, FeatureRateIsWhatTheModeCompensates) {
   VecX q = st.s.initialQ();
   VecX qdot_h(hand.size());
   for (int i = 0; i < hand.size(); ++i) qdot_h[i] = 0.2 * (rng.uniform() - 0.5);
-  km.update(MeasuredJoints::exact(q, 0.0));
+  km.update(MeasuredJoints::fromReadings(q, 0.0));
   const Pose cMw = km.cameraPose().inverse();
   const GazeCommand g = computeGazeCommand(cMw * km.handMarkerPose().translation(), cMw * wPo, km, hand, qdot_h, gp);
   ASSERT_TRUE(g.finite);
@@ -166,9 +166,9 @@ TEST_P(GazeFeedForward, FeatureRateIsWhatTheModeCompensates) {
   // hand marker held where it is; and from the hand moving with all the hand
   // task's joints, the camera held (J_h qdot_h).
   auto feature = [&](const VecX& q_camera, const VecX& q_hand) {
-    km.update(MeasuredJoints::exact(q_hand, 0.0));
+    km.update(MeasuredJoints::fromReadings(q_hand, 0.0));
     const Vec3 wPm = km.handMarkerPose().translation();
-    km.update(MeasuredJoints::exact(q_camera, 0.0));
+    km.update(MeasuredJoints::fromReadings(q_camera, 0.0));
     const Pose cMw2 = km.cameraPose().inverse();
     const Vec3 mid = 0.5 * (cMw2 * wPm + cMw2 * wPo);
     return Vec2(mid.x() / mid.z(), mid.y() / mid.z());

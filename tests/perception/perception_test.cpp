@@ -155,7 +155,7 @@ AccuracySample accuracyOver50Poses(MarkerRig& rig, ArucoPerception& aruco, const
       ++out.missed;
       continue;
     }
-    const PoseError e = poseError(o.cMm, rig.truth(body));
+    const PoseError e = poseError(o.cMx.cMx(), rig.truth(body));
     out.t_share.push_back(e.t / z);
     out.r_deg.push_back(deg(e.r));
   }
@@ -219,7 +219,7 @@ double worstOrientationError(const RigOptions& opt, bool* all_detected) {
       *all_detected = false;
       continue;
     }
-    worst = std::max(worst, deg(poseError(ob.hand.cMm, rig.truth("hand")).r));
+    worst = std::max(worst, deg(poseError(ob.hand.cMx.cMx(), rig.truth("hand")).r));
   }
   return worst;
 }
@@ -304,9 +304,9 @@ TEST(Aruco, NoPoseFlipOverASlowSequence) {
     const Observations ob = aruco.detect(rig.render(), k * 0.04);
     if (!ob.hand.detected) continue;
     ++detected;
-    worst_error = std::max(worst_error, deg(poseError(ob.hand.cMm, rig.truth("hand")).r));
-    if (have_previous) worst_jump = std::max(worst_jump, deg(rotationAngle(previous.linear().transpose() * ob.hand.cMm.linear())));
-    previous = ob.hand.cMm;
+    worst_error = std::max(worst_error, deg(poseError(ob.hand.cMx.cMx(), rig.truth("hand")).r));
+    if (have_previous) worst_jump = std::max(worst_jump, deg(rotationAngle(previous.linear().transpose() * ob.hand.cMx.rotation())));
+    previous = ob.hand.cMx.cMx();
     have_previous = true;
   }
   std::printf("flip test: %d of 200 detected, worst frame-to-frame change %.3f deg, worst error %.3f deg\n", detected,
@@ -323,8 +323,8 @@ TEST(IdealPerception, NoiseFollowsTheSeedAndZeroNoiseIsExact) {
   IdealPerception a(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), exact, 5);
   const Observations oa = a.observe(cMm, cMo, 0.0);
   ASSERT_TRUE(oa.hand.detected);
-  EXPECT_LT(poseError(oa.hand.cMm, cMm).t, 1e-12);
-  EXPECT_EQ(oa.hand.source, PerceptionSource::Ideal);
+  EXPECT_LT(poseError(oa.hand.cMx.cMx(), cMm).t, 1e-12);
+  EXPECT_EQ(oa.hand.source, PerceptionMode::Ideal);
   IdealPerceptionParams noisy;
   noisy.translation_noise_std = 0.002;
   noisy.rotation_noise_std = 0.01;
@@ -332,9 +332,9 @@ TEST(IdealPerception, NoiseFollowsTheSeedAndZeroNoiseIsExact) {
   IdealPerception c(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), noisy, 5);
   IdealPerception d(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), noisy, 6);
   const Observations ob = b.observe(cMm, cMo, 0.0), oc = c.observe(cMm, cMo, 0.0), od = d.observe(cMm, cMo, 0.0);
-  EXPECT_TRUE(ob.hand.cMm.isApprox(oc.hand.cMm, 0.0));
-  EXPECT_FALSE(ob.hand.cMm.isApprox(od.hand.cMm, 1e-9));
-  EXPECT_GT(poseError(ob.hand.cMm, cMm).t, 0.0);
+  EXPECT_TRUE(ob.hand.cMx.cMx().isApprox(oc.hand.cMx.cMx(), 0.0));
+  EXPECT_FALSE(ob.hand.cMx.cMx().isApprox(od.hand.cMx.cMx(), 1e-9));
+  EXPECT_GT(poseError(ob.hand.cMx.cMx(), cMm).t, 0.0);
 }
 
 // The search region is an optimisation only: on a moving sequence it is used,

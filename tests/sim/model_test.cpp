@@ -194,7 +194,7 @@ TEST(KinematicModel, JacobiansMatchFiniteDifferences) {
   KinematicModel km(m);
   const VecX q0 = Scenario{}.initialQ();
   const JointSet js = JointSet::torsoAndRightArm();
-  km.update(MeasuredJoints::exact(q0, 0));
+  km.update(MeasuredJoints::fromReadings(q0, 0));
   const Mat6X Jh = km.handJacobian(js);
   const Mat6X Jc = km.cameraJacobian(JointSet({"torso_1", "torso_2", "head_1", "head_2"}));
   const Pose h0 = km.handPose(), c0 = km.cameraPose();
@@ -210,9 +210,9 @@ TEST(KinematicModel, JacobiansMatchFiniteDifferences) {
   for (int k = 0; k < js.size(); ++k) {
     VecX qp = q0, qm = q0;
     qp[js[k]] += kStep, qm[js[k]] -= kStep;
-    km.update(MeasuredJoints::exact(qp, 0));
+    km.update(MeasuredJoints::fromReadings(qp, 0));
     const Pose hp = km.handPose();
-    km.update(MeasuredJoints::exact(qm, 0));
+    km.update(MeasuredJoints::fromReadings(qm, 0));
     const Pose hm = km.handPose();
     EXPECT_NEAR((twistIn(h0, hp, hm) - Jh.col(k)).norm(), 0.0, kTol) << js.names()[k];
   }
@@ -220,9 +220,9 @@ TEST(KinematicModel, JacobiansMatchFiniteDifferences) {
   for (int k = 0; k < cs.size(); ++k) {
     VecX qp = q0, qm = q0;
     qp[cs[k]] += kStep, qm[cs[k]] -= kStep;
-    km.update(MeasuredJoints::exact(qp, 0));
+    km.update(MeasuredJoints::fromReadings(qp, 0));
     const Pose cp = km.cameraPose();
-    km.update(MeasuredJoints::exact(qm, 0));
+    km.update(MeasuredJoints::fromReadings(qm, 0));
     const Pose cm = km.cameraPose();
     EXPECT_NEAR((twistIn(c0, cp, cm) - Jc.col(k)).norm(), 0.0, kTol) << cs.names()[k];
   }

@@ -12,6 +12,7 @@
 // only the translational part of its Jacobian moves the midpoint, so the
 // term is -1/2 L_v cRw Jp_m(q_h), with L_v the first three columns of L_e.
 #include "reemvs/control/gain.hpp"
+#include "reemvs/core/enum_names.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 
@@ -22,6 +23,9 @@ enum class FeedForward {
   Torso,     // 2013 torso_compensation_to_gaze
   TorsoArm,  // 2013 torso_compensation_to_gaze + torso_arm_compensation_to_gaze
 };
+inline constexpr EnumName<FeedForward> kFeedForwardNames[] = {
+    {FeedForward::None, "none"}, {FeedForward::Torso, "torso"}, {FeedForward::TorsoArm, "torso_arm"}};
+constexpr const auto& enumNames(FeedForward) { return kFeedForwardNames; }
 
 struct GazeTaskParams {
   JointSet joints = JointSet::neck();

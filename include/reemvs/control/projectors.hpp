@@ -9,6 +9,7 @@
 //   0 for ||e|| < e0, 1 for ||e|| > e1, 1/(1 + exp(-12 (||e||-e0)/(e1-e0) + 6)) between.
 // P_||e|| is singular at e -> 0; it is never evaluated where lbar = 0, and a
 // degenerate e^T J J^T e falls back to P_e, so no value is ever non-finite.
+#include "reemvs/core/enum_names.hpp"
 #include "reemvs/core/pose.hpp"
 
 namespace reemvs {
@@ -18,6 +19,9 @@ enum class ProjectorType {
   Classical,  // P_e
   Large,      // P_lambda, eq. 4 (the paper's choice; 2013 joint_limit_avoidance_algorithm = 2)
 };
+inline constexpr EnumName<ProjectorType> kProjectorTypeNames[] = {
+    {ProjectorType::None, "none"}, {ProjectorType::Classical, "classical"}, {ProjectorType::Large, "large"}};
+constexpr const auto& enumNames(ProjectorType) { return kProjectorTypeNames; }
 
 struct ProjectorParams {
   ProjectorType type = ProjectorType::Large;

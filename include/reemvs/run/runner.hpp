@@ -10,48 +10,26 @@
 #include <vector>
 
 #include "reemvs/perception/observation.hpp"
+#include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
+#include "reemvs/sim/mujoco.hpp"
 
 namespace reemvs {
 
 enum class RunStatus { Converged, Timeout, Lost, Fault };
-const char* toString(RunStatus s);
-
-// One control cycle, as recorded in trace.csv.
-struct TraceRow {
-  double t = 0;
-  Vec6 e = Vec6::Zero();     // hand error (controller's)
-  bool hand_active = false;  // the hand controller produced a command this cycle
-  Vec2 gaze_e = Vec2::Zero();    // normalised
-  Vec2 gaze_e_px = Vec2::Zero(); // px
-  bool gaze_active = false;
-  VecX q_true, q_meas, qdot_cmd;  // all joints
-  double blend = 0;
-  VecX jla;                       // per joint (0 for joints outside the hand task)
-  double hand_scale = 1, gaze_scale = 1;
-  MarkerStatus hand_status = MarkerStatus::Lost, object_status = MarkerStatus::Lost;
-  double true_err_t = 0, true_err_r = 0;  // ground truth hand error against the goal
-  double belief_offset_t = 0;     // m, |believed - true| hand-marker position (calibration error seen by the robot)
-  double hand_margin_px = 0, object_margin_px = 0;  // from the last detection (negative: not seen)
-  bool both_visible = false;      // both markers detected in this cycle's image
-};
-
-struct StageTimes {
-  double physics = 0, motors = 0, render = 0, readback = 0, detection = 0, control = 0, recording = 0, video = 0;
-  // On the video's worker thread, concurrent with the loop, not part of the
-  // loop's sum: the external view (render, trail) and the H.264 encoder.
-  double video_external = 0, video_encode = 0;
-  // A pipelined camera (RunOptions::pipelined_camera): render and readback
-  // above are then on the camera's thread, concurrent with the loop, and this
-  // is the loop's wait for images not yet rendered when due.
-  double camera_wait = 0;
-};
+inline constexpr EnumName<RunStatus> kRunStatusNames[] = {{RunStatus::Converged, "converged"},
+                                                          {RunStatus::Timeout, "timeout"},
+                                                          {RunStatus::Lost, "lost"},
+                                                          {RunStatus::Fault, "fault"}};
+constexpr const auto& enumNames(RunStatus) { return kRunStatusNames; }
+inline const char* toString(RunStatus s) { return nameOf(s); }
 
 struct RunResult {
   RunStatus status = RunStatus::Timeout;
   std::string message;
   double sim_time_s = 0, wall_time_s = 0;
-  // wall_time_s = setup_time_s (model, renderer, video writer) + loop_time_s
+  // wall_time_s = setup_time_s (the rig: world, GL contexts, video writer; not
+  // compiling the model, which runScenario(model, ...) is given) + loop_time_s
   // (the stepping loop) + closing the video.
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
@@ -75,6 +53,12 @@ struct RunOptions {
   std::function<void(double, double, double, double)> progress;
 };
 
+// Runs s on `model`, compiled from s.modelPath() and checked against s
+// (checkScenarioAgainstModel) by the caller: a sweep or a benchmark compiles
+// it once for many runs.  The world steps its own copy at s.timestep_s; the
+// controllers' nominal model is `model` as compiled.
+RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions& opt = {});
+// The same, compiling and checking the model first.
 RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 
 // What a scenario asks of its model, checked before anything runs or is

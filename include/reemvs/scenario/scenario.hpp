@@ -20,8 +20,12 @@
 
 namespace reemvs {
 
-enum class PerceptionMode { Aruco, Ideal };
+// Where the hand task's error comes from: both markers seen (the servo), or
+// the kinematic model and one look at the object (the open-loop baseline).
 enum class HandErrorSource { Vision, Kinematic };
+inline constexpr EnumName<HandErrorSource> kHandErrorSourceNames[] = {{HandErrorSource::Vision, "vision"},
+                                                                      {HandErrorSource::Kinematic, "kinematic"}};
+constexpr const auto& enumNames(HandErrorSource) { return kHandErrorSourceNames; }
 
 struct CameraConfig {
   std::string name = "head_camera";

@@ -10,7 +10,8 @@
 // view fovy over H rows, square pixels:  fy = fx = (H/2) / tan(fovy/2).  In
 // OpenCV's pixel convention the centre of pixel (u, v) is at integer (u, v),
 // so the optical axis falls at cx = (W-1)/2, cy = (H-1)/2 (tested against
-// rendered spheres in tests/sim/renderer_test.cpp).
+// rendered spheres: Renderer.SphereCentroidMatchesTheCameraModel in
+// tests/perception/perception_test.cpp).
 #include <mujoco/mujoco.h>
 
 #include <opencv2/core.hpp>

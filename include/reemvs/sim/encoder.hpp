@@ -18,8 +18,11 @@ class MeasuredJoints {
  public:
   const VecX& q() const { return q_; }
   double stamp() const { return stamp_; }
-  // For tests and the kinematic-only loop, where the "encoder" is exact by construction.
-  static MeasuredJoints exact(const VecX& q, double stamp) { return MeasuredJoints(q, stamp); }
+  // Readings from encoders outside this simulator: a real robot's, another
+  // simulator's (a program that embeds the controllers), or a test's.  Inside
+  // reemvs's loop only Encoders::read makes them from the true joints; grep
+  // fromReadings lists every other use.
+  static MeasuredJoints fromReadings(const VecX& q, double stamp) { return MeasuredJoints(q, stamp); }
 
  private:
   friend class Encoders;

@@ -25,7 +25,8 @@ struct MotorGains {
 
 struct MotorLoopParams {
   // Defaults chosen for a critically damped-looking 1 kHz loop on the
-  // model's armatures; see tests/sim/motor_loop_test.cpp for the measured step response.
+  // model's armatures; MotorLoops.VelocityStepRiseTimeAndTorqueWithinEffort in
+  // tests/sim/model_test.cpp measures the step response.
   MotorGains torso{3000.0, 0.0};
   MotorGains arm{400.0, 0.0};
   MotorGains head{40.0, 0.0};

@@ -17,7 +17,6 @@ class World {
   explicit World(ModelPtr model);
 
   const mjModel& model() const { return *model_; }
-  const ModelPtr& modelPtr() const { return model_; }
   const Robot& robot() const { return robot_; }
   const mjData& data() const { return *data_; }
   // Mutable access for the motor loops (ctrl) and the renderer (mjv_updateScene).
@@ -41,7 +40,7 @@ class World {
   // no-op until the next step).  The pose accessors below call it; call it
   // before rendering data().  The physics does not depend on it: the next
   // step recomputes everything from qpos.
-  void syncPositions() const;
+  void syncPositions() { refreshPositions(); }
 
   // Ground truth.
   VecX trueJointPositions() const { return robot_.jointPositions(*data_); }
@@ -50,6 +49,10 @@ class World {
   Pose bodyWorldPose(int body_id) const;
 
  private:
+  // The const accessors read positions through this cache: it recomputes
+  // mjData's derived positions (never the state: qpos, qvel, time) once per
+  // step, so a const World answers for the current qpos.
+  void refreshPositions() const;
   ModelPtr model_;
   Robot robot_;
   DataPtr data_;

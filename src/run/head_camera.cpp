@@ -1,0 +1,98 @@
+#include "head_camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/sim/camera.hpp"
+#include "stopwatch.hpp"
+
+namespace reemvs {
+
+HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, bool need_images)
+    : m_(m),
+      s_(s),
+      cam_(requireId(m, mjOBJ_CAMERA, s.camera.name)),
+      K_(intrinsicsFromModel(m, cam_, s.camera.width, s.camera.height)),
+      hand_spec_(handMarkerSpec(m)),
+      object_spec_(objectMarkerSpec(m)),
+      hand_site_(requireId(m, mjOBJ_SITE, hand_spec_.site)),
+      object_site_(requireId(m, mjOBJ_SITE, object_spec_.site)),
+      frame_every_(std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s))),
+      latency_steps_(std::lround(s.camera.latency_s / s.timestep_s)),
+      aruco_(K_, hand_spec_, object_spec_),
+      ideal_(K_, hand_spec_, object_spec_, s.perception.ideal, s.seed) {
+  const bool aruco = s.perception.mode == PerceptionMode::Aruco;
+  // The image of a frame is due latency_steps after its capture: with one
+  // step or more, it can be rendered meanwhile on a thread of its own.
+  if (may_pipeline && !need_images && aruco && latency_steps_ >= 1) {
+    const int in_flight = static_cast<int>((latency_steps_ + frame_every_ - 1) / frame_every_) + 1;
+    worker_ = std::make_unique<CameraWorker>(m, cam_, cv::Size(s.camera.width, s.camera.height), s.camera.render,
+                                             in_flight + 1);
+  } else if (aruco || need_images) {
+    renderer_ = std::make_unique<OffscreenRenderer>(m);
+  }
+}
+
+void HeadCamera::maskHidden(Observations& ob, double stamp) const {
+  for (const auto& e : s_.events) {
+    if (e.type != "hide_marker" || stamp < e.start_s || stamp >= e.end_s) continue;
+    MarkerObservation& o = e.marker == "hand" ? ob.hand : ob.object;
+    o.detected = false;
+    o.status = MarkerStatus::Lost;
+  }
+}
+
+const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, StageTimes& st) {
+  ++frames_;
+  if (worker_) {
+    worker_->submit(world.data());  // observed when due, in arrived()
+    pending_.push_back({k + latency_steps_, t, {}});
+    return nullptr;
+  }
+  last_ = Capture{};
+  if (renderer_) {
+    last_.image = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
+    st.render += renderer_->lastDrawSeconds();
+    st.readback += renderer_->lastReadbackSeconds();
+  }
+  if (s_.perception.mode == PerceptionMode::Aruco) {
+    const auto t1 = Clock::now();
+    last_.observations = aruco_.detect(*last_.image, t);
+    st.detection += since(t1);
+  } else {
+    const Pose cMw = opticalCameraPose(world.data(), cam_).inverse();
+    last_.observations = ideal_.observe(cMw * world.siteWorldPose(hand_site_), cMw * world.siteWorldPose(object_site_), t);
+  }
+  maskHidden(last_.observations, t);
+  pending_.push_back({k + latency_steps_, t, last_.observations});
+  return &last_;
+}
+
+std::optional<Observations> HeadCamera::arrived(long k, StageTimes& st) {
+  std::optional<Observations> out;
+  while (!pending_.empty() && pending_.front().due <= k) {
+    Pending& f = pending_.front();
+    if (worker_) {
+      const cv::Mat& img = worker_->oldest();
+      const auto t1 = Clock::now();
+      f.ob = aruco_.detect(img, f.stamp);
+      st.detection += since(t1);
+      worker_->release();
+      maskHidden(f.ob, f.stamp);
+    }
+    out = f.ob;
+    pending_.pop_front();
+  }
+  return out;
+}
+
+void HeadCamera::finish(StageTimes& st) {
+  if (!worker_) return;
+  worker_->stop();
+  st.render = worker_->renderSeconds();
+  st.readback = worker_->readbackSeconds();
+  st.camera_wait = worker_->waitSeconds();
+}
+
+}  // namespace reemvs

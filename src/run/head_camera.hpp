@@ -1,0 +1,83 @@
+#pragma once
+// The head camera and perception as one stage of the loop: a frame is
+// captured every 1/rate_hz of simulated time, and its observations arrive
+// camera.latency_s later, masked by the scenario's hide_marker events.  One
+// capture/arrived path whether the image is rendered in the loop or, with a
+// latency of a physics step or more (ArUco, no video), on a thread of its own
+// (CameraWorker) meanwhile: detection stays on the loop's thread, in frame
+// order, so the trace is the same either way.
+//
+// This stage is the simulated sensor: it reads the true world (to render, or,
+// for ideal perception, to take the true marker poses), and hands on only
+// observations.
+#include <deque>
+#include <memory>
+#include <optional>
+
+#include "camera_worker.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/run/recorder.hpp"
+#include "reemvs/scenario/scenario.hpp"
+#include "reemvs/sim/renderer.hpp"
+#include "reemvs/sim/world.hpp"
+
+namespace reemvs {
+
+class HeadCamera {
+ public:
+  // What a frame captured in the loop gave at once (for the video).
+  struct Capture {
+    const cv::Mat* image = nullptr;  // null with ideal perception and no video
+    Observations observations;
+  };
+
+  // may_pipeline: the run allows the camera's own thread; need_images: images
+  // are wanted in the loop (the video) even with ideal perception.
+  HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, bool need_images);
+
+  bool pipelined() const { return worker_ != nullptr; }
+  const CameraIntrinsics& intrinsics() const { return K_; }
+  int id() const { return cam_; }
+  int frames() const { return frames_; }
+  // A frame is captured at step k.
+  bool due(long k) const { return k % frame_every_ == 0; }
+
+  // Captures frame k (time t) of the world, whose positions must be current
+  // (World::syncPositions).  In the loop: renders and observes it now and
+  // returns what that gave; pipelined: hands it to the camera's thread and
+  // returns null.
+  const Capture* capture(long k, double t, World& world, StageTimes& st);
+  // The observations of the newest frame whose latency has passed by step k,
+  // if one arrived (each frame arrives once, in order).
+  std::optional<Observations> arrived(long k, StageTimes& st);
+  // Stops the camera's thread and adds its totals to st.
+  void finish(StageTimes& st);
+
+ private:
+  void maskHidden(Observations& ob, double stamp) const;
+
+  const mjModel& m_;
+  const Scenario& s_;
+  int cam_;
+  CameraIntrinsics K_;
+  MarkerSpec hand_spec_, object_spec_;
+  int hand_site_, object_site_;
+  long frame_every_, latency_steps_;
+  std::unique_ptr<CameraWorker> worker_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
+  ArucoPerception aruco_;
+  IdealPerception ideal_;
+  // Frames waiting for their latency: due step, capture time, observations
+  // (made at capture, or when due from the camera thread's image).
+  struct Pending {
+    long due;
+    double stamp;
+    Observations ob;
+  };
+  std::deque<Pending> pending_;
+  Capture last_;
+  int frames_ = 0;
+};
+
+}  // namespace reemvs

@@ -1,0 +1,36 @@
+#include "reemvs/run/recorder.hpp"
+
+namespace reemvs {
+
+TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) const {
+  TraceRow row;
+  row.t = in.t;
+  row.q_true = q_true;
+  row.q_meas = in.joints.q();
+  row.qdot_cmd = out.qdot;
+  row.jla = out.jla;
+  const MarkerObservation& hand = in.markers.hand;
+  const MarkerObservation& object = in.markers.object;
+  row.hand_status = hand.status;
+  row.object_status = object.status;
+  row.both_visible = in.fresh_image && hand.detected && object.detected;
+  row.hand_margin_px = hand.detected ? borderMargin(hand.corners, width_, height_) : -1;
+  row.object_margin_px = object.detected ? borderMargin(object.corners, width_, height_) : -1;
+  row.e = out.e;
+  row.blend = out.blend;
+  row.hand_scale = out.hand_scale;
+  row.hand_active = out.hand_active;
+  row.gaze_e = out.gaze_e;
+  row.gaze_e_px = out.gaze_e_px;
+  row.gaze_scale = out.gaze_scale;
+  row.gaze_active = out.gaze_active;
+  // Ground truth, for the record only.
+  const Pose wMm_true = truth.siteWorldPose(hand_site_);
+  const Pose mstarMm_true = (truth.siteWorldPose(object_site_) * oMmstar_).inverse() * wMm_true;
+  row.true_err_t = mstarMm_true.translation().norm();
+  row.true_err_r = rotationAngle(mstarMm_true.linear());
+  row.belief_offset_t = (out.wMm_believed.translation() - wMm_true.translation()).norm();
+  return row;
+}
+
+}  // namespace reemvs
