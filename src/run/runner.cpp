@@ -126,6 +126,22 @@ std::string caption(double t, const std::vector<TraceRow>& trace) {
   return buf;
 }
 
+// Per joint: the velocity bound of the controller that owns it (0: none).
+VecX velocityBounds(const Scenario& s, int n) {
+  VecX b = VecX::Zero(n);
+  if (s.hand.enabled)
+    for (int j : s.hand.params.joints.indices()) b[j] = s.hand.params.max_velocity;
+  if (s.gaze.enabled)
+    for (int j : s.gaze.params.joints.indices()) b[j] = s.gaze.params.max_velocity;
+  return b;
+}
+
+// A run that timed out with a marker lost in its last cycle ended lost.
+bool endedLost(const std::vector<TraceRow>& trace) {
+  return !trace.empty() &&
+         (trace.back().hand_status == MarkerStatus::Lost || trace.back().object_status == MarkerStatus::Lost);
+}
+
 }  // namespace
 
 RunResult runScenario(const Scenario& s, const RunOptions& opt) {
@@ -142,11 +158,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   const int n = world.robot().size();
   res.lower = world.robot().lower();
   res.upper = world.robot().upper();
-  res.velocity_bounds = VecX::Zero(n);
-  if (s.hand.enabled)
-    for (int j : s.hand.params.joints.indices()) res.velocity_bounds[j] = s.hand.params.max_velocity;
-  if (s.gaze.enabled)
-    for (int j : s.gaze.params.joints.indices()) res.velocity_bounds[j] = s.gaze.params.max_velocity;
+  res.velocity_bounds = velocityBounds(s, n);
   res.camera_pipelined = rig.camera.pipelined();
 
   const double dt = s.timestep_s;
@@ -230,12 +242,9 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
     }
     res.sim_time_s = t;
   }
-  if (res.status == RunStatus::Timeout && !res.trace.empty()) {
-    const TraceRow& last = res.trace.back();
-    if (last.hand_status == MarkerStatus::Lost || last.object_status == MarkerStatus::Lost) {
-      res.status = RunStatus::Lost;
-      res.message = "a marker was lost at the end of the run";
-    }
+  if (res.status == RunStatus::Timeout && endedLost(res.trace)) {
+    res.status = RunStatus::Lost;
+    res.message = "a marker was lost at the end of the run";
   }
   res.frames = rig.camera.frames();
   rig.camera.finish(res.stages);

@@ -29,6 +29,7 @@ constexpr double kSecondCameraOffset = 0.07;     // m, about REEM's stereo basel
 fs::path modelsWithSecondCamera() {
   const fs::path dir = fs::temp_directory_path() / ("reemvs_second_camera_" + std::to_string(::getpid()));
   fs::remove_all(dir);
+  fs::create_directories(dir);
   fs::copy(fs::path(kSourceDir) / "models", dir / "models", fs::copy_options::recursive);
   const fs::path robot = dir / "models" / "reem_upper_body.xml";
   std::ifstream in(robot);
