@@ -38,7 +38,7 @@ configure_file(include/reemvs/core/version.hpp.in
 # --- The library ---------------------------------------------------------
 file(GLOB_RECURSE REEMVS_LIB_SOURCES CONFIGURE_DEPENDS
      src/core/*.cpp src/sim/*.cpp src/perception/*.cpp src/control/*.cpp
-     src/scenario/*.cpp src/run/*.cpp)
+     src/scenario/*.cpp src/run/*.cpp src/campaign/*.cpp)
 add_library(reemvs_lib STATIC ${REEMVS_LIB_SOURCES})
 set_target_properties(reemvs_lib PROPERTIES OUTPUT_NAME reemvs)
 target_include_directories(reemvs_lib PUBLIC include "${CMAKE_CURRENT_BINARY_DIR}/generated")

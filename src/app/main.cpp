@@ -3,6 +3,8 @@
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
 //   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE]
+//   reemvs sweep CAMPAIGN.yaml [--out DIR] [--jobs N] [--perception aruco|ideal] [--set KEY=VALUE ...] [--emit-jobs]
+//   reemvs report DIR [--no-plots]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -11,10 +13,13 @@
 #include <vector>
 #include <unistd.h>
 
+#include "reemvs/campaign/report.hpp"
+#include "reemvs/campaign/sweep.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
 #include "reemvs/run/outputs.hpp"
+#include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -31,43 +36,11 @@ int runCommand(const std::string& file, const std::vector<std::string>& sets, st
   // Compiled and checked once, before anything is written.
   const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
   reemvs::checkScenarioAgainstModel(s, *model);
-  reemvs::RunDirectory dir(out);
-  reemvs::writeFileAtomic(dir.path() / "scenario.resolved.yaml", reemvs::toYaml(s));
-  reemvs::RunOptions opt;
-  opt.video = video;
-  opt.video_path = dir.path() / "video.mp4";
-  const bool tty = isatty(STDERR_FILENO);
-  if (!quiet) {
-    opt.progress = [tty](double t, double T, double en, double rtf) {
-      if (tty) {
-        const int w = 30, f = static_cast<int>(w * t / T);
-        std::fprintf(stderr, "\r[%-*.*s] %6.2f / %.1f s  rtf %5.2f  |e| %.4f", w, f, "##############################", t, T,
-                     rtf, en);
-      } else {
-        std::fprintf(stderr, "t %.2f / %.1f s  rtf %.2f  |e| %.4f\n", t, T, rtf, en);
-      }
-    };
-  }
-  const reemvs::RunResult r = reemvs::runScenario(model, s, opt);
-  if (!quiet && tty) std::fprintf(stderr, "\n");
-  reemvs::writeFileAtomic(dir.path() / "trace.csv", reemvs::traceCsv(r, s));
-  const auto metrics = reemvs::computeMetrics(r, s);
-  reemvs::writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
-  if (!no_plots) {
-    const std::string cmd = std::string("/usr/bin/python3 '") + reemvs::kSourceDir + "/tools/plot_run.py' '" + dir.path().string() +
-                            "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0 && !quiet) std::fprintf(stderr, "reemvs: plots failed (tools/plot_run.py)\n");
-  }
-  dir.commit();
-  if (!quiet) {
-    std::printf("status %s  true error %.2f mm %.3f deg  vision error %.2f mm  rtf %.2f\n",
-                metrics["status"].get<std::string>().c_str(), 1000 * metrics["final_true_error_t_m"].get<double>(),
-                metrics["final_true_error_r_rad"].get<double>() * 180 / M_PI,
-                1000 * metrics["final_vision_error_t_m"].get<double>(), metrics["real_time_factor"].get<double>());
-    if (!r.message.empty()) std::printf("%s\n", r.message.c_str());
-    std::printf("outputs in %s\n", dir.path().string().c_str());
-  }
-  return r.status == reemvs::RunStatus::Converged ? 0 : 1;
+  reemvs::RunDirectoryOptions o;
+  o.video = video;
+  o.quiet = quiet;
+  o.plots = !no_plots;
+  return reemvs::runToDirectory(model, s, out, o);
 }
 
 }  // namespace
@@ -109,6 +82,28 @@ int main(int argc, char** argv) {
   std::vector<std::string> bench_sets;
   bench->add_option("--set", bench_sets, "override a scenario key (repeatable)");
 
+  std::string sweep_file, sweep_out, sweep_perception;
+  int sweep_jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  int sweep_raster = 0;
+  bool sweep_emit = false, sweep_quiet = false;
+  std::vector<std::string> sweep_sets;
+  auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
+  sweep->add_option("campaign", sweep_file, "campaign YAML file")->required();
+  sweep->add_option("--out", sweep_out, "campaign directory (default campaigns/<campaign name>)");
+  sweep->add_option("--jobs,-j", sweep_jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--perception", sweep_perception, "perception mode of every draw")->check(CLI::IsMember({"aruco", "ideal"}));
+  sweep->add_option("--set", sweep_sets, "override a scenario key in every draw (repeatable)");
+  sweep->add_flag("--emit-jobs", sweep_emit, "write the draws, jobs.txt and slurm_array.sh, and run nothing");
+  sweep->add_option("--raster-threads", sweep_raster,
+                    "LP_NUM_THREADS per worker (default: cores / jobs with more than one job)")->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--quiet", sweep_quiet, "no progress");
+
+  std::string report_dir;
+  bool report_no_plots = false;
+  auto* report = app.add_subcommand("report", "aggregate a campaign directory's finished runs");
+  report->add_option("dir", report_dir, "campaign directory (the --out of reemvs sweep)")->required();
+  report->add_flag("--no-plots", report_no_plots, "skip tools/plot_campaign.py");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -134,6 +129,41 @@ int main(int argc, char** argv) {
       const auto b = reemvs::runBenchmark(s, bo);
       std::cout << reemvs::benchTable(b);
       if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");
+      return 0;
+    }
+    if (*sweep) {
+      reemvs::Campaign c = reemvs::loadCampaign(sweep_file);
+      reemvs::SweepOptions so;
+      so.out = sweep_out.empty() ? std::filesystem::path("campaigns") / c.name : std::filesystem::path(sweep_out);
+      so.jobs = sweep_jobs;
+      so.sets = sweep_sets;
+      if (!sweep_perception.empty()) so.sets.push_back("perception.mode=" + sweep_perception);
+      so.emit_jobs = sweep_emit;
+      so.progress = !sweep_quiet;
+      so.raster_threads = sweep_raster;
+      so.executable = std::filesystem::canonical("/proc/self/exe");
+      const reemvs::SweepResult r = reemvs::runSweep(c, so);
+      if (!sweep_quiet) {
+        if (sweep_emit)
+          std::printf("%d runs written; jobs in %s/jobs.txt and %s/slurm_array.sh\n", r.runs, so.out.c_str(), so.out.c_str());
+        else
+          std::printf("%d runs: %d run now (%d successes, %d crash, %d hung), %d already done; %.1f s\n"
+                      "report: reemvs report %s\n",
+                      r.runs, r.ran, r.successes, r.crashed, r.hung, r.skipped, r.wall_s, so.out.c_str());
+      }
+      return 0;
+    }
+    if (*report) {
+      const reemvs::CampaignReport rep = reemvs::reportCampaign(report_dir);
+      reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.json", rep.summary.dump(2) + "\n");
+      reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
+      std::cout << rep.table;
+      if (!report_no_plots) {
+        const std::string cmd = std::string("/usr/bin/python3 '") + reemvs::kSourceDir + "/tools/plot_campaign.py' '" +
+                                report_dir + "' > /dev/null 2>&1";
+        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
+        else std::cout << "plots in " << report_dir << "/plots\n";
+      }
       return 0;
     }
     if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots);

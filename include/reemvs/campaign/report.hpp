@@ -1,0 +1,56 @@
+#pragma once
+// What a campaign's runs amount to (`reemvs report DIR`): each run's outcome
+// class from its files alone, whichever engine ran it, and the campaign's
+// success rate with its 95 % Wilson interval, counts by class, medians and
+// p95, and the success rate per bin of each factor.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "reemvs/campaign/campaign.hpp"
+
+namespace reemvs {
+
+// One class per run.  Success is defined here and nowhere else (see classify).
+enum class Outcome { Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Crash, Hung, Missing };
+inline constexpr EnumName<Outcome> kOutcomeNames[] = {
+    {Outcome::Success, "success"},   {Outcome::Timeout, "timeout"},         {Outcome::Lost, "lost"},
+    {Outcome::Fault, "fault"},       {Outcome::JointLimit, "joint_limit"},  {Outcome::VelocityBound, "velocity_bound"},
+    {Outcome::Inaccurate, "inaccurate"}, {Outcome::Crash, "crash"},         {Outcome::Hung, "hung"},
+    {Outcome::Missing, "missing"}};
+constexpr const auto& enumNames(Outcome) { return kOutcomeNames; }
+
+// A run's class from its metrics.json: a run that did not converge is its
+// status (timeout, lost, fault); a converged run is a success when every joint
+// stayed strictly inside its limits (min_joint_limit_margin > 0), no command
+// exceeded its velocity bound (peak_velocity_ratio <= 1) and the true final
+// error is within the criteria, else the first of joint_limit,
+// velocity_bound, inaccurate that it fails.
+Outcome classify(const nlohmann::json& metrics, const SuccessCriteria& c);
+std::string successDefinition(const SuccessCriteria& c);
+
+// The outcome of run `id` under a campaign directory, from its files:
+// outcome.json (crash, hung: written by the local pool), out/metrics.json
+// (a finished run), out/INCOMPLETE without metrics (a run that died: crash),
+// or nothing (missing).
+struct RunRecord {
+  std::string id;
+  Outcome outcome = Outcome::Missing;
+  nlohmann::json metrics;  // null unless the run finished
+  std::string detail;      // crash: the signal or exit code
+};
+RunRecord readRun(const std::filesystem::path& campaign_dir, const std::string& id, const SuccessCriteria& c);
+
+// 95 % Wilson score interval of k successes in n trials ([0, 1] for n = 0).
+std::pair<double, double> wilsonInterval(int k, int n);
+
+struct CampaignReport {
+  nlohmann::ordered_json summary;  // summary.json
+  std::string csv;                 // summary.csv: one row per run, factors then metrics
+  std::string table;               // what a user reads
+};
+// Reads DIR/campaign.json (written by `reemvs sweep`) and whatever runs have
+// finished.  Throws InputError if DIR is not a campaign directory.
+CampaignReport reportCampaign(const std::filesystem::path& dir);
+
+}  // namespace reemvs

@@ -1,0 +1,270 @@
+#include "reemvs/campaign/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "reemvs/core/errors.hpp"
+
+namespace reemvs {
+
+namespace {
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
+// Numeric factors are reported in this many equal-width bins over their drawn range.
+constexpr int kFactorBins = 4;
+
+nlohmann::json readJson(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  if (!f) return nullptr;
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+double number(const nlohmann::json& j, const char* key, double def = NAN) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : def;
+}
+
+std::string fmt(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const size_t k = std::min(i + 1, v.size() - 1);
+  return v[i] + (pos - i) * (v[k] - v[i]);
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+
+std::string valueText(const nlohmann::json& v) {
+  if (v.is_number()) return fmt(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+}  // namespace
+
+Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
+  const std::string status = m.value("status", "");
+  if (status == "timeout") return Outcome::Timeout;
+  if (status == "lost") return Outcome::Lost;
+  if (status != "converged") return Outcome::Fault;
+  if (!(number(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
+  if (!(number(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;
+  if (!(number(m, "final_true_error_t_m") <= c.true_error_t_m) ||
+      !(number(m, "final_true_error_r_rad") <= c.true_error_r_deg * M_PI / 180.0))
+    return Outcome::Inaccurate;
+  return Outcome::Success;
+}
+
+std::string successDefinition(const SuccessCriteria& c) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "converged; true final error <= %g m and <= %g deg; every joint strictly inside its limits "
+                "(min_joint_limit_margin > 0); peak_velocity_ratio <= 1",
+                c.true_error_t_m, c.true_error_r_deg);
+  return buf;
+}
+
+RunRecord readRun(const std::filesystem::path& dir, const std::string& id, const SuccessCriteria& c) {
+  RunRecord r;
+  r.id = id;
+  const auto run = dir / "runs" / id;
+  const nlohmann::json outcome = readJson(run / "outcome.json");
+  if (outcome.is_object()) {
+    const auto o = enumFromName<Outcome>(outcome.value("status", ""));
+    if (o) {
+      r.outcome = *o;
+      r.detail = outcome.value("detail", "");
+      return r;
+    }
+  }
+  const bool incomplete = std::filesystem::exists(run / "out" / "INCOMPLETE");
+  const nlohmann::json m = readJson(run / "out" / "metrics.json");
+  if (m.is_object() && !incomplete) {
+    r.metrics = m;
+    r.outcome = classify(m, c);
+  } else if (incomplete || std::filesystem::exists(run / "out")) {
+    r.outcome = Outcome::Crash;  // started, never completed its outputs
+    r.detail = "outputs incomplete";
+  }
+  return r;
+}
+
+std::pair<double, double> wilsonInterval(int k, int n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double p = double(k) / n, z2 = kZ95 * kZ95;
+  const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+  const double half = kZ95 * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1.0 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+CampaignReport reportCampaign(const std::filesystem::path& dir) {
+  const nlohmann::json c = readJson(dir / "campaign.json");
+  if (!c.is_object() || !c.contains("runs"))
+    throw InputError((dir / "campaign.json").string(), "", 0, "not a campaign directory (no campaign.json: run `reemvs sweep` first)");
+  SuccessCriteria crit;
+  crit.true_error_t_m = c["success"]["true_error_t_m"].get<double>();
+  crit.true_error_r_deg = c["success"]["true_error_r_deg"].get<double>();
+
+  // Factor columns, in the order the draws list them.
+  std::vector<std::string> columns;
+  for (const auto& run : c["runs"])
+    for (const auto& [k, v] : run["values"].items())
+      if (std::find(columns.begin(), columns.end(), k) == columns.end()) columns.push_back(k);
+  const char* metric_keys[] = {"time_to_converge_s",      "final_true_error_t_m",  "final_true_error_r_rad",
+                               "final_vision_error_t_m",  "min_joint_limit_margin", "peak_velocity_ratio",
+                               "markers_visible_fraction", "gaze_peak_error_px",    "sim_time_s"};
+
+  std::vector<RunRecord> records;
+  std::map<Outcome, int> counts;
+  int finished = 0, successes = 0;
+  std::vector<double> ttc, err_t, err_r;
+  double wall = 0, setup = 0;
+  std::ostringstream csv;
+  csv << "id,outcome,success";
+  for (const auto& k : columns) csv << ',' << csvField(k);
+  for (const char* k : metric_keys) csv << ',' << k;
+  csv << ",min_joint_limit_margin_joint\n";
+  for (const auto& run : c["runs"]) {
+    RunRecord r = readRun(dir, run["id"].get<std::string>(), crit);
+    ++counts[r.outcome];
+    if (r.outcome != Outcome::Missing) ++finished;
+    if (r.outcome == Outcome::Success) ++successes;
+    if (r.metrics.is_object()) {
+      if (r.metrics["time_to_converge_s"].is_number()) ttc.push_back(r.metrics["time_to_converge_s"].get<double>());
+      err_t.push_back(number(r.metrics, "final_true_error_t_m"));
+      err_r.push_back(number(r.metrics, "final_true_error_r_rad"));
+      wall += number(r.metrics, "wall_time_s", 0);
+      setup += number(r.metrics, "setup_time_s", 0);
+    }
+    csv << r.id << ',' << nameOf(r.outcome) << ',' << (r.outcome == Outcome::Success ? 1 : 0);
+    for (const auto& k : columns) csv << ',' << (run["values"].contains(k) ? csvField(valueText(run["values"][k])) : "");
+    for (const char* k : metric_keys) csv << ',' << (r.metrics.is_object() ? fmt(number(r.metrics, k)) : "");
+    csv << ',' << (r.metrics.is_object() ? r.metrics.value("min_joint_limit_margin_joint", "") : "") << '\n';
+    records.push_back(std::move(r));
+  }
+
+  nlohmann::ordered_json s;
+  s["campaign"] = c["name"];
+  s["runs"] = c["runs"].size();
+  s["finished"] = finished;
+  s["missing"] = counts[Outcome::Missing];
+  s["successes"] = successes;
+  s["success_rate"] = finished ? double(successes) / finished : 0.0;
+  const auto [lo, hi] = wilsonInterval(successes, finished);
+  s["success_rate_wilson95"] = {lo, hi};
+  s["success_definition"] = successDefinition(crit);
+  nlohmann::ordered_json by;
+  for (const auto& n : kOutcomeNames) by[n.name] = counts[n.value];
+  s["by_outcome"] = by;
+  const auto stat = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+  s["time_to_converge_s"] = {{"median", stat(quantile(ttc, 0.5))}, {"p95", stat(quantile(ttc, 0.95))}, {"n", ttc.size()}};
+  s["final_true_error_t_m"] = {{"median", stat(quantile(err_t, 0.5))}, {"p95", stat(quantile(err_t, 0.95))}};
+  s["final_true_error_r_rad"] = {{"median", stat(quantile(err_r, 0.5))}, {"p95", stat(quantile(err_r, 0.95))}};
+  s["run_wall_time_s"] = {{"sum", wall}, {"setup_sum", setup}, {"setup_share", wall > 0 ? setup / wall : 0.0}};
+
+  // Success rate per factor bin, over finished runs.
+  nlohmann::ordered_json per;
+  for (const auto& k : columns) {
+    std::vector<std::pair<nlohmann::json, bool>> vals;
+    for (size_t i = 0; i < records.size(); ++i)
+      if (records[i].outcome != Outcome::Missing && c["runs"][i]["values"].contains(k))
+        vals.emplace_back(c["runs"][i]["values"][k], records[i].outcome == Outcome::Success);
+    nlohmann::ordered_json bins = nlohmann::ordered_json::array();
+    const bool numeric = !vals.empty() && std::all_of(vals.begin(), vals.end(), [](const auto& v) { return v.first.is_number(); });
+    std::set<double> distinct;
+    if (numeric)
+      for (const auto& v : vals) distinct.insert(v.first.get<double>());
+    if (numeric && distinct.size() > static_cast<size_t>(kFactorBins)) {
+      const double a = *distinct.begin(), b = *distinct.rbegin();
+      std::vector<int> n(kFactorBins, 0), ok(kFactorBins, 0);
+      for (const auto& [v, good] : vals) {
+        const int i = std::min(kFactorBins - 1, static_cast<int>((v.get<double>() - a) / (b - a) * kFactorBins));
+        ++n[static_cast<size_t>(i)];
+        ok[static_cast<size_t>(i)] += good ? 1 : 0;
+      }
+      for (int i = 0; i < kFactorBins; ++i) {
+        const auto [wl, wh] = wilsonInterval(ok[static_cast<size_t>(i)], n[static_cast<size_t>(i)]);
+        bins.push_back({{"lo", a + (b - a) * i / kFactorBins}, {"hi", a + (b - a) * (i + 1) / kFactorBins},
+                        {"runs", n[static_cast<size_t>(i)]}, {"successes", ok[static_cast<size_t>(i)]},
+                        {"rate", n[static_cast<size_t>(i)] ? double(ok[static_cast<size_t>(i)]) / n[static_cast<size_t>(i)] : 0.0},
+                        {"wilson95", {wl, wh}}});
+      }
+    } else {
+      std::map<std::string, std::pair<int, int>> cat;
+      for (const auto& [v, good] : vals) {
+        auto& e = cat[valueText(v)];
+        ++e.first;
+        e.second += good ? 1 : 0;
+      }
+      for (const auto& [v, e] : cat) {
+        const auto [wl, wh] = wilsonInterval(e.second, e.first);
+        bins.push_back({{"value", v}, {"runs", e.first}, {"successes", e.second},
+                        {"rate", double(e.second) / e.first}, {"wilson95", {wl, wh}}});
+      }
+    }
+    per[k] = bins;
+  }
+  s["per_factor"] = per;
+
+  std::ostringstream t;
+  char line[256];
+  std::snprintf(line, sizeof line, "campaign %s: %d of %zu runs finished", c["name"].get<std::string>().c_str(), finished,
+                c["runs"].size());
+  t << line;
+  if (counts[Outcome::Missing]) t << " (" << counts[Outcome::Missing] << " missing: not run yet, or still running)";
+  t << "\n";
+  std::snprintf(line, sizeof line, "success %d / %d = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes, finished,
+                finished ? 100.0 * successes / finished : 0.0, 100 * lo, 100 * hi);
+  t << line << "  success: " << successDefinition(crit) << "\n";
+  t << "by outcome:";
+  for (const auto& n : kOutcomeNames)
+    if (counts[n.value]) t << "  " << n.name << " " << counts[n.value];
+  t << "\n";
+  if (!ttc.empty()) {
+    std::snprintf(line, sizeof line, "time to converge: median %.2f s, p95 %.2f s (%zu converged runs)\n",
+                  quantile(ttc, 0.5), quantile(ttc, 0.95), ttc.size());
+    t << line;
+  }
+  if (!err_t.empty()) {
+    std::snprintf(line, sizeof line, "true final error: median %.2f mm / %.3f deg, p95 %.2f mm / %.3f deg\n",
+                  1e3 * quantile(err_t, 0.5), quantile(err_r, 0.5) * 180 / M_PI, 1e3 * quantile(err_t, 0.95),
+                  quantile(err_r, 0.95) * 180 / M_PI);
+    t << line;
+  }
+  t << "success rate per factor bin (successes / finished runs):\n";
+  for (const auto& [k, bins] : per.items()) {
+    t << "  " << k << ":";
+    for (const auto& b : bins) {
+      if (b.contains("value"))
+        std::snprintf(line, sizeof line, "  %s %d/%d", b["value"].get<std::string>().c_str(), b["successes"].get<int>(),
+                      b["runs"].get<int>());
+      else
+        std::snprintf(line, sizeof line, "  [%.4g, %.4g] %d/%d", b["lo"].get<double>(), b["hi"].get<double>(),
+                      b["successes"].get<int>(), b["runs"].get<int>());
+      t << line;
+    }
+    t << "\n";
+  }
+  return {s, csv.str(), t.str()};
+}
+
+}  // namespace reemvs

@@ -1,0 +1,55 @@
+#include "reemvs/run/run_directory.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "reemvs/core/version.hpp"
+#include "reemvs/run/outputs.hpp"
+
+namespace reemvs {
+
+int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
+                   const RunDirectoryOptions& o) {
+  RunDirectory dir(out);
+  writeFileAtomic(dir.path() / "scenario.resolved.yaml", toYaml(s));
+  RunOptions opt;
+  opt.video = o.video;
+  opt.video_path = dir.path() / "video.mp4";
+  const bool tty = isatty(STDERR_FILENO);
+  if (!o.quiet && o.progress) {
+    opt.progress = [tty](double t, double T, double en, double rtf) {
+      if (tty) {
+        const int w = 30, f = static_cast<int>(w * t / T);
+        std::fprintf(stderr, "\r[%-*.*s] %6.2f / %.1f s  rtf %5.2f  |e| %.4f", w, f, "##############################", t, T,
+                     rtf, en);
+      } else {
+        std::fprintf(stderr, "t %.2f / %.1f s  rtf %.2f  |e| %.4f\n", t, T, rtf, en);
+      }
+    };
+  }
+  const RunResult r = runScenario(model, s, opt);
+  if (!o.quiet && o.progress && tty) std::fprintf(stderr, "\n");
+  writeFileAtomic(dir.path() / "trace.csv", traceCsv(r, s));
+  const auto metrics = computeMetrics(r, s);
+  writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
+  if (o.plots) {
+    const std::string cmd = std::string("/usr/bin/python3 '") + kSourceDir + "/tools/plot_run.py' '" + dir.path().string() +
+                            "' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0 && !o.quiet) std::fprintf(stderr, "reemvs: plots failed (tools/plot_run.py)\n");
+  }
+  dir.commit();
+  if (!o.quiet) {
+    std::printf("status %s  true error %.2f mm %.3f deg  vision error %.2f mm  rtf %.2f\n",
+                metrics["status"].get<std::string>().c_str(), 1000 * metrics["final_true_error_t_m"].get<double>(),
+                metrics["final_true_error_r_rad"].get<double>() * 180 / M_PI,
+                1000 * metrics["final_vision_error_t_m"].get<double>(), metrics["real_time_factor"].get<double>());
+    if (!r.message.empty()) std::printf("%s\n", r.message.c_str());
+    std::printf("outputs in %s\n", dir.path().string().c_str());
+  }
+  return r.status == RunStatus::Converged ? 0 : 1;
+}
+
+}  // namespace reemvs
