@@ -74,3 +74,8 @@ set_tests_properties(cli.bad_override_exits_2 PROPERTIES LABELS unit)
 add_test(NAME cli.progress_plain_and_quiet
          COMMAND bash -c "d=$(mktemp -d); s=${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml; $<TARGET_FILE:reemvs> run $s --perception ideal --duration 1.2 --no-plots --out $d/a > $d/a.out 2> $d/a.err; $<TARGET_FILE:reemvs> run $s --perception ideal --duration 1.2 --no-plots --quiet --out $d/b > $d/b.out 2> $d/b.err; grep -Eq '^t [0-9.]+ / 1.2 s  rtf [0-9.]+  .e. [0-9.]+$' $d/a.err && ! grep -q $'\\r' $d/a.err && grep -q '^status ' $d/a.out && test ! -s $d/b.out && test ! -s $d/b.err; r=$?; rm -rf $d; exit $r")
 set_tests_properties(cli.progress_plain_and_quiet PROPERTIES LABELS unit)
+
+# Campaigns: the reader, the draws, the report's arithmetic (unit); the three
+# engines on one small campaign, crash / hung / resume / partial report (cli).
+file(GLOB CAMPAIGN_TESTS CONFIGURE_DEPENDS campaign/*_test.cpp)
+reemvs_test(campaign_tests unit ${CAMPAIGN_TESTS})

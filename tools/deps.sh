@@ -17,6 +17,8 @@ REEMVS_PACKAGES=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy   # plots
   ffmpeg                              # ffprobe for the video test
+  parallel                            # GNU parallel: the campaign test runs jobs.txt with it
+  slurm-wlm munge                     # a single-node Slurm for the campaign test (tools/slurm_local.sh)
 )
 
 reemvs_missing_packages() {

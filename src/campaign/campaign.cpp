@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -209,11 +210,11 @@ Factor readFactor(const std::string& name, const Node& n) {
   } else if (name == "encoder_bias") {
     f.kind = Factor::Kind::EncoderBias;
     bool have_joints = false, have_value = false;
-    const Node* count = nullptr;
+    std::optional<Node> count;
     for (const auto& [k, v] : n.entries({"joints", "count", "value"})) {
       if (k == "joints") f.joints = readJoints(v), have_joints = true;
       if (k == "value") f.dist = readNumeric(v), have_value = true;
-      if (k == "count") count = &v;
+      if (k == "count") count.emplace(v);
     }
     if (!have_joints || !have_value) n.fail("expected joints and value");
     f.count = count ? static_cast<int>(count->integer(1, static_cast<long>(f.joints.size()))) : 0;

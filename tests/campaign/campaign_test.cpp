@@ -1,0 +1,204 @@
+// Campaign files (campaign/campaign.hpp): strict reading, deterministic draws,
+// samples that follow their distributions, derived factors; the report's
+// classification and interval (campaign/report.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "reemvs/campaign/campaign.hpp"
+#include "reemvs/campaign/report.hpp"
+#include "reemvs/core/errors.hpp"
+#include "reemvs/core/rng.hpp"
+#include "reemvs/core/version.hpp"
+
+using namespace reemvs;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path campaignFile() { return fs::path(kSourceDir) / "scenarios" / "campaigns" / "test_campaign.yaml"; }
+// Base given relative to the campaign file, as shipped campaigns do.
+const std::string kHead = "base: ../pregrasp.yaml\nseed: 3\ndraws: 4\n";
+
+struct Bad {
+  const char* name;
+  std::string yaml;
+  const char* key;
+  int line;
+};
+class MalformedCampaign : public ::testing::TestWithParam<Bad> {};
+}  // namespace
+
+TEST_P(MalformedCampaign, IsRejectedWithFileKeyAndLine) {
+  const Bad& b = GetParam();
+  try {
+    parseCampaign(b.yaml, campaignFile());
+    FAIL() << b.name << ": accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), b.key) << e.what();
+    EXPECT_EQ(e.line(), b.line) << e.what();
+    EXPECT_EQ(e.file(), campaignFile().string()) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, MalformedCampaign,
+    ::testing::Values(
+        Bad{"unknown_key", kHead + "drawz: 3\n", "drawz", 4},
+        Bad{"missing_base", "seed: 3\ndraws: 2\n", "", 1},
+        Bad{"base_not_found", "base: nowhere.yaml\ndraws: 2\n", "base", 1},
+        Bad{"unknown_distribution", kHead + "factors:\n  hand.lambda: {gaussian: [0.2, 0.01]}\n", "factors.hand.lambda.gaussian", 5},
+        Bad{"two_distributions", kHead + "factors:\n  hand.lambda: {uniform: [0.1, 0.2], normal: [0.2, 0.1]}\n", "factors.hand.lambda", 5},
+        Bad{"not_a_scenario_key", kHead + "factors:\n  hand.lamda: {uniform: [0.1, 0.2]}\n", "factors.hand.lamda", 5},
+        Bad{"section_not_a_leaf", kHead + "factors:\n  camera: {choice: [1, 2]}\n", "factors.camera", 5},
+        Bad{"lo_above_hi", kHead + "factors:\n  hand.lambda:\n    uniform: [0.3, 0.1]\n", "factors.hand.lambda.uniform", 6},
+        Bad{"uniform_one_bound", kHead + "factors:\n  hand.lambda: {uniform: [0.3]}\n", "factors.hand.lambda.uniform", 5},
+        Bad{"clip_on_uniform", kHead + "factors:\n  hand.lambda: {uniform: [0.1, 0.3], clip: [0, 1]}\n", "factors.hand.lambda.clip", 5},
+        Bad{"negative_std", kHead + "factors:\n  hand.lambda: {normal: [0.2, -0.1]}\n", "factors.hand.lambda.normal", 5},
+        Bad{"bias_joint", kHead + "factors:\n  encoder_bias: {joints: [knee], value: {uniform: [0, 0.01]}}\n",
+            "factors.encoder_bias.joints[0]", 5},
+        Bad{"bias_count", kHead + "factors:\n  encoder_bias: {joints: [torso_2], count: 2, value: {uniform: [0, 0.01]}}\n",
+            "factors.encoder_bias.count", 5},
+        Bad{"can_part", kHead + "factors:\n  can_on_table: {z: {uniform: [0, 1]}}\n", "factors.can_on_table.z", 5},
+        Bad{"set_not_a_key", kHead + "set:\n  hand.lamda: 0.3\n", "set.hand.lamda", 5},
+        Bad{"set_bad_value", kHead + "set:\n  hand.lambda: -1\n", "set.hand.lambda", 0},
+        Bad{"draws_zero", "base: ../pregrasp.yaml\ndraws: 0\n", "draws", 2},
+        Bad{"no_draws_no_grid", "base: ../pregrasp.yaml\n", "", 1}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+namespace {
+const std::string kDesign = kHead +
+                            "factors:\n"
+                            "  object.yaw_deg: {uniform: [20, 50]}\n"
+                            "  hand.projector: {grid: [classical, large]}\n"
+                            "  can_on_table: {x: {uniform: [0.34, 0.40]}, y: {normal: [-0.05, 0.01], clip: [-0.07, -0.03]}}\n"
+                            "  goal_turn_deg: {uniform: [-30, 30]}\n"
+                            "  start_perturbation: {joints: [arm_right_1, arm_right_4], delta: {uniform: [-0.1, 0.1]}}\n"
+                            "  encoder_bias: {joints: [torso_2, arm_right_1, arm_right_2, arm_right_4], count: 3, value: {uniform: [-0.05, 0.05]}}\n";
+std::vector<std::string> resolvedTexts(const std::string& yaml) {
+  const Campaign c = parseCampaign(yaml, campaignFile());
+  std::vector<std::string> out;
+  for (const Draw& d : makeDraws(c)) out.push_back(toYaml(drawScenario(c, d)));
+  return out;
+}
+}  // namespace
+
+TEST(Campaign, DrawsAreDeterministicAndTheSeedMatters) {
+  const auto a = resolvedTexts(kDesign), b = resolvedTexts(kDesign);
+  ASSERT_EQ(a.size(), 8u);  // 2 grid cells x 4 draws
+  EXPECT_EQ(a, b);
+  std::string other = kDesign;
+  other.replace(other.find("seed: 3"), 7, "seed: 4");
+  const auto c = resolvedTexts(other);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NE(a[i], c[i]) << i;
+  EXPECT_EQ(std::set<std::string>(a.begin(), a.end()).size(), a.size());  // every draw its own
+}
+
+TEST(Campaign, GridCellsComeFirstAndEachDrawIsOneCompleteScenario) {
+  const Campaign c = parseCampaign(kDesign, campaignFile());
+  const auto draws = makeDraws(c);
+  const Scenario base = loadScenario(c.base);
+  for (const Draw& d : draws) {
+    const Scenario s = drawScenario(c, d);
+    EXPECT_EQ(s.name, c.name + "_" + d.id);
+    EXPECT_EQ(nameOf(s.hand.params.projector.type), d.values["hand.projector"].get<std::string>());
+    EXPECT_EQ(d.values["hand.projector"].get<std::string>(), d.index < 4 ? "classical" : "large");
+    // The can on the table: x, y drawn, height kept; yaw from its own factor (later in the file wins).
+    EXPECT_EQ(s.object_position.x(), d.values["can_on_table.x"].get<double>());
+    EXPECT_EQ(s.object_position.z(), base.object_position.z());
+    // Goal turned about the object marker's z: same distance, same height, turned by the angle.
+    const Pose g0 = base.goal(), g = s.goal();
+    EXPECT_NEAR(g.translation().norm(), g0.translation().norm(), 1e-12);
+    EXPECT_NEAR(g.translation().z(), g0.translation().z(), 1e-12);
+    const double turn = std::atan2(g.translation().y(), g.translation().x()) -
+                        std::atan2(g0.translation().y(), g0.translation().x());
+    EXPECT_NEAR(std::remainder(turn, 2 * M_PI), d.values["goal_turn_deg"].get<double>() * M_PI / 180, 1e-9);
+    // The start perturbed joint by joint around the base.
+    EXPECT_NEAR(s.initial_q.at("arm_right_4"), base.initial_q.at("arm_right_4") + d.values["start.arm_right_4"].get<double>(), 1e-12);
+    // Encoder bias on exactly 3 of the 4 listed joints.
+    EXPECT_EQ(s.encoders.bias.size(), 3u);
+    for (const auto& [j, v] : s.encoders.bias) {
+      EXPECT_LE(std::abs(v), 0.05);
+      EXPECT_EQ(v, d.values["bias." + j].get<double>());
+    }
+  }
+}
+
+// 1,000 samples: the mean within 5 standard errors, every sample in range.
+TEST(Campaign, SamplesFollowTheirDistributions) {
+  constexpr int kN = 1000;
+  constexpr double kSigmas = 5.0;
+  Rng rng(11, 0);
+  Distribution u;
+  u.a = 2, u.b = 5;
+  Distribution n;
+  n.kind = Distribution::Kind::Normal, n.a = 1, n.b = 0.5;
+  Distribution clipped = n;
+  clipped.clipped = true, clipped.lo = 0.5, clipped.hi = 1.2;
+  double su = 0, lo = 1e9, hi = -1e9, sn = 0, snn = 0;
+  int at_clip = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double x = sampleNumber(u, rng);
+    su += x, lo = std::min(lo, x), hi = std::max(hi, x);
+    const double y = sampleNumber(n, rng);
+    sn += y, snn += y * y;
+    const double z = sampleNumber(clipped, rng);
+    EXPECT_GE(z, 0.5);
+    EXPECT_LE(z, 1.2);
+    at_clip += (z == 0.5 || z == 1.2) ? 1 : 0;
+  }
+  EXPECT_NEAR(su / kN, 3.5, kSigmas * 3.0 / std::sqrt(12.0 * kN));
+  EXPECT_GE(lo, 2.0);
+  EXPECT_LT(hi, 5.0);
+  EXPECT_LT(lo, 2.05);  // the range is covered
+  EXPECT_GT(hi, 4.95);
+  const double mean = sn / kN, sd = std::sqrt(snn / kN - mean * mean);
+  EXPECT_NEAR(mean, 1.0, kSigmas * 0.5 / std::sqrt(kN));
+  EXPECT_NEAR(sd, 0.5, kSigmas * 0.5 / std::sqrt(2.0 * kN));
+  // P(outside [0.5, 1.2]) = P(z < -1) + P(z > 0.4) = 0.159 + 0.345 = 0.504.
+  EXPECT_NEAR(double(at_clip) / kN, 0.504, kSigmas * std::sqrt(0.25 / kN));
+}
+
+TEST(Campaign, ChoiceDrawsEveryValueAboutEquallyOften) {
+  const Campaign c = parseCampaign(
+      "base: ../pregrasp.yaml\nseed: 9\ndraws: 600\nfactors:\n  gaze.feed_forward: {choice: [none, torso, torso_arm]}\n",
+      campaignFile());
+  std::map<std::string, int> count;
+  for (const Draw& d : makeDraws(c)) ++count[d.values["gaze.feed_forward"].get<std::string>()];
+  ASSERT_EQ(count.size(), 3u);
+  for (const auto& [v, k] : count) EXPECT_NEAR(k, 200, 5.0 * std::sqrt(600 * (1 / 3.0) * (2 / 3.0))) << v;
+}
+
+TEST(CampaignReport, WilsonIntervalsAgreeWithPublishedValues) {
+  // Wilson (1927) score interval, z = 1.96; values as tabulated by Newcombe (1998), Table I.
+  auto [a, b] = wilsonInterval(0, 10);
+  EXPECT_NEAR(a, 0.0, 1e-4);
+  EXPECT_NEAR(b, 0.2775, 1e-4);
+  std::tie(a, b) = wilsonInterval(81, 263);
+  EXPECT_NEAR(a, 0.2553, 1e-4);
+  EXPECT_NEAR(b, 0.3662, 1e-4);
+  std::tie(a, b) = wilsonInterval(15, 148);
+  EXPECT_NEAR(a, 0.0624, 1e-4);
+  EXPECT_NEAR(b, 0.1605, 1e-4);
+}
+
+TEST(CampaignReport, SuccessIsConvergedAccurateInsideLimitsAndWithinBounds) {
+  const SuccessCriteria c;
+  nlohmann::json m = {{"status", "converged"},       {"min_joint_limit_margin", 0.2},
+                      {"peak_velocity_ratio", 0.8},  {"final_true_error_t_m", 0.002},
+                      {"final_true_error_r_rad", 0.005}};
+  EXPECT_EQ(classify(m, c), Outcome::Success);
+  auto with = [&](const char* k, nlohmann::json v) {
+    nlohmann::json x = m;
+    x[k] = v;
+    return classify(x, c);
+  };
+  EXPECT_EQ(with("status", "timeout"), Outcome::Timeout);
+  EXPECT_EQ(with("status", "lost"), Outcome::Lost);
+  EXPECT_EQ(with("status", "fault"), Outcome::Fault);
+  EXPECT_EQ(with("min_joint_limit_margin", 0.0), Outcome::JointLimit);  // at the limit is not strictly inside
+  EXPECT_EQ(with("min_joint_limit_margin", -0.003), Outcome::JointLimit);
+  EXPECT_EQ(with("peak_velocity_ratio", 1.02), Outcome::VelocityBound);
+  EXPECT_EQ(with("final_true_error_t_m", 0.0051), Outcome::Inaccurate);
+  EXPECT_EQ(with("final_true_error_r_rad", 1.01 * M_PI / 180), Outcome::Inaccurate);
+}
