@@ -79,3 +79,9 @@ set_tests_properties(cli.progress_plain_and_quiet PROPERTIES LABELS unit)
 # engines on one small campaign, crash / hung / resume / partial report (cli).
 file(GLOB CAMPAIGN_TESTS CONFIGURE_DEPENDS campaign/*_test.cpp)
 reemvs_test(campaign_tests unit ${CAMPAIGN_TESTS})
+add_test(NAME cli.campaign_engines
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/check_campaign.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR} engines)
+set_tests_properties(cli.campaign_engines PROPERTIES LABELS unit TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME cli.campaign_faults
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/check_campaign.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR} faults)
+set_tests_properties(cli.campaign_faults PROPERTIES LABELS unit TIMEOUT 300)
