@@ -25,7 +25,11 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # H.264 video through libavcodec directly, for control of x264's preset (src/run/h264_writer.hpp).
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 
+include(GNUInstallDirs)
 set(REEMVS_WARNINGS -Wall -Wextra -Wpedantic)
+# __FILE__ (in OpenCV's CV_Assert, for one) relative to the source tree: the
+# built library and binary hold no path into the tree they were built from.
+add_compile_options("-fmacro-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/=")
 if(REEMVS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -34,14 +38,22 @@ endif()
 set(REEMVS_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 configure_file(include/reemvs/core/version.hpp.in
                "${CMAKE_CURRENT_BINARY_DIR}/generated/reemvs/core/version.hpp" @ONLY)
+# The source tree's path, for tests and build-tree tools only (never installed).
+configure_file(include/reemvs/core/source_dir.hpp.in
+               "${CMAKE_CURRENT_BINARY_DIR}/generated_build/reemvs/core/source_dir.hpp" @ONLY)
+# The build tree's data directory (core/data_dir.hpp): a link to the source tree.
+file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/reemvs-data" SYMBOLIC)
 
 # --- The library ---------------------------------------------------------
 file(GLOB_RECURSE REEMVS_LIB_SOURCES CONFIGURE_DEPENDS
      src/core/*.cpp src/sim/*.cpp src/perception/*.cpp src/control/*.cpp
      src/scenario/*.cpp src/run/*.cpp src/campaign/*.cpp)
 add_library(reemvs_lib STATIC ${REEMVS_LIB_SOURCES})
-set_target_properties(reemvs_lib PROPERTIES OUTPUT_NAME reemvs)
-target_include_directories(reemvs_lib PUBLIC include "${CMAKE_CURRENT_BINARY_DIR}/generated")
+set_target_properties(reemvs_lib PROPERTIES OUTPUT_NAME reemvs EXPORT_NAME reemvs POSITION_INDEPENDENT_CODE ON)
+target_include_directories(reemvs_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(reemvs_lib PRIVATE ${REEMVS_WARNINGS})
 target_link_libraries(reemvs_lib PUBLIC
   mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json
@@ -58,6 +70,44 @@ target_link_libraries(reemvs PRIVATE reemvs_lib CLI11::CLI11)
 add_executable(reemvs_make_markers tools/make_markers.cpp)
 target_compile_options(reemvs_make_markers PRIVATE ${REEMVS_WARNINGS})
 target_link_libraries(reemvs_make_markers PRIVATE reemvs_lib)
+target_include_directories(reemvs_make_markers PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated_build")
+
+# --- Install: cmake --install build --prefix P --------------------------------
+#   P/bin/reemvs; P/share/reemvs/{models,scenarios,tools/plot_*.py} (found by
+#   the binary relative to itself, core/data_dir.hpp); P/include/reemvs;
+#   P/lib/libreemvs.a and P/lib/cmake/reemvs (find_package(reemvs): reemvs::reemvs).
+install(TARGETS reemvs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS reemvs_lib EXPORT reemvsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/reemvs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/generated/reemvs/core/version.hpp"
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/reemvs/core)
+install(DIRECTORY models scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs)
+install(PROGRAMS tools/plot_run.py tools/plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs/tools)
+install(EXPORT reemvsTargets NAMESPACE reemvs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reemvs)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/reemvsConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/reemvsConfig.cmake"
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reemvs)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/reemvsConfigVersion.cmake"
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/reemvsConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/reemvsConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reemvs)
+
+# --- A Debian package: cpack -G DEB (in build/) -> reemvs_<version>_amd64.deb --
+# Depends: the shared libraries' packages as dpkg-shlibdeps finds them, plus
+# Python and matplotlib for the plots.  To build against the library, the
+# dependencies' -dev packages are needed too (Suggests).
+set(CPACK_PACKAGE_NAME reemvs)
+set(CPACK_PACKAGE_VENDOR "reemvs developers")
+set(CPACK_PACKAGE_CONTACT "reemvs developers <reemvs@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Visual servoing testbed for a simulated REEM humanoid upper body (MuJoCo, ArUco)")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libmujoco-dev, libqhull-dev, libeigen3-dev, libopencv-dev, libopencv-contrib-dev, libyaml-cpp-dev, nlohmann-json3-dev, libosmesa6-dev, libavformat-dev, libavcodec-dev, libavutil-dev, parallel, slurm-client")
+include(CPack)
 
 # --- Tests ---------------------------------------------------------------
 if(REEMVS_BUILD_TESTS)

@@ -8,6 +8,7 @@ function(reemvs_test name label)
   add_executable(${name} ${ARGN})
   target_compile_options(${name} PRIVATE ${REEMVS_WARNINGS})
   target_link_libraries(${name} PRIVATE reemvs_lib GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${CMAKE_BINARY_DIR}/generated_build")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -85,3 +86,20 @@ set_tests_properties(cli.campaign_engines PROPERTIES LABELS unit TIMEOUT 600 RUN
 add_test(NAME cli.campaign_faults
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/check_campaign.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR} faults)
 set_tests_properties(cli.campaign_faults PROPERTIES LABELS unit TIMEOUT 300)
+
+# Install and embed (README, "Install, package, embed"): the installed binary
+# runs without the source tree; find_package(reemvs) and your own controller;
+# the Debian package's files and Depends.
+add_test(NAME cli.install_and_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} install)
+set_tests_properties(cli.install_and_consumer PROPERTIES LABELS unit TIMEOUT 600)
+add_test(NAME cli.debian_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} package)
+set_tests_properties(cli.debian_package PROPERTIES LABELS unit TIMEOUT 600)
+
+# Every subcommand's --help names each option with its default; check takes --set as run does.
+add_test(NAME cli.help_complete COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_help.py $<TARGET_FILE:reemvs>)
+set_tests_properties(cli.help_complete PROPERTIES LABELS unit)
+add_test(NAME cli.check_takes_set
+         COMMAND bash -c "s=${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml; $<TARGET_FILE:reemvs> check $s --set hand.lambda=0.3 && $<TARGET_FILE:reemvs> check $s --set hand.lambda=-1 2> /dev/null; test $? -eq 2")
+set_tests_properties(cli.check_takes_set PROPERTIES LABELS unit)

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 

@@ -15,6 +15,7 @@
 
 #include "reemvs/campaign/report.hpp"
 #include "reemvs/campaign/sweep.hpp"
+#include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
@@ -55,32 +56,42 @@ int main(int argc, char** argv) {
   double duration = -1;
   long long seed = -1;
   auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
-  run->add_option("scenario", file, "scenario YAML file")->required();
+  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written).");
+  run->add_option("scenario", file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();
   std::vector<std::string> sets;
-  run->add_option("--set", sets, "override a scenario key, e.g. --set hand.projector=classical (repeatable)");
-  run->add_option("--out", out, "output directory (default runs/<scenario name>)");
-  run->add_flag("--video", video, "write video.mp4 (head camera + external view)");
-  run->add_option("--perception", perception, "override perception mode")->check(CLI::IsMember({"aruco", "ideal"}));
-  run->add_option("--duration", duration, "override the duration (s)")->check(CLI::PositiveNumber);
-  run->add_option("--seed", seed, "override the seed")->check(CLI::NonNegativeNumber);
-  run->add_flag("--quiet", quiet, "print nothing");
-  run->add_flag("--no-plots", no_plots, "skip tools/plot_run.py");
+  run->add_option("--set", sets,
+                  "KEY=VALUE: override a scenario key with a YAML value, in order, e.g. --set hand.projector=classical "
+                  "(repeatable; default: none)");
+  run->add_option("--out", out, "output directory (default: runs/<scenario name>)");
+  run->add_flag("--video", video, "also write video.mp4: head camera beside an external view (default: off)");
+  run->add_option("--perception", perception, "aruco | ideal: override perception.mode (default: the scenario's)")
+      ->check(CLI::IsMember({"aruco", "ideal"}));
+  run->add_option("--duration", duration, "simulated seconds: override stop.duration_s (default: the scenario's, 40 s)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--seed", seed, "non-negative integer: override the scenario's seed (default: the scenario's, 1)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_flag("--quiet", quiet, "print nothing (default: a progress bar on a terminal, lines otherwise)");
+  run->add_flag("--no-plots", no_plots, "skip plots/ (tools/plot_run.py; default: plots written)");
 
   std::string check_file;
-  auto* check = app.add_subcommand("check", "validate a scenario file and exit");
+  std::vector<std::string> check_sets;
+  auto* check = app.add_subcommand("check", "validate a scenario (with its overrides) against its model, and exit");
+  check->footer("Exit status: 0 valid, 2 bad input (file:line: key 'a.b': what).");
   check->add_option("scenario", check_file, "scenario YAML file")->required();
+  check->add_option("--set", check_sets, "KEY=VALUE: override a scenario key, as run does (repeatable; default: none)");
 
-  std::string bench_file = std::string(reemvs::kSourceDir) + "/scenarios/pregrasp.yaml", bench_json;
+  std::string bench_file = (reemvs::dataDir() / "scenarios" / "pregrasp.yaml").string(), bench_json;
   double bench_duration = 10.0;
   auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
-  bench->add_option("scenario", bench_file, "scenario YAML file (default scenarios/pregrasp.yaml)");
-  bench->add_option("--duration", bench_duration, "simulated seconds per configuration")->check(CLI::PositiveNumber);
-  int bench_repeat = 3;
-  bench->add_option("--repeat", bench_repeat, "rounds of the configurations, interleaved; medians are reported")
+  bench->add_option("scenario", bench_file, "scenario YAML file (default: the shipped scenarios/pregrasp.yaml)");
+  bench->add_option("--duration", bench_duration, "simulated seconds per configuration (default: 10)")
       ->check(CLI::PositiveNumber);
-  bench->add_option("--json", bench_json, "also write the figures as JSON to this file");
+  int bench_repeat = 3;
+  bench->add_option("--repeat", bench_repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--json", bench_json, "also write the figures as JSON to this file (default: none)");
   std::vector<std::string> bench_sets;
-  bench->add_option("--set", bench_sets, "override a scenario key (repeatable)");
+  bench->add_option("--set", bench_sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
 
   std::string sweep_file, sweep_out, sweep_perception;
   int sweep_jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
@@ -88,21 +99,26 @@ int main(int argc, char** argv) {
   bool sweep_emit = false, sweep_quiet = false;
   std::vector<std::string> sweep_sets;
   auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
-  sweep->add_option("campaign", sweep_file, "campaign YAML file")->required();
-  sweep->add_option("--out", sweep_out, "campaign directory (default campaigns/<campaign name>)");
+  sweep->footer("Rerunning the same command resumes: draws with results are not run again. Exit status: 0 done, 2 bad input.");
+  sweep->add_option("campaign", sweep_file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
+  sweep->add_option("--out", sweep_out, "campaign directory (default: campaigns/<campaign name>)");
   sweep->add_option("--jobs,-j", sweep_jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
-  sweep->add_option("--perception", sweep_perception, "perception mode of every draw")->check(CLI::IsMember({"aruco", "ideal"}));
-  sweep->add_option("--set", sweep_sets, "override a scenario key in every draw (repeatable)");
-  sweep->add_flag("--emit-jobs", sweep_emit, "write the draws, jobs.txt and slurm_array.sh, and run nothing");
+  sweep->add_option("--perception", sweep_perception, "aruco | ideal: perception.mode of every draw (default: the base scenario's)")
+      ->check(CLI::IsMember({"aruco", "ideal"}));
+  sweep->add_option("--set", sweep_sets, "KEY=VALUE: override a scenario key in every draw (repeatable; default: none)");
+  sweep->add_flag("--emit-jobs", sweep_emit,
+                  "write the draws, jobs.txt (GNU parallel) and slurm_array.sh (sbatch), and run nothing (default: run)");
   sweep->add_option("--raster-threads", sweep_raster,
-                    "LP_NUM_THREADS per worker (default: cores / jobs with more than one job)")->check(CLI::NonNegativeNumber);
-  sweep->add_flag("--quiet", sweep_quiet, "no progress");
+                    "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--quiet", sweep_quiet, "no progress (default: a line per finished run on stderr)");
 
   std::string report_dir;
   bool report_no_plots = false;
   auto* report = app.add_subcommand("report", "aggregate a campaign directory's finished runs");
+  report->footer("Writes DIR/summary.json, DIR/summary.csv and DIR/plots/; prints the table.");
   report->add_option("dir", report_dir, "campaign directory (the --out of reemvs sweep)")->required();
-  report->add_flag("--no-plots", report_no_plots, "skip tools/plot_campaign.py");
+  report->add_flag("--no-plots", report_no_plots, "skip DIR/plots/ (tools/plot_campaign.py; default: plots written)");
 
   try {
     app.parse(argc, argv);
@@ -116,7 +132,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*check) {
-      const auto s = reemvs::loadScenario(check_file);
+      const auto s = reemvs::loadScenario(check_file, check_sets);
       reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));
       std::cout << check_file << ": ok (" << s.name << ")\n";
       return 0;
@@ -159,7 +175,7 @@ int main(int argc, char** argv) {
       reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
       std::cout << rep.table;
       if (!report_no_plots) {
-        const std::string cmd = std::string("/usr/bin/python3 '") + reemvs::kSourceDir + "/tools/plot_campaign.py' '" +
+        const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() + "' '" +
                                 report_dir + "' > /dev/null 2>&1";
         if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
         else std::cout << "plots in " << report_dir << "/plots\n";

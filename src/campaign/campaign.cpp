@@ -294,7 +294,7 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
     } else if (k == "base") {
       c.base = std::filesystem::path(v.text());
       if (c.base.is_relative()) c.base = file.parent_path() / c.base;
-      c.base = c.base.lexically_normal();
+      c.base = std::filesystem::absolute(c.base).lexically_normal();
       if (!std::filesystem::is_regular_file(c.base)) v.fail("base scenario not found: " + c.base.string());
       have_base = true;
     } else if (k == "seed") {

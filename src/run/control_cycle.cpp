@@ -15,10 +15,10 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K) {
   return p;
 }
 
-ControlCycle::ControlCycle(ModelPtr nominal, ControlParams params)
+PaperController::PaperController(ModelPtr nominal, ControlParams params)
     : p_(std::move(params)), belief_(std::move(nominal), "arm_right_tool", "hand_marker", p_.camera) {}
 
-ControlOutput ControlCycle::step(const ControlInput& in) {
+ControlOutput PaperController::step(const ControlInput& in) {
   const int n = belief_.robot().size();
   ControlOutput out;
   out.qdot = VecX::Zero(n);
@@ -74,7 +74,6 @@ ControlOutput ControlCycle::step(const ControlInput& in) {
     out.fault = "non-finite command; robot stopped";
     return out;
   }
-  out.wMm_believed = belief_.handMarkerPose();
   return out;
 }
 

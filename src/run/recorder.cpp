@@ -2,7 +2,7 @@
 
 namespace reemvs {
 
-TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) const {
+TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) {
   TraceRow row;
   row.t = in.t;
   row.q_true = q_true;
@@ -29,7 +29,8 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   const Pose mstarMm_true = (truth.siteWorldPose(object_site_) * oMmstar_).inverse() * wMm_true;
   row.true_err_t = mstarMm_true.translation().norm();
   row.true_err_r = rotationAngle(mstarMm_true.linear());
-  row.belief_offset_t = (out.wMm_believed.translation() - wMm_true.translation()).norm();
+  belief_.update(in.joints);
+  row.belief_offset_t = (belief_.handMarkerPose().translation() - wMm_true.translation()).norm();
   return row;
 }
 

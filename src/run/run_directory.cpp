@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "reemvs/core/version.hpp"
+#include "reemvs/core/data_dir.hpp"
 #include "reemvs/run/outputs.hpp"
 
 namespace reemvs {
@@ -36,7 +36,7 @@ int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesyst
   const auto metrics = computeMetrics(r, s);
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
-    const std::string cmd = std::string("/usr/bin/python3 '") + kSourceDir + "/tools/plot_run.py' '" + dir.path().string() +
+    const std::string cmd = std::string("/usr/bin/python3 '") + (dataDir() / "tools" / "plot_run.py").string() + "' '" + dir.path().string() +
                             "' > /dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0 && !o.quiet) std::fprintf(stderr, "reemvs: plots failed (tools/plot_run.py)\n");
   }

@@ -66,10 +66,12 @@ struct Rig {
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),
         camera(world.model(), s, opt.pipelined_camera, opt.video),
         tracker(s.perception.hold_time_s),
-        control(model, controlParams(s, camera.intrinsics())),
+        control(opt.controller ? opt.controller(model, controlParams(s, camera.intrinsics()))
+                               : std::make_unique<PaperController>(model, controlParams(s, camera.intrinsics()))),
         recorder(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site),
                  requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(), s.camera.width,
-                 s.camera.height) {
+                 s.camera.height, model) {
+    if (!control) throw std::invalid_argument("RunOptions::controller made no controller");
     world.reset(s.initialQ());
     world.setObjectPose(s.objectPose());
     motors.startHolding(world.model(), world.data());
@@ -86,7 +88,7 @@ struct Rig {
   Encoders encoders;
   HeadCamera camera;
   MarkerTracker tracker;
-  ControlCycle control;
+  std::unique_ptr<Controller> control;
   Recorder recorder;
   std::unique_ptr<VideoOut> video;
 };
@@ -204,10 +206,12 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       const auto tc = Clock::now();
       const ControlInput in{t, q_meas, rig.tracker.update(have_new ? &latest : nullptr, t), have_new};
       have_new = false;
-      const ControlOutput out = rig.control.step(in);
-      if (out.fault) {
+      const ControlOutput out = rig.control->step(in);
+      const bool bad = out.fault || out.qdot.size() != n || !out.qdot.allFinite();
+      if (bad) {
+        // A fault, or a command no joint may be sent (a controller of the user's): stop the robot.
         res.status = RunStatus::Fault;
-        res.message = *out.fault;
+        res.message = out.fault ? *out.fault : "the controller's command is not finite or not one per joint; robot stopped";
         qdot_cmd.setZero();
         break;
       }

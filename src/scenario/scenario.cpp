@@ -399,7 +399,7 @@ class Writer {
     y_ << YAML::Key << key << YAML::Value << nameOf(v);
   }
   void model(const char* key, const Scenario& s) {
-    y_ << YAML::Key << key << YAML::Value << s.modelPath().lexically_normal().string();
+    y_ << YAML::Key << key << YAML::Value << std::filesystem::absolute(s.modelPath()).lexically_normal().string();
   }
   template <int N>
   void vector(const char* key, const Eigen::Matrix<double, N, 1>& v) {

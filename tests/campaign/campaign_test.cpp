@@ -10,6 +10,7 @@
 #include "reemvs/campaign/report.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/rng.hpp"
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 
 using namespace reemvs;
@@ -201,4 +202,18 @@ TEST(CampaignReport, SuccessIsConvergedAccurateInsideLimitsAndWithinBounds) {
   EXPECT_EQ(with("peak_velocity_ratio", 1.02), Outcome::VelocityBound);
   EXPECT_EQ(with("final_true_error_t_m", 0.0051), Outcome::Inaccurate);
   EXPECT_EQ(with("final_true_error_r_rad", 1.01 * M_PI / 180), Outcome::Inaccurate);
+}
+
+// The shipped campaigns read, and every one of their draws is a valid scenario.
+TEST(Campaign, ShippedCampaignsAreValidInEveryDraw) {
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(kSourceDir) / "scenarios" / "campaigns")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const Campaign c = loadCampaign(e.path());
+    const auto draws = makeDraws(c);
+    EXPECT_GE(draws.size(), 20u) << e.path();
+    for (const Draw& d : draws) EXPECT_NO_THROW(drawScenario(c, d)) << e.path() << " draw " << d.id;
+  }
+  EXPECT_GE(files, 2);
 }

@@ -9,6 +9,7 @@
 #include "reemvs/control/hand_task.hpp"
 #include "reemvs/control/pbvs.hpp"
 #include "reemvs/core/rng.hpp"
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/kinematic_model.hpp"

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 
 namespace reemvs::testing {

@@ -11,6 +11,7 @@
 
 #include "marker_rig.hpp"
 #include "reemvs/core/rng.hpp"
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/edge_refine.hpp"

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reemvs/core/joints.hpp"
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "run/render_worker.hpp"

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/control_cycle.hpp"
 #include "reemvs/run/runner.hpp"
@@ -59,7 +60,7 @@ TEST(RunScenario, TheBeliefLooksThroughTheCameraTheImagesComeFrom) {
   checkScenarioAgainstModel(s, *model);
   // The cycle's belief: the scenario's camera, not the model's first.
   World w(model);
-  const ControlCycle cycle(model, controlParams(s, intrinsicsFromModel(*model, requireId(*model, mjOBJ_CAMERA, s.camera.name),
+  const PaperController cycle(model, controlParams(s, intrinsicsFromModel(*model, requireId(*model, mjOBJ_CAMERA, s.camera.name),
                                                                         s.camera.width, s.camera.height)));
   EXPECT_EQ(cycle.belief().camera(), requireId(*model, mjOBJ_CAMERA, "head_camera_right"));
   // And closed: the open loop reaches the goal only if both agree.
@@ -70,12 +71,12 @@ TEST(RunScenario, TheBeliefLooksThroughTheCameraTheImagesComeFrom) {
   fs::remove_all(scene.parent_path().parent_path());
 }
 
-TEST(ControlCycle, CommandsNothingWhileAMarkerIsLostAndServoesWhenBothAreSeen) {
+TEST(PaperController, CommandsNothingWhileAMarkerIsLostAndServoesWhenBothAreSeen) {
   const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const ModelPtr model = loadModel(s.modelPath());
   const int cam = requireId(*model, mjOBJ_CAMERA, s.camera.name);
   const CameraIntrinsics K = intrinsicsFromModel(*model, cam, s.camera.width, s.camera.height);
-  ControlCycle cycle(model, controlParams(s, K));
+  PaperController cycle(model, controlParams(s, K));
   // Observations as the world gives them at the start pose (ideal, exact).
   World w(model);
   w.reset(s.initialQ());

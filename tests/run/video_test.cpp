@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 #include <unistd.h>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/scenario/scenario.hpp"
 

@@ -1,6 +1,7 @@
 // The REEM model against shared/reference/reem_facts.md, and the simulation core.
 #include <gtest/gtest.h>
 
+#include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/marker_layout.hpp"

@@ -2,12 +2,14 @@
 // One control cycle as data (shared/DESIGN.md, "One control cycle"), in the
 // spirit of ruckig's per-cycle input and output structs: ControlInput holds
 // only what a robot has (encoder readings, marker observations tracked over
-// time), ControlCycle holds the nominal kinematic model and the controllers'
-// parameters, and step() returns the joint velocity commands with what the
-// controllers computed, for the record.  Nothing here can reach the true
+// time); a Controller (PaperController, or yours) holds the nominal
+// kinematic model and its parameters, and step() returns the joint velocity
+// commands with what it computed, for the record.  Nothing here can reach the true
 // world: the input's types (MeasuredJoints, ObservedPose) are made only by
 // the encoders and by perception, and the nominal model is a compiled
 // mjModel the cycle owns its own data for.
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -40,7 +42,6 @@ struct ControlOutput {
   Vec2 gaze_e = Vec2::Zero();     // normalised image coordinates
   Vec2 gaze_e_px = Vec2::Zero();  // px
   double gaze_scale = 1;
-  Pose wMm_believed = Pose::Identity();  // the believed hand-marker pose (for the calibration error)
 };
 
 // The controllers' parameters: no truth in them (the scenario's object pose
@@ -54,14 +55,34 @@ struct ControlParams {
 };
 ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K);
 
-// The hand task (PBVS, eq. 5-7, with JLA and velocity scaling) on the
-// observed markers, or, with error_source kinematic, on the kinematic model
-// and one look at the object (the open-loop baseline); the gaze task (IBVS,
-// eq. 8-11) with the hand command fed forward.  Markers lost: no command.
-class ControlCycle {
+// What every controller of the loop is, the built-in one included: one call
+// per control cycle with only what a robot has, the commands (and what to
+// record) back.  To bring your own: implement step(), and pass a factory in
+// RunOptions::controller; the loop (rendering, perception, motors, recording,
+// metrics) is the same.  Fill hand_active and e: the run converges when
+// hand_active and e's translation and rotation norms stay below the
+// scenario's stop thresholds for its hold time.  A non-finite qdot, or a
+// fault, ends the run with status fault and the robot stopped.
+class Controller {
  public:
-  ControlCycle(ModelPtr nominal, ControlParams params);
-  ControlOutput step(const ControlInput& in);
+  virtual ~Controller() = default;
+  virtual ControlOutput step(const ControlInput& in) = 0;
+};
+
+// Makes the controller of a run from the nominal model (the robot's belief
+// of itself: build a KinematicModel on it) and the scenario's controller
+// parameters.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(ModelPtr nominal, const ControlParams& params)>;
+
+// The paper's controllers (the default): the hand task (PBVS, eq. 5-7, with
+// JLA and velocity scaling) on the observed markers, or, with error_source
+// kinematic, on the kinematic model and one look at the object (the
+// open-loop baseline); the gaze task (IBVS, eq. 8-11) with the hand command
+// fed forward.  Markers lost: no command.
+class PaperController : public Controller {
+ public:
+  PaperController(ModelPtr nominal, ControlParams params);
+  ControlOutput step(const ControlInput& in) override;
   const KinematicModel& belief() const { return belief_; }
   const ControlParams& params() const { return p_; }
 

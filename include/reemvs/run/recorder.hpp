@@ -42,17 +42,21 @@ struct StageTimes {
 class Recorder {
  public:
   // The true hand-marker and object-marker sites of the world's model; the
-  // goal oMm* and the image size, to score and describe each cycle.
-  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height)
-      : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height) {}
+  // goal oMm* and the image size, to score and describe each cycle; the
+  // nominal model, for the calibration error (where the robot believes its
+  // hand marker is, whatever the controller).
+  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal)
+      : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height),
+        belief_(std::move(nominal)) {}
 
   // The row of one cycle: what the controllers had and did, and the truth.
-  TraceRow row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) const;
+  TraceRow row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth);
 
  private:
   int hand_site_, object_site_;
   Pose oMmstar_;
   int width_, height_;
+  KinematicModel belief_;
 };
 
 }  // namespace reemvs

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "reemvs/perception/observation.hpp"
+#include "reemvs/run/control_cycle.hpp"
 #include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -49,6 +50,8 @@ struct RunOptions {
   bool pipelined_camera = true;
   bool video = false;
   std::filesystem::path video_path;  // required with video
+  // The controller of the run; empty: the paper's (PaperController).
+  ControllerFactory controller;
   // Called about every 0.5 s of simulated time: (t, duration, |e|, rtf).
   std::function<void(double, double, double, double)> progress;
 };

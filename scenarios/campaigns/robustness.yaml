@@ -1,0 +1,27 @@
+# How often the 2013 servo succeeds, and why it fails, over what a user meets:
+# the can anywhere on the reachable part of the counter and turned, the start
+# pose perturbed, the goal turned about the can's axis, encoder biases up to
+# 0.05 rad on three joints (REEM's were of that order, paper Fig. 12), encoder
+# noise, and a camera latency up to 80 ms.
+# reemvs sweep scenarios/campaigns/robustness.yaml --out campaigns/robustness
+name: robustness
+base: ../pregrasp.yaml
+seed: 16
+draws: 60
+run_timeout_s: 600
+factors:
+  can_on_table:                    # the lid centre on the 0.85 m counter (z kept from pregrasp)
+    x: {uniform: [0.33, 0.43]}
+    y: {uniform: [-0.10, 0.00]}
+    yaw_deg: {uniform: [20, 50]}
+  start_perturbation:
+    around: base
+    joints: [arm_right_1, arm_right_2, arm_right_3, arm_right_4, arm_right_5, arm_right_6, arm_right_7]
+    delta: {uniform: [-0.1, 0.1]}
+  goal_turn_deg: {uniform: [-30, 30]}
+  encoder_bias:
+    joints: [torso_2, arm_right_1, arm_right_2, arm_right_4]
+    count: 3
+    value: {uniform: [-0.05, 0.05]}
+  encoders.noise_std: {uniform: [0, 0.0005]}   # rad
+  camera.latency_s: {uniform: [0, 0.08]}

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# check_install.sh BUILD_DIR SOURCE_DIR [install|package]
+# install: cmake --install into a temporary prefix; the installed binary runs a
+#   shipped scenario from an unrelated directory and writes its outputs and
+#   plots without the source tree (it holds no path into it); a consumer
+#   (tests/consumer) configures with find_package(reemvs), builds, and runs
+#   its own controller in the closed loop.
+# package: cpack -G DEB; the package's file list and Depends are checked.
+set -euo pipefail
+BUILD="$(cd "$1" && pwd)"
+SRC="$(cd "$2" && pwd)"
+WHAT="${3:-install}"
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+if [[ "$WHAT" == install ]]; then
+  cmake --install "$BUILD" --prefix "$T/prefix" > "$T/install.log"
+  P="$T/prefix"
+  for f in bin/reemvs share/reemvs/models/scene_pregrasp.xml share/reemvs/scenarios/pregrasp.yaml \
+           share/reemvs/scenarios/campaigns/robustness.yaml share/reemvs/tools/plot_run.py \
+           include/reemvs/run/runner.hpp include/reemvs/core/version.hpp lib/libreemvs.a lib/cmake/reemvs/reemvsConfig.cmake; do
+    [[ -e "$P/$f" ]] || fail "not installed: $f"
+  done
+  [[ ! -e "$P/include/reemvs/core/source_dir.hpp" ]] || fail "source_dir.hpp installed"
+  # The installed binary knows no path into the source or build tree.
+  if grep -aq -e "$SRC/" -e "$BUILD/" "$P/bin/reemvs"; then fail "bin/reemvs holds a path into $SRC or $BUILD"; fi
+  mkdir -p "$T/elsewhere"
+  ( cd "$T/elsewhere" && env -u REEMVS_DATA_DIR "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" \
+      --perception ideal --duration 2 --out run > run.log 2>&1 ) || [[ $? -eq 1 ]] || fail "installed run failed: $(cat "$T/elsewhere/run.log")"
+  for f in metrics.json trace.csv scenario.resolved.yaml plots/hand_error.png; do
+    [[ -s "$T/elsewhere/run/$f" ]] || fail "installed run wrote no $f: $(ls -R "$T/elsewhere/run")"
+  done
+  [[ ! -e "$T/elsewhere/run/INCOMPLETE" ]] || fail "installed run left INCOMPLETE"
+  grep -q "model: $P/share/reemvs/models/scene_pregrasp.xml" "$T/elsewhere/run/scenario.resolved.yaml" || fail "model not from the prefix"
+  # A program of the user's, with its own controller.
+  cmake -S "$SRC/tests/consumer" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release > "$T/consumer.log"
+  cmake --build "$T/consumer" -j 2 >> "$T/consumer.log" 2>&1 || fail "consumer build: $(tail -20 "$T/consumer.log")"
+  "$T/consumer/my_controller" "$P/share/reemvs/scenarios/pregrasp.yaml" 6 || fail "the consumer's controller did not reduce the error"
+  echo "install: prefix complete, installed run and plots from $T/elsewhere, consumer built and run"
+else
+  ( cd "$BUILD" && cpack -G DEB -B "$T/pkg" > "$T/cpack.log" 2>&1 ) || fail "cpack: $(tail -20 "$T/cpack.log")"
+  deb="$(ls "$T"/pkg/reemvs_*_amd64.deb)"
+  [[ -n "$deb" ]] || fail "no reemvs_<version>_amd64.deb"
+  dpkg-deb -c "$deb" > "$T/files"
+  for f in ./usr/bin/reemvs ./usr/share/reemvs/models/scene_pregrasp.xml ./usr/share/reemvs/scenarios/pregrasp.yaml \
+           ./usr/share/reemvs/tools/plot_run.py ./usr/include/reemvs/run/runner.hpp ./usr/lib/libreemvs.a \
+           ./usr/lib/cmake/reemvs/reemvsConfig.cmake; do
+    grep -q " $f\$" "$T/files" || fail "$f not in the package"
+  done
+  depends="$(dpkg-deb -f "$deb" Depends)"
+  for p in python3-matplotlib libmujoco libopencv-contrib libosmesa6 libyaml-cpp libavcodec libc6; do
+    grep -q "$p" <<< "$depends" || fail "Depends lacks $p: $depends"
+  done
+  echo "package: $(basename "$deb"), $(wc -l < "$T/files") entries; Depends: $depends"
+fi
