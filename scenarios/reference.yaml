@@ -54,10 +54,14 @@ camera:
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)
   hold_time_s: 1                   # a marker unseen for longer is lost (2013: 1 s)
-  ideal:                           # used when mode is ideal
+  ideal:                           # used when mode is ideal: ground truth where ArUco would see the marker
+    noise: fixed                   # fixed (the two stds below) | from_rig (ArUco's, measured on the rendered rig)
     translation_noise_std: 0       # m, per axis
     rotation_noise_std: 0          # rad, per axis of a rotation vector
     dropout_probability: 0         # 0..1, per marker and image
+    occlusion: true                # scene geometry in front of a marker hides it (rays to 9 points of it)
+    max_incidence_deg: 78          # seen further from its normal: missing (ArUco's limit on the rig)
+    min_width_px: 12               # foreshortened width below this: missing (ArUco's limit on the rig)
 
 encoders:
   bias: {}                         # rad by joint name, |bias| <= 0.5, e.g. {arm_right_1: 0.05}

@@ -1,5 +1,8 @@
 #include "reemvs/perception/ideal_perception.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace reemvs {
 
 std::array<cv::Point2f, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side) {
@@ -14,19 +17,27 @@ std::array<cv::Point2f, 4> projectMarkerCorners(const CameraIntrinsics& K, const
   return c;
 }
 
+double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double side) {
+  const auto c = projectMarkerCorners(K, cMx, side);
+  for (int i = 0; i < 4; ++i)
+    if ((cMx * Vec3((i == 0 || i == 3 ? -0.5 : 0.5) * side, (i < 2 ? 0.5 : -0.5) * side, 0)).z() <= 1e-6) return 0.0;
+  const auto mid = [&](int a, int b) { return 0.5f * (c[static_cast<size_t>(a)] + c[static_cast<size_t>(b)]); };
+  return std::min(cv::norm(mid(0, 1) - mid(3, 2)), cv::norm(mid(0, 3) - mid(1, 2)));
+}
+
 IdealPerception::IdealPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object,
                                  const IdealPerceptionParams& params, std::uint64_t seed)
     : K_(K), hand_(hand), object_(object), params_(params),
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
-Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double stamp) {
+Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double stamp, const Occlusion& hidden) {
   Observations out;
-  out.hand = make(hand_.id, hand_.side, cMm, stamp);
-  out.object = make(object_.id, object_.side, cMo, stamp);
+  out.hand = make(hand_.id, hand_.side, cMm, stamp, hidden.hand && params_.occlusion);
+  out.object = make(object_.id, object_.side, cMo, stamp, hidden.object && params_.occlusion);
   return out;
 }
 
-MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, double stamp) {
+MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, double stamp, bool hidden) {
   MarkerObservation ob;
   ob.id = id;
   ob.stamp = stamp;
@@ -37,11 +48,16 @@ MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, do
   const Vec3 dr(noise_.normal(), noise_.normal(), noise_.normal());
   const bool dropped = dropout_.uniform() < params_.dropout_probability;
   const Vec3 to_camera = -cMx.translation().normalized();
-  const bool facing = cMx.linear().col(2).dot(to_camera) > 0.1;  // > ~84 deg incidence is not seen
+  const double incidence = std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
+  const bool seen_enough = incidence <= params_.max_incidence_deg &&
+                           projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px;
   const bool in_view = borderMargin(ob.corners, K_.width, K_.height) >= 0.0;
-  if (dropped || !facing || !in_view) return ob;
-  ob.cMx = ObservedPose::fromGroundTruth(makePose(cMx.linear() * rotationFromThetaU(params_.rotation_noise_std * dr),
-                                                  cMx.translation() + params_.translation_noise_std * dt));
+  if (dropped || hidden || !seen_enough || !in_view) return ob;
+  const bool from_rig = params_.noise == IdealNoise::FromRig;
+  const double t_std = from_rig ? kRigTranslationStdPerMetre * cMx.translation().norm() : params_.translation_noise_std;
+  const double r_std = from_rig ? kRigRotationStdRad : params_.rotation_noise_std;
+  ob.cMx = ObservedPose::fromGroundTruth(
+      makePose(cMx.linear() * rotationFromThetaU(r_std * dr), cMx.translation() + t_std * dt));
   ob.detected = true;
   ob.status = MarkerStatus::Fresh;
   return ob;

@@ -21,7 +21,9 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       frame_every_(std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s))),
       latency_steps_(std::lround(s.camera.latency_s / s.timestep_s)),
       aruco_(K_, hand_spec_, object_spec_),
-      ideal_(K_, hand_spec_, object_spec_, s.perception.ideal, s.seed) {
+      ideal_(K_, hand_spec_, object_spec_, s.perception.ideal, s.seed),
+      hand_occlusion_(m, hand_spec_),
+      object_occlusion_(m, object_spec_) {
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
   // The image of a frame is due latency_steps after its capture: with one
   // step or more, it can be rendered meanwhile on a thread of its own.
@@ -61,8 +63,15 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     last_.observations = aruco_.detect(*last_.image, t);
     st.detection += since(t1);
   } else {
-    const Pose cMw = opticalCameraPose(world.data(), cam_).inverse();
-    last_.observations = ideal_.observe(cMw * world.siteWorldPose(hand_site_), cMw * world.siteWorldPose(object_site_), t);
+    const Pose wMc = opticalCameraPose(world.data(), cam_);
+    const Pose cMw = wMc.inverse();
+    const Pose wMm = world.siteWorldPose(hand_site_), wMo = world.siteWorldPose(object_site_);
+    Occlusion hidden;
+    if (s_.perception.ideal.occlusion) {
+      hidden.hand = hand_occlusion_.hidden(m_, world.data(), wMc.translation(), wMm);
+      hidden.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
+    }
+    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, t, hidden);
   }
   maskHidden(last_.observations, t);
   pending_.push_back({k + latency_steps_, t, last_.observations});

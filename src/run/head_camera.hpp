@@ -17,6 +17,7 @@
 #include "camera_worker.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/occlusion.hpp"
 #include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -68,6 +69,7 @@ class HeadCamera {
   std::unique_ptr<OffscreenRenderer> renderer_;
   ArucoPerception aruco_;
   IdealPerception ideal_;
+  OcclusionTest hand_occlusion_, object_occlusion_;
   // Frames waiting for their latency: due step, capture time, observations
   // (made at capture, or when due from the camera thread's image).
   struct Pending {

@@ -121,9 +121,14 @@ void visitSchema(A& a, Scenario& s) {
     p.choice("mode", s.perception.mode);
     p.number("hold_time_s", s.perception.hold_time_s, kNonNegative);
     p.section("ideal", [&](auto& i) {
-      i.number("translation_noise_std", s.perception.ideal.translation_noise_std, kNonNegative);
-      i.number("rotation_noise_std", s.perception.ideal.rotation_noise_std, kNonNegative);
-      i.number("dropout_probability", s.perception.ideal.dropout_probability, kProbability);
+      IdealPerceptionParams& ip = s.perception.ideal;
+      i.choice("noise", ip.noise);
+      i.number("translation_noise_std", ip.translation_noise_std, kNonNegative);
+      i.number("rotation_noise_std", ip.rotation_noise_std, kNonNegative);
+      i.number("dropout_probability", ip.dropout_probability, kProbability);
+      i.boolean("occlusion", ip.occlusion);
+      i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
+      i.number("min_width_px", ip.min_width_px, kNonNegative);
     });
   });
   a.section("encoders", [&](auto& e) {

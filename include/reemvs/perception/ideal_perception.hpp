@@ -2,8 +2,13 @@
 // Ideal perception: observations built from ground-truth marker poses, with
 // seeded Gaussian noise on translation and rotation and an optional drop-out
 // probability.  For fast sweeps (no rendering) and to separate control errors
-// from vision errors.  A marker whose corners fall outside the image, or that
-// faces away from the camera, is reported missing, as ArUco would.
+// from vision errors.  It reports a marker missing where ArUco loses it
+// (measured on the rendered rig, tests/perception/ideal_agreement_test.cpp):
+// a corner outside the image; seen at more than max_incidence_deg from its
+// normal; foreshortened to less than min_width_px; or, with occlusion, partly
+// hidden by scene geometry (OcclusionTest, decided by the caller, which has
+// the world).
+#include "reemvs/core/enum_names.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/observation.hpp"
@@ -11,10 +16,42 @@
 
 namespace reemvs {
 
+// Noise: fixed standard deviations, or ArUco's as measured on the rig.
+enum class IdealNoise { Fixed, FromRig };
+inline constexpr EnumName<IdealNoise> kIdealNoiseNames[] = {{IdealNoise::Fixed, "fixed"}, {IdealNoise::FromRig, "from_rig"}};
+constexpr const auto& enumNames(IdealNoise) { return kIdealNoiseNames; }
+
+// ArUco's pose noise on the rendered rig (40 poses per marker, 0.4-1.2 m,
+// tilts up to 60 deg; IdealAgreement.RigNoiseIsArucosMeasuredNoise re-measures
+// it): the RMS per-axis translation error, 0.00155 of the distance, and the
+// RMS per-axis rotation error, 0.0066 rad.  ArUco's errors are heavy-tailed
+// (medians 0.01-0.02 % of the distance and 0.03-0.06 deg): a Gaussian of the
+// same RMS has the same energy, not the same shape.
+inline constexpr double kRigTranslationStdPerMetre = 0.0015;
+inline constexpr double kRigRotationStdRad = 0.0065;
+
+// Where ArUco stops detecting on the rendered rig (1,494 poses of both
+// markers, 0.4-8 m, tilts 50-88 deg; IdealAgreement.ArucoStopsWhereTheRulesSay):
+// detection rate below 0.5 under a foreshortened width of 12-14 px, and from
+// 78-80 deg of incidence; the rule "width >= 12 px and incidence <= 78 deg"
+// agrees with ArUco on 91.6 % of those poses (the best fit, 12 px and 79 deg,
+// on 92.1 %), most of which lie in the transition, where detection comes and goes.
+inline constexpr double kArucoMaxIncidenceDeg = 78.0;
+inline constexpr double kArucoMinWidthPx = 12.0;
+
 struct IdealPerceptionParams {
-  double translation_noise_std = 0.0;  // m, per axis
-  double rotation_noise_std = 0.0;     // rad, per axis of a small rotation
+  IdealNoise noise = IdealNoise::Fixed;
+  double translation_noise_std = 0.0;  // m, per axis (noise: fixed)
+  double rotation_noise_std = 0.0;     // rad, per axis of a small rotation (noise: fixed)
   double dropout_probability = 0.0;    // per marker and image
+  bool occlusion = true;               // scene geometry hides markers (as in the rendered image)
+  double max_incidence_deg = kArucoMaxIncidenceDeg;
+  double min_width_px = kArucoMinWidthPx;
+};
+
+// Which markers scene geometry hides in this image (OcclusionTest).
+struct Occlusion {
+  bool hand = false, object = false;
 };
 
 class IdealPerception {
@@ -23,10 +60,10 @@ class IdealPerception {
                   const IdealPerceptionParams& params, std::uint64_t seed);
 
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
-  Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp);
+  Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {});
 
  private:
-  MarkerObservation make(int id, double side, const Pose& cMx, double stamp);
+  MarkerObservation make(int id, double side, const Pose& cMx, double stamp, bool hidden);
   CameraIntrinsics K_;
   MarkerSpec hand_, object_;
   IdealPerceptionParams params_;
@@ -35,5 +72,8 @@ class IdealPerception {
 
 // Image corners (ArUco order) of a square marker of `side` at pose cMx.
 std::array<cv::Point2f, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side);
+// The marker's foreshortened width in the image (px): the smaller of the two
+// distances between the midpoints of opposite sides; 0 behind the camera.
+double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double side);
 
 }  // namespace reemvs
