@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
   report->footer("Writes DIR/summary.json, DIR/summary.csv and DIR/plots/; prints the table.");
   report->add_option("dir", report_dir, "campaign directory (the --out of reemvs sweep)")->required();
   report->add_flag("--no-plots", report_no_plots, "skip DIR/plots/ (tools/plot_campaign.py; default: plots written)");
+  std::string report_against;
+  report->add_option("--against", report_against,
+                     "OTHER: the same campaign run another way (e.g. --perception ideal): outcome agreement per draw, "
+                     "written to DIR/agreement.json (default: none)");
 
   try {
     app.parse(argc, argv);
@@ -174,6 +178,11 @@ int main(int argc, char** argv) {
       reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.json", rep.summary.dump(2) + "\n");
       reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
       std::cout << rep.table;
+      if (!report_against.empty()) {
+        const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(report_dir, report_against);
+        reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "agreement.json", cmp.json.dump(2) + "\n");
+        std::cout << "against " << report_against << ": " << cmp.table;
+      }
       if (!report_no_plots) {
         const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() + "' '" +
                                 report_dir + "' > /dev/null 2>&1";

@@ -267,4 +267,44 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   return {s, csv.str(), t.str()};
 }
 
+CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const nlohmann::json ca = readJson(a / "campaign.json"), cb = readJson(b / "campaign.json");
+  for (const auto& [d, c] : {std::pair{a, ca}, std::pair{b, cb}})
+    if (!c.is_object() || !c.contains("runs")) throw InputError((d / "campaign.json").string(), "", 0, "not a campaign directory");
+  if (ca["runs"].size() != cb["runs"].size() || ca["seed"] != cb["seed"])
+    throw InputError((b / "campaign.json").string(), "runs", 0, "not the same draws as " + (a / "campaign.json").string());
+  SuccessCriteria crit;
+  crit.true_error_t_m = ca["success"]["true_error_t_m"].get<double>();
+  crit.true_error_r_deg = ca["success"]["true_error_r_deg"].get<double>();
+  int both = 0, agree = 0;
+  std::map<std::string, int> pairs;
+  nlohmann::ordered_json per = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < ca["runs"].size(); ++i) {
+    const std::string id = ca["runs"][i]["id"].get<std::string>();
+    if (cb["runs"][i]["id"] != id || ca["runs"][i]["values"] != cb["runs"][i]["values"])
+      throw InputError((b / "campaign.json").string(), "runs", 0, "draw " + id + " differs from " + a.string() + "'s");
+    const Outcome oa = readRun(a, id, crit).outcome, ob = readRun(b, id, crit).outcome;
+    if (oa == Outcome::Missing || ob == Outcome::Missing) continue;
+    ++both;
+    agree += oa == ob;
+    if (oa != ob) ++pairs[std::string(nameOf(oa)) + " / " + nameOf(ob)];
+    per.push_back({{"id", id}, {"a", nameOf(oa)}, {"b", nameOf(ob)}});
+  }
+  CampaignComparison out;
+  out.json["a"] = a.string();
+  out.json["b"] = b.string();
+  out.json["draws_in_both"] = both;
+  out.json["outcome_agrees"] = agree;
+  out.json["agreement"] = both ? double(agree) / both : 0.0;
+  out.json["disagreements"] = pairs;
+  out.json["per_draw"] = per;
+  std::ostringstream t;
+  char line[200];
+  std::snprintf(line, sizeof line, "outcome class agrees in %d of %d draws (%.1f %%)\n", agree, both, both ? 100.0 * agree / both : 0.0);
+  t << line;
+  for (const auto& [k, n] : pairs) t << "  " << k << ": " << n << "\n";
+  out.table = t.str();
+  return out;
+}
+
 }  // namespace reemvs

@@ -12,7 +12,7 @@ EXPECTED = {"run": ["--set", "--out", "--video", "--perception", "--duration", "
             "check": ["--set"],
             "bench": ["--duration", "--repeat", "--json", "--set"],
             "sweep": ["--out", "--jobs", "--perception", "--set", "--emit-jobs", "--raster-threads", "--quiet"],
-            "report": ["--no-plots"]}
+            "report": ["--no-plots", "--against"]}
 for sub, options in EXPECTED.items():
     text = subprocess.run([REEMVS, sub, "--help"], capture_output=True, text=True, check=True).stdout
     # Option entries: a line starting with the flag, the description on it or on the next line.

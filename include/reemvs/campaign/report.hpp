@@ -53,4 +53,14 @@ struct CampaignReport {
 // finished.  Throws InputError if DIR is not a campaign directory.
 CampaignReport reportCampaign(const std::filesystem::path& dir);
 
+// Two directories of the same campaign run two ways (ArUco and ideal
+// perception, say): per draw finished in both, whether the outcome class
+// agrees; the share, and the pairs that disagree by class.  Throws InputError
+// if they are not runs of the same draws.
+struct CampaignComparison {
+  nlohmann::ordered_json json;
+  std::string table;
+};
+CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::filesystem::path& b);
+
 }  // namespace reemvs
