@@ -103,3 +103,7 @@ set_tests_properties(cli.help_complete PROPERTIES LABELS unit)
 add_test(NAME cli.check_takes_set
          COMMAND bash -c "s=${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml; $<TARGET_FILE:reemvs> check $s --set hand.lambda=0.3 && $<TARGET_FILE:reemvs> check $s --set hand.lambda=-1 2> /dev/null; test $? -eq 2")
 set_tests_properties(cli.check_takes_set PROPERTIES LABELS unit)
+
+# Hardening: interrupts, reruns, foreign directories, full disks, bad input through the CLI.
+add_test(NAME cli.faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_faults.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.faults PROPERTIES LABELS unit TIMEOUT 600)

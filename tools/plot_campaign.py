@@ -25,6 +25,13 @@ COLOURS = {"success": "tab:green", "timeout": "tab:orange", "lost": "tab:red", "
            "crash": "tab:gray", "hung": "tab:pink", "missing": "lightgray", "infeasible": "tab:cyan"}
 
 
+def save(fig, path, dpi):
+    """Write a figure whole or not at all: to PATH.part, then renamed."""
+    part = path.with_name(path.name + ".part")
+    fig.savefig(part, dpi=dpi, format="png")
+    part.replace(path)
+
+
 def num(v):
     try:
         return float(v)
@@ -61,7 +68,7 @@ def main():
     ax.axis("equal")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "can_position.png", dpi=110)
+    save(fig, out / "can_position.png", 110)
     plt.close(fig)
 
     err = [1e3 * num(r["final_true_error_t_m"]) for r in rows if not math.isnan(num(r["final_true_error_t_m"]))]
@@ -75,7 +82,7 @@ def main():
     ax.set_title(f"{name}: true final error ({len(err)} finished runs)")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(out / "true_error.png", dpi=110)
+    save(fig, out / "true_error.png", 110)
     plt.close(fig)
 
     ttc = sorted(num(r["time_to_converge_s"]) for r in rows if not math.isnan(num(r["time_to_converge_s"])))
@@ -87,7 +94,7 @@ def main():
     ax.set_ylim(0, 1)
     ax.set_title(f"{name}: time to converge ({len(ttc)} converged)")
     fig.tight_layout()
-    fig.savefig(out / "time_to_converge.png", dpi=110)
+    save(fig, out / "time_to_converge.png", 110)
     plt.close(fig)
 
     factors = summary.get("per_factor", {})
@@ -108,7 +115,7 @@ def main():
         ax.axis("off")
     fig.suptitle(f"{name}: success rate per factor bin (95 % Wilson intervals)")
     fig.tight_layout()
-    fig.savefig(out / "per_factor.png", dpi=100)
+    save(fig, out / "per_factor.png", 100)
     plt.close(fig)
 
 

@@ -19,6 +19,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def save(fig, path):
+    """Write a figure whole or not at all: to PATH.part, then renamed."""
+    fig.savefig(path + ".part", dpi=110, format="png")
+    os.replace(path + ".part", path)
+
+
 def main(run_dir):
     with open(os.path.join(run_dir, "trace.csv")) as f:
         rows = list(csv.DictReader(f))
@@ -55,7 +61,7 @@ def main(run_dir):
     b.legend(fontsize=8)
     b.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "hand_error.png"), dpi=110)
+    save(fig, os.path.join(out, "hand_error.png"))
     plt.close(fig)
 
     fig, a = plt.subplots(figsize=(9, 4))
@@ -67,7 +73,7 @@ def main(run_dir):
     a.legend()
     a.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "gaze_error.png"), dpi=110)
+    save(fig, os.path.join(out, "gaze_error.png"))
     plt.close(fig)
 
     joints = [k[len("q_true_"):] for k in rows[0] if k.startswith("q_true_")]
@@ -92,7 +98,7 @@ def main(run_dir):
     a.legend(ncol=4, fontsize=7)
     a.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "joints.png"), dpi=110)
+    save(fig, os.path.join(out, "joints.png"))
     plt.close(fig)
 
     fig, a = plt.subplots(figsize=(10, 5))
@@ -108,7 +114,7 @@ def main(run_dir):
     a.legend(ncol=4, fontsize=7)
     a.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "velocities.png"), dpi=110)
+    save(fig, os.path.join(out, "velocities.png"))
     plt.close(fig)
     return 0
 

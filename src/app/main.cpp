@@ -27,17 +27,20 @@
 
 namespace {
 
-int runCommand(const std::string& file, const std::vector<std::string>& sets, std::string out, bool video,
-               const std::string& perception, double duration, long long seed, bool quiet, bool no_plots) {
-  reemvs::Scenario s = reemvs::loadScenario(file, sets);
-  if (!perception.empty()) s.perception.mode = *reemvs::enumFromName<reemvs::PerceptionMode>(perception);
-  if (duration > 0) s.stop.duration_s = duration;
-  if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
+int runCommand(const std::string& file, std::vector<std::string> sets, std::string out, bool video,
+               const std::string& perception, const std::string& duration, const std::string& seed, bool quiet,
+               bool no_plots, bool force) {
+  // --perception, --duration and --seed are overrides like --set, validated as the file is.
+  if (!perception.empty()) sets.push_back("perception.mode=" + perception);
+  if (!duration.empty()) sets.push_back("stop.duration_s=" + duration);
+  if (!seed.empty()) sets.push_back("seed=" + seed);
+  const reemvs::Scenario s = reemvs::loadScenario(file, sets);
   if (out.empty()) out = "runs/" + s.name;
   // Compiled and checked once, before anything is written.
   const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
-  reemvs::checkScenarioAgainstModel(s, *model);
+  reemvs::checkScenarioAgainstModel(s, *model, video);
   reemvs::RunDirectoryOptions o;
+  o.force = force;
   o.video = video;
   o.quiet = quiet;
   o.plots = !no_plots;
@@ -51,10 +54,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("reemvs ") + reemvs::kVersion);
   app.require_subcommand(0, 1);
 
-  std::string file, out, perception;
-  bool video = false, quiet = false, no_plots = false;
-  double duration = -1;
-  long long seed = -1;
+  std::string file, out, perception, duration, seed;
+  bool video = false, quiet = false, no_plots = false, force = false;
   auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
   run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written).");
   run->add_option("scenario", file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();
@@ -66,10 +67,12 @@ int main(int argc, char** argv) {
   run->add_flag("--video", video, "also write video.mp4: head camera beside an external view (default: off)");
   run->add_option("--perception", perception, "aruco | ideal: override perception.mode (default: the scenario's)")
       ->check(CLI::IsMember({"aruco", "ideal"}));
-  run->add_option("--duration", duration, "simulated seconds: override stop.duration_s (default: the scenario's, 40 s)")
-      ->check(CLI::PositiveNumber);
-  run->add_option("--seed", seed, "non-negative integer: override the scenario's seed (default: the scenario's, 1)")
-      ->check(CLI::NonNegativeNumber);
+  run->add_option("--duration", duration,
+                  "simulated seconds: override stop.duration_s, 0 < T <= 1e5 (default: the scenario's, 40 s)");
+  run->add_option("--seed", seed, "integer 0..2^64-1: override the scenario's seed (default: the scenario's, 1)");
+  run->add_flag("--force", force,
+                "write into a non-empty --out that holds no earlier run, clearing it (default: refused; an earlier "
+                "run's directory is always cleared first)");
   run->add_flag("--quiet", quiet, "print nothing (default: a progress bar on a terminal, lines otherwise)");
   run->add_flag("--no-plots", no_plots, "skip plots/ (tools/plot_run.py; default: plots written)");
 
@@ -191,7 +194,7 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots);
+    if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots, force);
     std::cout << app.help();
     return 0;
   } catch (const reemvs::InputError& e) {

@@ -65,6 +65,7 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   const std::string status = m.value("status", "");
   if (status == "timeout") return Outcome::Timeout;
   if (status == "lost") return Outcome::Lost;
+  if (status == "interrupted") return Outcome::Crash;  // stopped by a signal before its end
   if (status != "converged") return Outcome::Fault;
   if (!(number(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
   if (!(number(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;

@@ -1,10 +1,13 @@
 #include "reemvs/run/outputs.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "reemvs/core/errors.hpp"
 #include "reemvs/core/joints.hpp"
 
 namespace reemvs {
@@ -36,9 +39,22 @@ double decayRate(const std::vector<double>& t, const std::vector<double>& y, dou
 }
 }  // namespace
 
-std::string traceCsv(const RunResult& r, const Scenario&) {
+namespace {
+// Fault injection, for tests: with REEMVS_OUTPUT_BYTE_LIMIT=N the output layer
+// fails as a full disk would once N bytes of outputs have been written by this
+// process (tests/run/check_faults.py).
+std::atomic<long long> g_output_bytes{0};
+bool spendOutputBytes(size_t n) {
+  static const long long limit = [] {
+    const char* e = std::getenv("REEMVS_OUTPUT_BYTE_LIMIT");
+    return e && *e ? std::atoll(e) : -1LL;
+  }();
+  return limit < 0 || (g_output_bytes += static_cast<long long>(n)) <= limit;
+}
+}  // namespace
+
+std::string traceCsvHeader() {
   std::ostringstream o;
-  o.precision(9);
   o << "time";
   for (int i = 0; i < 6; ++i) o << ",e_" << i;
   o << ",e_norm,gaze_x,gaze_y,gaze_px_x,gaze_px_y";
@@ -47,19 +63,57 @@ std::string traceCsv(const RunResult& r, const Scenario&) {
   for (auto j : kReemJointNames) o << ",jla_" << j;
   o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,belief_offset_t,hand_margin_px,object_margin_px,"
        "both_visible\n";
-  for (const auto& row : r.trace) {
-    o << row.t;
-    for (int i = 0; i < 6; ++i) o << ',' << row.e[i];
-    o << ',' << row.e.norm() << ',' << row.gaze_e.x() << ',' << row.gaze_e.y() << ',' << row.gaze_e_px.x() << ','
-      << row.gaze_e_px.y();
-    for (int j = 0; j < row.q_true.size(); ++j) o << ',' << row.q_true[j] << ',' << row.q_meas[j] << ',' << row.qdot_cmd[j];
-    o << ',' << row.blend;
-    for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
-    o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
-      << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.belief_offset_t << ',' << row.hand_margin_px
-      << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0) << '\n';
-  }
   return o.str();
+}
+
+std::string traceCsvRow(const TraceRow& row) {
+  std::ostringstream o;
+  o.precision(9);
+  o << row.t;
+  for (int i = 0; i < 6; ++i) o << ',' << row.e[i];
+  o << ',' << row.e.norm() << ',' << row.gaze_e.x() << ',' << row.gaze_e.y() << ',' << row.gaze_e_px.x() << ','
+    << row.gaze_e_px.y();
+  for (int j = 0; j < row.q_true.size(); ++j) o << ',' << row.q_true[j] << ',' << row.q_meas[j] << ',' << row.qdot_cmd[j];
+  o << ',' << row.blend;
+  for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
+  o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
+    << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.belief_offset_t << ','
+    << row.hand_margin_px << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0) << '\n';
+  return o.str();
+}
+
+std::string traceCsv(const RunResult& r, const Scenario&) {
+  std::string out = traceCsvHeader();
+  for (const auto& row : r.trace) out += traceCsvRow(row);
+  return out;
+}
+
+TraceWriter::TraceWriter(const std::filesystem::path& path, double flush_every_s)
+    : path_(path), part_(path.string() + ".part"), flush_every_s_(flush_every_s) {
+  f_ = std::fopen(part_.c_str(), "wb");
+  if (!f_) throw std::runtime_error("cannot write " + part_.string());
+  const std::string h = traceCsvHeader();
+  failed_ = !spendOutputBytes(h.size()) || std::fwrite(h.data(), 1, h.size(), f_) != h.size();
+}
+
+void TraceWriter::add(const TraceRow& row) {
+  if (!f_) return;
+  if (failed_) return;
+  const std::string line = traceCsvRow(row);
+  failed_ |= !spendOutputBytes(line.size()) || std::fwrite(line.data(), 1, line.size(), f_) != line.size();
+  if (row.t - last_flush_t_ >= flush_every_s_) {
+    failed_ |= std::fflush(f_) != 0;
+    last_flush_t_ = row.t;
+  }
+}
+
+void TraceWriter::close() {
+  if (!f_) return;
+  failed_ |= std::fflush(f_) != 0;
+  failed_ |= std::fclose(f_) != 0;
+  f_ = nullptr;
+  if (failed_) throw std::runtime_error("write failed: " + part_.string() + " (disk full?)");
+  std::filesystem::rename(part_, path_);
 }
 
 nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
@@ -167,15 +221,34 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
   {
     std::ofstream f(part, std::ios::binary);
     if (!f) throw std::runtime_error("cannot write " + part.string());
+    if (!spendOutputBytes(text.size())) throw std::runtime_error("write failed: " + part.string() + " (disk full)");
     f << text;
-    if (!f) throw std::runtime_error("write failed: " + part.string());
+    f.flush();
+    f.close();
+    if (!f) throw std::runtime_error("write failed: " + part.string() + " (disk full?)");
   }
   std::filesystem::rename(part, path);
 }
 
-RunDirectory::RunDirectory(std::filesystem::path dir) : dir_(std::move(dir)) {
-  std::filesystem::create_directories(dir_);
-  std::ofstream(dir_ / "INCOMPLETE") << "this run has not finished writing its outputs\n";
+RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::move(dir)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir_, ec)) {
+    if (!fs::is_directory(dir_)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
+    const bool empty = fs::is_empty(dir_, ec);
+    const bool earlier_run = fs::exists(dir_ / "scenario.resolved.yaml") || fs::exists(dir_ / "INCOMPLETE");
+    if (!empty && !earlier_run && !force)
+      throw InputError("--out", "", 0, dir_.string() + " is not empty and holds no earlier run: refusing to write into it (--force clears it)");
+    if (!empty) {
+      // Every file of the earlier run goes, so none can pass for this run's.
+      for (const auto& e : fs::directory_iterator(dir_)) fs::remove_all(e.path());
+    }
+  }
+  fs::create_directories(dir_);
+  std::ofstream mark(dir_ / "INCOMPLETE");
+  mark << "this run has not finished writing its outputs\n";
+  mark.close();
+  if (!mark) throw std::runtime_error("cannot write " + (dir_ / "INCOMPLETE").string());
 }
 
 void RunDirectory::commit() { std::filesystem::remove(dir_ / "INCOMPLETE"); }

@@ -5,7 +5,11 @@
 #include <cstdio>
 #include <memory>
 
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "reemvs/core/errors.hpp"
+#include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/marker_tracker.hpp"
 #include "reemvs/run/control_cycle.hpp"
@@ -18,7 +22,50 @@
 
 namespace reemvs {
 
-void checkScenarioAgainstModel(const Scenario& s, const mjModel& m) {
+namespace {
+// The id the texture on a marker plate shows (ArUco on the texture itself), or -1.
+int textureMarkerId(const mjModel& m, const std::string& plate_geom) {
+  const int g = mj_name2id(&m, mjOBJ_GEOM, plate_geom.c_str());
+  if (g < 0 || m.geom_matid[g] < 0) return -1;
+  const int tex = m.mat_texid[m.geom_matid[g]];
+  if (tex < 0) return -1;
+  const cv::Mat rgb(m.tex_height[tex], m.tex_width[tex], CV_8UC3, m.tex_rgb + m.tex_adr[tex]);
+  cv::Mat grey, padded;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  cv::copyMakeBorder(grey, padded, 16, 16, 16, 16, cv::BORDER_CONSTANT, cv::Scalar(255));
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> corners;
+  cv::aruco::detectMarkers(padded, markerDictionary(), corners, ids);
+  if (ids.empty()) {  // the texture may be mirrored as MuJoCo maps it: try the flips
+    for (int flip : {0, 1, -1}) {
+      cv::Mat f;
+      cv::flip(padded, f, flip);
+      cv::aruco::detectMarkers(f, markerDictionary(), corners, ids);
+      if (!ids.empty()) break;
+    }
+  }
+  return ids.size() == 1 ? ids.front() : -1;
+}
+}  // namespace
+
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) {
+  // What the world and the robot need of the model: every joint with its
+  // actuator, range and velocity limit; the can's mocap body.
+  try {
+    const Robot robot(m);
+    const int object = mj_name2id(&m, mjOBJ_BODY, "object");
+    if (object < 0 || m.body_mocapid[object] < 0) throw ModelError("model has no mocap body named 'object' (the can)");
+    const VecX q = s.initialQ();
+    for (int j = 0; j < robot.size(); ++j)
+      if (q[j] < robot.joint(j).lower || q[j] > robot.joint(j).upper)
+        throw s.errorAt("initial_q." + robot.joint(j).name,
+                        std::to_string(q[j]) + " rad is outside the joint's range [" + std::to_string(robot.joint(j).lower) +
+                            ", " + std::to_string(robot.joint(j).upper) + "]");
+  } catch (const ModelError& e) {
+    throw s.errorAt("model", std::string(e.what()) + " (" + s.modelPath().string() + ")");
+  }
+  if (video && mj_name2id(&m, mjOBJ_CAMERA, "external_camera") < 0)
+    throw s.errorAt("model", "--video needs a camera named 'external_camera' in " + s.modelPath().string());
   if (mj_name2id(&m, mjOBJ_CAMERA, s.camera.name.c_str()) < 0)
     throw s.errorAt("camera.name", "no camera '" + s.camera.name + "' in " + s.modelPath().string());
   if (s.camera.width > m.vis.global.offwidth)
@@ -29,11 +76,19 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m) {
     throw s.errorAt("camera.height",
                      std::to_string(s.camera.height) + " px is taller than the model's off-screen buffer (visual/global offheight " +
                          std::to_string(m.vis.global.offheight) + ")");
+  std::vector<MarkerSpec> specs;
   try {
-    for (const MarkerSpec& spec : {handMarkerSpec(m), objectMarkerSpec(m)}) requireId(m, mjOBJ_SITE, spec.site);
+    specs = {handMarkerSpec(m), objectMarkerSpec(m)};
+    for (const MarkerSpec& spec : specs) requireId(m, mjOBJ_SITE, spec.site);
   } catch (const std::exception& e) {
     throw s.errorAt("model", e.what());
   }
+  // A plate showing another marker's texture would be reported lost for the whole run.
+  for (const MarkerSpec& spec : specs)
+    if (const int shown = textureMarkerId(m, spec.plate_geom); shown != spec.id)
+      throw s.errorAt("model", "plate '" + spec.plate_geom + "' shows " +
+                                   (shown < 0 ? std::string("no marker") : "marker " + std::to_string(shown)) +
+                                   ", not marker " + std::to_string(spec.id) + " (" + s.modelPath().string() + ")");
 }
 
 namespace {
@@ -138,6 +193,12 @@ VecX velocityBounds(const Scenario& s, int n) {
   return b;
 }
 
+bool finiteRow(const TraceRow& r) {
+  return std::isfinite(r.t) && r.e.allFinite() && r.gaze_e.allFinite() && r.q_true.allFinite() && r.q_meas.allFinite() &&
+         r.qdot_cmd.allFinite() && std::isfinite(r.true_err_t) && std::isfinite(r.true_err_r) &&
+         std::isfinite(r.belief_offset_t) && std::isfinite(r.hand_margin_px) && std::isfinite(r.object_margin_px);
+}
+
 // A run that timed out with a marker lost in its last cycle ended lost.
 bool endedLost(const std::vector<TraceRow>& trace) {
   return !trace.empty() &&
@@ -219,7 +280,15 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       res.stages.control += since(tc);
       const auto tr = Clock::now();
       res.trace.push_back(rig.recorder.row(in, out, q_true, world));
+      if (opt.on_row) opt.on_row(res.trace.back());
       res.stages.recording += since(tr);
+      if (!finiteRow(res.trace.back())) {
+        // A non-finite error or state: nothing after it can be trusted.
+        res.status = RunStatus::Fault;
+        res.message = "non-finite value in the recorded errors or joint state; robot stopped";
+        qdot_cmd.setZero();
+        break;
+      }
       if (converged.update(res.trace.back())) {
         res.status = RunStatus::Converged;
         res.time_to_converge_s = converged.since();
@@ -245,6 +314,11 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       break;
     }
     res.sim_time_s = t;
+    if (opt.interrupt && opt.interrupt->load() != 0) {
+      res.status = RunStatus::Interrupted;
+      res.message = "interrupted by signal " + std::to_string(opt.interrupt->load());
+      break;
+    }
   }
   if (res.status == RunStatus::Timeout && endedLost(res.trace)) {
     res.status = RunStatus::Lost;

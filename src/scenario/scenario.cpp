@@ -63,6 +63,32 @@ namespace {
 // section, optionalSection, list, require.
 // ---------------------------------------------------------------------------
 
+bool validUtf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (int k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// A run's name is a directory under runs/: one safe path component.
+constexpr size_t kMaxNameLength = 100;
+bool safeName(const std::string& s) {
+  if (s.empty() || s.size() > kMaxNameLength || s == "." || s == "..") return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+  });
+}
+
+// Lists a scenario may hold: a file is written by hand or a script, not a log.
+constexpr size_t kMaxEvents = 1000;
+// Largest scenario file read (bytes): the reference file is 6 kB.
+constexpr std::uintmax_t kMaxScenarioBytes = 1 << 20;
+
 // A numeric range, with the text that error messages quote.
 struct Range {
   std::function<bool(double)> ok;
@@ -72,36 +98,49 @@ const Range kAny{nullptr, ""};
 const Range kPositive{[](double v) { return v > 0.0; }, "> 0"};
 const Range kNonNegative{[](double v) { return v >= 0.0; }, ">= 0"};
 const Range kProbability{[](double v) { return v >= 0.0 && v <= 1.0; }, "0..1"};
+// [lo, hi] (both included).  Every numeric key has a physically meaningful
+// range, stated beside it in scenarios/reference.yaml: beyond it a value is a
+// wrong file, not an experiment (1e308 seconds, a gain of 1e300).
+Range between(double lo, double hi, const char* text) {
+  return Range{[lo, hi](double v) { return v >= lo && v <= hi; }, text};
+}
+Range above(double lo, double hi, const char* text) {  // (lo, hi]
+  return Range{[lo, hi](double v) { return v > lo && v <= hi; }, text};
+}
 
 // Largest encoder bias accepted: beyond this it is a wrong file, not a miscalibration.
 constexpr double kMaxEncoderBias = 0.5;
 
 template <class A>
 void visitGain(A& a, GainParams& g) {
-  a.number("lambda", g.lambda, kPositive);
+  const Range gain = above(0, 100, "0 < lambda <= 100 1/s");
+  a.number("lambda", g.lambda, gain);
   // The adaptive gain: a section that exists only when enabled.
   a.optionalSection("adaptive_gain", g.adaptive, [&](auto& s) {
     s.boolean("enabled", g.adaptive);
-    s.number("lambda_zero", g.lambda_zero, kPositive);
-    s.number("lambda_inf", g.lambda_inf, kPositive);
-    s.number("slope_zero", g.slope_zero, kPositive);
+    s.number("lambda_zero", g.lambda_zero, gain);
+    s.number("lambda_inf", g.lambda_inf, gain);
+    s.number("slope_zero", g.slope_zero, above(0, 1e4, "0 < slope <= 1e4"));
   });
 }
 
 template <class A>
 void visitSchema(A& a, Scenario& s) {
   a.text("name", s.name);
+  a.require("name", safeName(s.name),
+            "a name is one directory name: letters, digits, '_', '-', '.', at most 100 characters, not '.' or '..'");
   a.model("model", s);
-  a.number("timestep_s", s.timestep_s, Range{[](double v) { return v > 0 && v <= 0.01; }, "0 < dt <= 0.01"});
+  a.number("timestep_s", s.timestep_s, between(1e-5, 0.01, "1e-5 <= dt <= 0.01"));
   a.seed("seed", s.seed);
-  a.jointMap("initial_q", s.initial_q, kAny, /*every_joint=*/true);
+  a.jointMap("initial_q", s.initial_q, between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad; the model's range is checked too"),
+             /*every_joint=*/true);
   a.section("object", [&](auto& o) {
-    o.vector("position", s.object_position);
-    o.number("yaw_deg", s.object_yaw_deg, kAny);
+    o.vector("position", s.object_position, between(-10, 10, "|x| <= 10 m"));
+    o.number("yaw_deg", s.object_yaw_deg, between(-3600, 3600, "|yaw| <= 3600 deg"));
   });
   a.section("goal", [&](auto& g) {
-    g.vector("translation", s.goal_translation);
-    g.vector("quaternion_xyzw", s.goal_quaternion_xyzw);
+    g.vector("translation", s.goal_translation, between(-2, 2, "|x| <= 2 m"));
+    g.vector("quaternion_xyzw", s.goal_quaternion_xyzw, between(-10, 10, "|q_i| <= 10 (normalised)"));
     g.require("quaternion_xyzw", s.goal_quaternion_xyzw.norm() >= 1e-6, "zero quaternion");
   });
   a.section("camera", [&](auto& c) {
@@ -110,7 +149,7 @@ void visitSchema(A& a, Scenario& s) {
     const Range size{[](double v) { return v >= 16 && v <= 4096; }, "16..4096"};
     c.integer("width", s.camera.width, size);
     c.integer("height", s.camera.height, size);
-    c.number("latency_s", s.camera.latency_s, kNonNegative);
+    c.number("latency_s", s.camera.latency_s, between(0, 1, "0..1 s"));
     c.section("render", [&](auto& f) {
       f.boolean("shadows", s.camera.render.shadows);
       f.boolean("reflections", s.camera.render.reflections);
@@ -119,45 +158,46 @@ void visitSchema(A& a, Scenario& s) {
   });
   a.section("perception", [&](auto& p) {
     p.choice("mode", s.perception.mode);
-    p.number("hold_time_s", s.perception.hold_time_s, kNonNegative);
+    p.number("hold_time_s", s.perception.hold_time_s, between(0, 3600, "0..3600 s"));
     p.section("ideal", [&](auto& i) {
       IdealPerceptionParams& ip = s.perception.ideal;
       i.choice("noise", ip.noise);
-      i.number("translation_noise_std", ip.translation_noise_std, kNonNegative);
-      i.number("rotation_noise_std", ip.rotation_noise_std, kNonNegative);
+      i.number("translation_noise_std", ip.translation_noise_std, between(0, 1, "0..1 m"));
+      i.number("rotation_noise_std", ip.rotation_noise_std, between(0, 1, "0..1 rad"));
       i.number("dropout_probability", ip.dropout_probability, kProbability);
       i.boolean("occlusion", ip.occlusion);
       i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
-      i.number("min_width_px", ip.min_width_px, kNonNegative);
+      i.number("min_width_px", ip.min_width_px, between(0, 1000, "0..1000 px"));
     });
   });
   a.section("encoders", [&](auto& e) {
     e.jointMap("bias", s.encoders.bias,
                Range{[](double v) { return std::abs(v) <= kMaxEncoderBias; }, "|bias| <= 0.5 rad"}, false);
-    e.number("noise_std", s.encoders.noise_std, kNonNegative);
-    e.number("resolution", s.encoders.resolution, kNonNegative);
+    e.number("noise_std", s.encoders.noise_std, between(0, 0.5, "0..0.5 rad"));
+    e.number("resolution", s.encoders.resolution, between(0, 0.5, "0..0.5 rad"));
   });
   a.section("motors", [&](auto& m) {
     for (auto [key, g] : {std::pair{"torso", &s.motors.torso}, std::pair{"arm", &s.motors.arm},
                           std::pair{"head", &s.motors.head}})
       m.section(key, [&](auto& gr) {
-        gr.number("ki", g->ki, kNonNegative);
-        gr.number("lag_s", g->lag_s, kNonNegative);
+        gr.number("ki", g->ki, between(0, 1e6, "0..1e6 N m / rad"));
+        gr.number("lag_s", g->lag_s, between(0, 10, "0..10 s"));
       });
   });
   a.section("control", [&](auto& c) {
-    c.number("rate_hz", s.control.rate_hz, Range{kNonNegative.ok, ">= 0 (0 = on each image)"});
+    c.number("rate_hz", s.control.rate_hz,
+             Range{[](double v) { return v == 0 || (v >= 0.1 && v <= 10000); }, "0 (on each image) or 0.1..10000 Hz"});
   });
   a.section("hand", [&](auto& h) {
     HandTaskParams& p = s.hand.params;
     h.boolean("enabled", s.hand.enabled);
     h.jointList("joints", p.joints);
     visitGain(h, p.gain);
-    h.number("max_velocity", p.max_velocity, kPositive);
+    h.number("max_velocity", p.max_velocity, above(0, 10, "0 < v <= 10 rad/s"));
     h.choice("error_source", s.hand.error_source);
     h.choice("projector", p.projector.type);
-    h.number("e0", p.projector.e0, kNonNegative);
-    h.number("e1", p.projector.e1, kPositive);
+    h.number("e0", p.projector.e0, between(0, 100, "0..100"));
+    h.number("e1", p.projector.e1, above(0, 100, "0 < e1 <= 100"));
     h.require("e1", p.projector.e1 > p.projector.e0, "e1 must exceed e0");
     h.section("jla", [&](auto& j) {
       j.number("rho", p.jla.rho, Range{[](double v) { return v > 0 && v < 0.5; }, "0 < rho < 0.5"});
@@ -167,23 +207,23 @@ void visitSchema(A& a, Scenario& s) {
   });
   a.section("gaze", [&](auto& g) {
     g.boolean("enabled", s.gaze.enabled);
-    g.number("lambda", s.gaze.params.lambda, kPositive);
-    g.number("max_velocity", s.gaze.params.max_velocity, kPositive);
+    g.number("lambda", s.gaze.params.lambda, above(0, 100, "0 < lambda <= 100 1/s"));
+    g.number("max_velocity", s.gaze.params.max_velocity, above(0, 10, "0 < v <= 10 rad/s"));
     g.choice("feed_forward", s.gaze.params.feed_forward);
-    g.vector("desired", s.gaze.params.desired);
+    g.vector("desired", s.gaze.params.desired, between(-2, 2, "|x| <= 2 (normalised image coordinates)"));
   });
   a.list("events", s.events, [&](auto& e, Event& x) {
     e.text("type", x.type, {"hide_marker"});
     e.text("marker", x.marker, {"hand", "object"});
-    e.number("start_s", x.start_s, kNonNegative);
-    e.number("end_s", x.end_s, kNonNegative);
+    e.number("start_s", x.start_s, between(0, 1e5, "0..1e5 s"));
+    e.number("end_s", x.end_s, between(0, 1e5, "0..1e5 s"));
     e.require("end_s", x.end_s > x.start_s, "end_s must exceed start_s", /*at_mapping=*/true);
   });
   a.section("stop", [&](auto& st) {
-    st.number("duration_s", s.stop.duration_s, kPositive);
-    st.number("converged_translation_m", s.stop.converged_translation_m, kPositive);
-    st.number("converged_rotation_rad", s.stop.converged_rotation_rad, kPositive);
-    st.number("converged_hold_s", s.stop.converged_hold_s, kNonNegative);
+    st.number("duration_s", s.stop.duration_s, above(0, 1e5, "0 < T <= 1e5 s"));
+    st.number("converged_translation_m", s.stop.converged_translation_m, above(0, 1, "0 < e <= 1 m"));
+    st.number("converged_rotation_rad", s.stop.converged_rotation_rad, above(0, M_PI, "0 < e <= pi rad"));
+    st.number("converged_hold_s", s.stop.converged_hold_s, between(0, 1e5, "0..1e5 s"));
   });
 }
 
@@ -193,6 +233,24 @@ class Reader {
  public:
   Reader(YAML::Node node, std::string path, const std::string& file) : node_(node), path_(std::move(path)), file_(file) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) fail(path_, node_, "expected a mapping");
+    checkKeys(node_, path_, file_);
+  }
+
+  // Every key of a mapping a scalar, none twice (yaml-cpp keeps both and
+  // answers the first; most readers take the last: refuse instead).
+  static void checkKeys(const YAML::Node& map, const std::string& path, const std::string& file) {
+    if (!map || !map.IsMap()) return;
+    std::map<std::string, int> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const int line = it->first.Mark().line + 1;
+      if (!it->first.IsScalar()) throw InputError(file, path, line, "expected a scalar key (a name), got a " +
+                                                      std::string(it->first.IsMap() ? "mapping" : "list"));
+      const std::string k = it->first.Scalar();
+      const std::string kp = path.empty() ? k : path + "." + k;
+      if (const auto d = seen.find(k); d != seen.end())
+        throw InputError(file, kp, line, "key given twice (lines " + std::to_string(d->second) + " and " + std::to_string(line) + ")");
+      seen[k] = line;
+    }
   }
 
   [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& what) const {
@@ -258,6 +316,7 @@ class Reader {
     if (!n) return;
     if (!n.IsScalar()) fail(keyPath(key), n, "expected a string");
     const std::string x = n.Scalar();
+    if (!validUtf8(x)) fail(keyPath(key), n, "not valid UTF-8");
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), x) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -283,7 +342,7 @@ class Reader {
   }
 
   template <int N>
-  void vector(const std::string& key, Eigen::Matrix<double, N, 1>& v) {
+  void vector(const std::string& key, Eigen::Matrix<double, N, 1>& v, const Range& range) {
     YAML::Node n = raw(key);
     if (!n) return;
     if (!n.IsSequence() || n.size() != N) fail(keyPath(key), n, "expected a list of " + std::to_string(N) + " numbers");
@@ -294,6 +353,8 @@ class Reader {
         fail(keyPath(key), n[i], "expected a number");
       }
       if (!std::isfinite(v[i])) fail(keyPath(key), n[i], "expected a finite number");
+      if (range.ok && !range.ok(v[i]))
+        fail(keyPath(key), n[i], std::string("out of range: ") + std::to_string(v[i]) + " (" + range.text + ")");
     }
   }
 
@@ -302,7 +363,7 @@ class Reader {
     YAML::Node n = raw(key);
     if (!n) return;
     if (!n.IsMap()) fail(keyPath(key), n, "expected a mapping of joint names to numbers");
-    Reader sub(n, keyPath(key), file_);
+    Reader sub(n, keyPath(key), file_);  // checks the keys: scalars, none twice
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string j = it->first.as<std::string>();
       if (reemJointIndex(j) < 0) fail(keyPath(key) + "." + j, it->first, "unknown joint '" + j + "'");
@@ -346,6 +407,7 @@ class Reader {
     YAML::Node n = raw(key);
     if (!n) return;
     if (!n.IsSequence()) fail(keyPath(key), n, "expected a list");
+    if (n.size() > kMaxEvents) fail(keyPath(key), n, "more than " + std::to_string(kMaxEvents) + " entries");
     v.clear();
     for (size_t i = 0; i < n.size(); ++i) {
       Reader e(n[i], keyPath(key) + "[" + std::to_string(i) + "]", file_);
@@ -407,7 +469,7 @@ class Writer {
     y_ << YAML::Key << key << YAML::Value << std::filesystem::absolute(s.modelPath()).lexically_normal().string();
   }
   template <int N>
-  void vector(const char* key, const Eigen::Matrix<double, N, 1>& v) {
+  void vector(const char* key, const Eigen::Matrix<double, N, 1>& v, const Range&) {
     y_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (int i = 0; i < N; ++i) y_ << v[i];
     y_ << YAML::EndSeq;
@@ -538,14 +600,18 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
   const std::string fname = file.string();
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
+    if (docs.size() > 1) throw InputError(fname, "", docs[1].Mark().line + 1, "a second YAML document: a scenario is one mapping");
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::ParserException& e) {
     throw InputError(fname, "", e.mark.line + 1, std::string("YAML syntax error: ") + e.msg);
   }
   Scenario s;
   s.file = file;
-  if (!root || root.IsNull()) return s;
   s.name = file.stem().string();  // the default name
+  if (root && !root.IsNull() && !root.IsMap())
+    throw InputError(fname, "", root.Mark().line + 1, "expected a mapping of scenario keys (scenarios/reference.yaml)");
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: every default
   Reader r(root, "", fname);
   visitSchema(r, s);
   r.finish();
@@ -568,6 +634,10 @@ std::string toYaml(const Scenario& s) {
 
 namespace {
 std::string readScenarioText(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file.string(), "", 0, "not a scenario file (no such file, or a directory)");
+  if (std::filesystem::file_size(file, ec) > kMaxScenarioBytes)
+    throw InputError(file.string(), "", 0, "larger than " + std::to_string(kMaxScenarioBytes) + " bytes: not a scenario");
   std::ifstream f(file);
   if (!f) throw InputError(file.string(), "", 0, "cannot read scenario file");
   std::stringstream ss;

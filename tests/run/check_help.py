@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 REEMVS = sys.argv[1]
-EXPECTED = {"run": ["--set", "--out", "--video", "--perception", "--duration", "--seed", "--quiet", "--no-plots"],
+EXPECTED = {"run": ["--set", "--out", "--video", "--perception", "--duration", "--seed", "--quiet", "--no-plots", "--force"],
             "check": ["--set"],
             "bench": ["--duration", "--repeat", "--json", "--set"],
             "sweep": ["--out", "--jobs", "--perception", "--set", "--emit-jobs", "--raster-threads", "--quiet"],

@@ -5,12 +5,32 @@
 // DIR/INCOMPLETE exists from the start of the run until every file is in place.
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+
 #include "reemvs/run/runner.hpp"
 
 namespace reemvs {
 
 // Header and rows of trace.csv.
 std::string traceCsv(const RunResult& r, const Scenario& s);
+std::string traceCsvHeader();
+std::string traceCsvRow(const TraceRow& row);
+
+// trace.csv written as the run goes: rows to trace.csv.part, flushed at least
+// every `flush_every_s` of simulated time, renamed to trace.csv by close().
+// What a run cut short by a signal recorded is on disk.
+class TraceWriter {
+ public:
+  TraceWriter(const std::filesystem::path& path, double flush_every_s = 1.0);
+  void add(const TraceRow& row);
+  void close();  // throws if writing failed (a full disk)
+
+ private:
+  std::filesystem::path path_, part_;
+  std::FILE* f_ = nullptr;
+  double flush_every_s_, last_flush_t_ = -1e300;
+  bool failed_ = false;
+};
 
 // Wall seconds per simulated second, per stage: metrics.json's and bench's stage_time_s.
 nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s);
@@ -21,10 +41,14 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s);
 // Write text to path atomically (path.part, then rename).
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
-// Marks DIR incomplete on construction, removes the mark on commit().
+// Marks DIR incomplete on construction, removes the mark on commit().  DIR
+// must be absent, empty or an earlier run's directory (it holds
+// scenario.resolved.yaml or INCOMPLETE), which is cleared first so that no
+// file of that run stays beside this one's; anything else is refused
+// (InputError naming --out) unless `force`, which clears it too.
 class RunDirectory {
  public:
-  explicit RunDirectory(std::filesystem::path dir);
+  explicit RunDirectory(std::filesystem::path dir, bool force = false);
   const std::filesystem::path& path() const { return dir_; }
   void commit();
 

@@ -13,11 +13,16 @@ struct RunDirectoryOptions {
   bool plots = true;      // tools/plot_run.py
   bool quiet = false;     // nothing on stdout / stderr
   bool progress = true;   // the progress bar (on a terminal) or lines (otherwise), unless quiet
+  bool force = false;     // clear a non-empty --out that holds no earlier run (RunDirectory)
 };
 
 // Runs s on `model` (compiled and checked against s) and writes `out`
-// (README, "Reading the outputs").  Returns the exit code `reemvs run`
-// promises: 0 converged, 1 otherwise.
+// (README, "Reading the outputs"), trace.csv as the run goes.  SIGINT and
+// SIGTERM end the run early: trace.csv and metrics.json (status interrupted)
+// are written, the video is closed so that what was recorded plays, the
+// plots drawn; INCOMPLETE stays only if that could not be done.  Returns the exit code `reemvs run` promises:
+// 0 converged, 1 otherwise (a plot that failed included, INCOMPLETE then
+// stays), 128 + the signal when interrupted (130, 143).
 int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
                    const RunDirectoryOptions& opt);
 

@@ -5,6 +5,7 @@
 // image (or at their own rate with a zero-order hold); commands back to the
 // motors.  Time is simulation time.  Controllers receive only encoder
 // readings, observations and the nominal kinematic model.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,11 +18,12 @@
 
 namespace reemvs {
 
-enum class RunStatus { Converged, Timeout, Lost, Fault };
+enum class RunStatus { Converged, Timeout, Lost, Fault, Interrupted };
 inline constexpr EnumName<RunStatus> kRunStatusNames[] = {{RunStatus::Converged, "converged"},
                                                           {RunStatus::Timeout, "timeout"},
                                                           {RunStatus::Lost, "lost"},
-                                                          {RunStatus::Fault, "fault"}};
+                                                          {RunStatus::Fault, "fault"},
+                                                          {RunStatus::Interrupted, "interrupted"}};
 constexpr const auto& enumNames(RunStatus) { return kRunStatusNames; }
 inline const char* toString(RunStatus s) { return nameOf(s); }
 
@@ -52,6 +54,11 @@ struct RunOptions {
   std::filesystem::path video_path;  // required with video
   // The controller of the run; empty: the paper's (PaperController).
   ControllerFactory controller;
+  // Each trace row as it is recorded (trace.csv streamed to disk).
+  std::function<void(const TraceRow&)> on_row;
+  // When it holds a non-zero value (a signal number), the run ends after the
+  // current step with status interrupted.
+  const std::atomic<int>* interrupt = nullptr;
   // Called about every 0.5 s of simulated time: (t, duration, |e|, rtf).
   std::function<void(double, double, double, double)> progress;
 };
@@ -65,8 +72,11 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
 RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 
 // What a scenario asks of its model, checked before anything runs or is
-// written: the camera exists and fits the model's off-screen buffer, the
-// markers' sites and plates exist.  Throws InputError (file, key, line).
-void checkScenarioAgainstModel(const Scenario& s, const mjModel& m);
+// written (by `reemvs check` and `run` alike): every joint with its actuator,
+// range and velocity limit; the can's mocap body; the start inside the joint
+// ranges; the camera exists and fits the model's off-screen buffer; the
+// markers' sites and plates exist and each plate's texture shows its marker;
+// with video, the external camera.  Throws InputError (file, key, line).
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video = false);
 
 }  // namespace reemvs

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# tools/sanitize.sh [ctest options]
+# The unit and regression suites again, built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (-DREEMVS_SANITIZE=ON) in build-asan/.  Any
+# report fails the run: UBSan halts on its first error, ASan on any error,
+# LeakSanitizer on any leak except those inside Mesa's OSMesa / llvmpipe
+# (tools/lsan.supp: the GL driver's own per-process state, no reemvs frame).
+# tools/test.sh runs this in CI (CI=true) or with REEMVS_SANITIZERS=1.
+set -euo pipefail
+REEMVS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$REEMVS_ROOT/tools/deps.sh"
+reemvs_install_deps
+B="$REEMVS_ROOT/build-asan"
+if [[ ! -f "$B/CMakeCache.txt" ]]; then
+  cmake -S "$REEMVS_ROOT" -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREEMVS_SANITIZE=ON >&2
+fi
+cmake --build "$B" -j "$(nproc)" >&2
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$REEMVS_ROOT/tools/lsan.supp:print_suppressions=0"
+cd "$B"
+ctest --output-on-failure -j 2 "$@"
