@@ -66,12 +66,15 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     const Pose wMc = opticalCameraPose(world.data(), cam_);
     const Pose cMw = wMc.inverse();
     const Pose wMm = world.siteWorldPose(hand_site_), wMo = world.siteWorldPose(object_site_);
+    // Ideal perception's cost (the occlusion rays, mostly) counts as detection.
+    const auto t1 = Clock::now();
     Occlusion hidden;
     if (s_.perception.ideal.occlusion) {
       hidden.hand = hand_occlusion_.hidden(m_, world.data(), wMc.translation(), wMm);
       hidden.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
     }
     last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, t, hidden);
+    st.detection += since(t1);
   }
   maskHidden(last_.observations, t);
   pending_.push_back({k + latency_steps_, t, last_.observations});

@@ -598,17 +598,40 @@ std::set<std::string> scenarioKeys() {
 
 Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file) {
   const std::string fname = file.string();
+  // One document: a "---" after content, or a "..." anywhere, starts or ends
+  // another, which a reader would otherwise ignore.  (Decided on the text:
+  // yaml-cpp 0.7's LoadAll does not return on some malformed input, ",\n...".)
+  int first_content_line = 0;
+  {
+    std::istringstream lines(yaml);
+    bool content = false;
+    int n = 0;
+    for (std::string l; std::getline(lines, l);) {
+      ++n;
+      const bool marker3 = l.rfind("---", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      const bool marker_end = l.rfind("...", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      if (marker_end || (marker3 && content))
+        throw InputError(fname, "", n, "a second YAML document (or a document end): a scenario is one mapping");
+      const size_t first = l.find_first_not_of(" \t\r");
+      if (!marker3 && first != std::string::npos && l[first] != '#') {
+        if (!content) first_content_line = n;
+        content = true;
+      }
+    }
+  }
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
-    if (docs.size() > 1) throw InputError(fname, "", docs[1].Mark().line + 1, "a second YAML document: a scenario is one mapping");
-    if (!docs.empty()) root = docs.front();
+    root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     throw InputError(fname, "", e.mark.line + 1, std::string("YAML syntax error: ") + e.msg);
   }
   Scenario s;
   s.file = file;
   s.name = file.stem().string();  // the default name
+  // yaml-cpp reads some malformed text (a first line ",") as an empty document
+  // and ignores the rest: content that gave no node is an error, not defaults.
+  if ((!root || root.IsNull()) && first_content_line > 0)
+    throw InputError(fname, "", first_content_line, "not a YAML mapping (the reader stopped here)");
   if (root && !root.IsNull() && !root.IsMap())
     throw InputError(fname, "", root.Mark().line + 1, "expected a mapping of scenario keys (scenarios/reference.yaml)");
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: every default

@@ -3,7 +3,11 @@
 // over mutations of the shipped scenarios: no crash, no other exception.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -18,6 +22,18 @@ using namespace reemvs;
 namespace fs = std::filesystem;
 
 namespace {
+// A reader that runs away on hostile input (yaml-cpp 0.7's LoadAll did, on
+// ",\n...": 19 GB in two minutes) must fail this test, not the machine: the
+// test process gets at most this much address space (not under ASan, which
+// reserves terabytes of shadow address space).
+constexpr rlim_t kAddressSpaceLimit = rlim_t{4} << 30;
+#ifndef __SANITIZE_ADDRESS__
+const bool kLimited = [] {
+  const rlimit r{kAddressSpaceLimit, kAddressSpaceLimit};
+  return setrlimit(RLIMIT_AS, &r) == 0;
+}();
+#endif
+
 fs::path fakeFile() { return fs::path(kSourceDir) / "scenarios" / "hostile.yaml"; }
 
 struct Hostile {
@@ -48,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Hostile{"comma_first_line", ",\nno_such_key: 1\ntimestep_s: -5\n", "", 0},
         Hostile{"document_end_first", "...\nno_such_key: 1\ntimestep_s: -5\n", "", 0},
-        Hostile{"second_document", "name: a\n---\nname: b\n", "", 3},
+        Hostile{"second_document", "name: a\n---\nname: b\n", "", 2},
         Hostile{"duplicate_key", "hand: {lambda: 0.2}\nhand: {lambda: -5}\n", "hand", 2},
         Hostile{"duplicate_nested_key", "hand:\n  lambda: 0.2\n  lambda: 0.3\n", "hand.lambda", 3},
         Hostile{"duplicate_joint", "initial_q:\n  head_1: 0.1\n  head_1: 0.2\n", "initial_q.head_1", 3},
