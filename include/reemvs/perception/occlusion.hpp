@@ -1,12 +1,18 @@
 #pragma once
 // Occlusion of a marker by scene geometry, for ideal perception: rays from the
 // camera centre to nine points of the marker's black square (centre, corners,
-// side midpoints, just inside the square), against every geom the camera
-// renders (groups 0-2), the marker's own body's included.  A marker with any of them hidden counts as not
+// side midpoints, just inside the square), against every primitive geom the
+// camera renders (groups 0-2), the marker's own body's included.  Mesh geoms
+// are not tested: in this scene they are the floor's checkerboard, which
+// cannot stand between the head camera and a marker, and a ray against them
+// costs more than all the rest (with them ideal perception ran at 1.7x the
+// cost of bare physics stepping, without at about 1.0x: reemvs bench).  A marker with any of them hidden counts as not
 // detected: ArUco needs all four corners and the whole border (a hidden
 // corner, or a finger across a side, loses it).  Measured against ArUco on the
 // same rendered states in tests/perception/ideal_agreement_test.cpp.
 #include <mujoco/mujoco.h>
+
+#include <vector>
 
 #include "reemvs/core/pose.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -33,6 +39,7 @@ class OcclusionTest {
  private:
   int plate_geom_;
   double side_;
+  std::vector<int> geoms_;  // the geoms that may occlude: rendered primitives
 };
 
 }  // namespace reemvs
