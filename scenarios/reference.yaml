@@ -4,13 +4,14 @@
 # cannot drift from the code.  Units: rad, m, s unless the key says otherwise
 # (_deg, _hz, _px).  Unknown keys, wrong types, out-of-range values and unknown
 # joint names are errors (file, key path and line; exit code 2).
-name: reference                    # default: the file name without .yaml
+name: reference                    # default: the file name without .yaml; one directory name: letters, digits, _ - . (<= 100)
 model: ../models/scene_pregrasp.xml  # MJCF scene, relative to this file
-timestep_s: 0.001                  # physics and motor-loop period, 0 < dt <= 0.01
-seed: 1                            # every random source derives from it (non-negative integer)
+timestep_s: 0.001                  # physics and motor-loop period, 1e-5 <= dt <= 0.01 s
+seed: 1                            # every random source derives from it (integer 0..2^64-1)
 
 # Start configuration by joint name; joints not listed keep these values
-# (initial_grasp_pose_step2 of the 2013 implementation).
+# (initial_grasp_pose_step2 of the 2013 implementation).  |q| <= 2 pi, and inside
+# the model's joint range (checked against the model).
 initial_q:
   torso_1: 0
   torso_2: 0.15
@@ -32,19 +33,19 @@ initial_q:
   arm_left_7: 0
 
 object:                            # the can (mocap body "object"); its frame is the lid centre, z up
-  position: [0.38, -0.05, 1.08]    # m, in the world (robot base) frame
-  yaw_deg: 35                      # rotation about the vertical; the marker's axes turn with it
+  position: [0.38, -0.05, 1.08]    # m, in the world (robot base) frame, |x_i| <= 10
+  yaw_deg: 35                      # rotation about the vertical, |yaw| <= 3600; the marker's axes turn with it
 
 goal:                              # oMm*: the hand marker's goal pose in the object marker frame (2013)
-  translation: [0.133628108411115, -0.0664458944781502, 0.0383148987995896]
-  quaternion_xyzw: [-0.655569879633558, 0.0111028802485602, 0.0444558360360455, 0.7537430182826]
+  translation: [0.133628108411115, -0.0664458944781502, 0.0383148987995896]   # m, |x_i| <= 2
+  quaternion_xyzw: [-0.655569879633558, 0.0111028802485602, 0.0444558360360455, 0.7537430182826]  # |q_i| <= 10, normalised
 
 camera:
   name: head_camera                # camera in the MJCF that the controllers see through
   rate_hz: 25                      # 0 < rate <= 1000
   width: 656                       # px, 16..4096 and at most the model's offwidth (656 here)
   height: 492
-  latency_s: 0                     # image time to availability (simulated time); from one physics step, ArUco
+  latency_s: 0                     # 0..1 s: image time to availability (simulated time); from one physics step, ArUco
                                    # runs without video render it on a thread of their own meanwhile (same trace)
   render:
     shadows: false                 # triples the render cost with Mesa
@@ -53,38 +54,38 @@ camera:
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)
-  hold_time_s: 1                   # a marker unseen for longer is lost (2013: 1 s)
+  hold_time_s: 1                   # 0..3600 s: a marker unseen for longer is lost (2013: 1 s)
   ideal:                           # used when mode is ideal: ground truth where ArUco would see the marker
     noise: fixed                   # fixed (the two stds below) | from_rig (ArUco's, measured on the rendered rig)
-    translation_noise_std: 0       # m, per axis
-    rotation_noise_std: 0          # rad, per axis of a rotation vector
+    translation_noise_std: 0       # 0..1 m, per axis
+    rotation_noise_std: 0          # 0..1 rad, per axis of a rotation vector
     dropout_probability: 0         # 0..1, per marker and image
     occlusion: true                # scene geometry in front of a marker hides it (rays to 9 points of it)
-    max_incidence_deg: 78          # seen further from its normal: missing (ArUco's limit on the rig)
-    min_width_px: 12               # foreshortened width below this: missing (ArUco's limit on the rig)
+    max_incidence_deg: 78          # 0 < deg <= 90; seen further from its normal: missing (ArUco's limit on the rig)
+    min_width_px: 12               # 0..1000 px; foreshortened width below this: missing (ArUco's limit on the rig)
 
 encoders:
   bias: {}                         # rad by joint name, |bias| <= 0.5, e.g. {arm_right_1: 0.05}
-  noise_std: 0                     # rad
-  resolution: 0                    # rad, 0 = no quantisation
+  noise_std: 0                     # 0..0.5 rad
+  resolution: 0                    # 0..0.5 rad, 0 = no quantisation
 
 motors:                            # velocity PI per joint group: P is the MJCF actuator kv
-  torso: {ki: 3000, lag_s: 0}      # ki: N m / rad; lag_s: first-order command lag
+  torso: {ki: 3000, lag_s: 0}      # ki: 0..1e6 N m / rad; lag_s: 0..10 s, first-order command lag
   arm: {ki: 400, lag_s: 0}
   head: {ki: 40, lag_s: 0}
 
 control:
-  rate_hz: 0                       # 0: on each new image; else own rate, zero-order hold
+  rate_hz: 0                       # 0: on each new image; else 0.1..10000 Hz, zero-order hold
 
 hand:                              # PBVS hand task (paper eq. 5-7)
   enabled: true
   joints: [torso_1, torso_2, arm_right_1, arm_right_2, arm_right_3, arm_right_4, arm_right_5, arm_right_6, arm_right_7]
-  lambda: 0.2                      # 1/s, > 0
-  # adaptive_gain: {enabled: true, lambda_zero: 0.8, lambda_inf: 0.2, slope_zero: 4}  # ViSP vpAdaptiveGain form (off by default)
-  max_velocity: 0.2                # rad/s: joint velocity scaling bound (2013)
+  lambda: 0.2                      # 0 < lambda <= 100 1/s
+  # adaptive_gain: {enabled: true, lambda_zero: 0.8, lambda_inf: 0.2, slope_zero: 4}  # ViSP vpAdaptiveGain form (off by default; gains 0 < l <= 100, slope 0 < s <= 1e4)
+  max_velocity: 0.2                # 0 < v <= 10 rad/s: joint velocity scaling bound (2013)
   error_source: vision             # vision | kinematic (open loop from the model and one look at the object)
   projector: large                 # none | classical | large (paper eq. 3-4)
-  e0: 0.1                          # switching sigmoid of eq. 4, e1 > e0
+  e0: 0.1                          # switching sigmoid of eq. 4, 0 <= e0 < e1 <= 100
   e1: 0.7
   jla:                             # joint-limit avoidance, Marey & Chaumette 2010 (paper ref. [14])
     rho: 0.1                       # 0 < rho < 0.5: share of the range at each end
@@ -93,15 +94,15 @@ hand:                              # PBVS hand task (paper eq. 5-7)
 
 gaze:                              # IBVS gaze task on head_1, head_2 (paper eq. 8-11)
   enabled: true
-  lambda: 0.5                      # 1/s
-  max_velocity: 0.2                # rad/s
+  lambda: 0.5                      # 0 < lambda <= 100 1/s
+  max_velocity: 0.2                # 0 < v <= 10 rad/s
   feed_forward: torso_arm          # none | torso | torso_arm
-  desired: [0, 0]                  # normalised image coordinates of the goal (the centre)
+  desired: [0, 0]                  # normalised image coordinates of the goal (the centre), |x_i| <= 2
 
-events: []                         # e.g. [{type: hide_marker, marker: hand, start_s: 6, end_s: 8}]
+events: []                         # at most 1000, times 0..1e5 s, e.g. [{type: hide_marker, marker: hand, start_s: 6, end_s: 8}]
 
 stop:
-  duration_s: 40                   # time out
-  converged_translation_m: 0.002   # vision hand error below which the task counts as done ...
-  converged_rotation_rad: 0.01
-  converged_hold_s: 0.5            # ... for this long
+  duration_s: 40                   # 0 < T <= 1e5 s: time out
+  converged_translation_m: 0.002   # 0 < e <= 1 m: vision hand error below which the task counts as done ...
+  converged_rotation_rad: 0.01     # 0 < e <= pi rad
+  converged_hold_s: 0.5            # 0..1e5 s: ... for this long

@@ -5,7 +5,8 @@
 # report fails the run: UBSan halts on its first error, ASan on any error,
 # LeakSanitizer on any leak except those inside Mesa's OSMesa / llvmpipe
 # (tools/lsan.supp: the GL driver's own per-process state, no reemvs frame).
-# tools/test.sh runs this in CI (CI=true) or with REEMVS_SANITIZERS=1.
+# tools/test.sh runs this in CI (CI=true) or with REEMVS_SANITIZERS=1.  Every
+# test but installing and packaging (below).
 set -euo pipefail
 REEMVS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$REEMVS_ROOT/tools/deps.sh"
@@ -19,4 +20,7 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$REEMVS_ROOT/tools/lsan.supp:print_suppressions=0"
 cd "$B"
-ctest --output-on-failure -j 2 "$@"
+# Installing and packaging are left out here: a consumer linked against a
+# sanitized static library needs the sanitizer's runtime on its own link line,
+# which the exported target does not carry (they run in the plain pass).
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)' "$@"
