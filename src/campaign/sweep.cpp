@@ -135,8 +135,11 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
     const fs::path run = opt.out / "runs" / draws[i].id;
     const fs::path yaml = run / "scenario.yaml";
     const bool same = readFile(yaml) == texts[i];
+    // A run cut short by a signal (a sweep stopped with Ctrl-C) has a result
+    // of sorts; resuming runs it again, as it does a run left INCOMPLETE.
+    const bool interrupted = readFile(run / "out" / "metrics.json").find("\"status\": \"interrupted\"") != std::string::npos;
     if (same && readRun(opt.out, draws[i].id, c.success).outcome != Outcome::Missing &&
-        !fs::exists(run / "out" / "INCOMPLETE")) {
+        !fs::exists(run / "out" / "INCOMPLETE") && !interrupted) {
       ++res.skipped;  // resume: this draw has its result
       continue;
     }

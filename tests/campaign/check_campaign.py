@@ -126,10 +126,15 @@ def faults(tmp):
     r = run(REEMVS, "sweep", str(c), "--out", str(d), "--jobs", "2")
     assert "0 run now" in r.stdout and f"{RUNS} already done" in r.stdout, r.stdout
     assert stamps == {p: p.stat().st_mtime_ns for p in (d / "runs").glob("*/out/trace.csv")}
-    # A run killed mid-way (its INCOMPLETE left behind) is run again.
+    # A run killed mid-way (its INCOMPLETE left behind), or one a signal cut
+    # short (metrics status interrupted: the sweep was stopped), is run again.
     (d / "runs" / "0003" / "out" / "INCOMPLETE").write_text("")
+    m = d / "runs" / "0005" / "out" / "metrics.json"
+    m.write_text(m.read_text().replace('"status": "converged"', '"status": "interrupted"')
+                 .replace('"status": "timeout"', '"status": "interrupted"').replace('"status": "lost"', '"status": "interrupted"'))
+    assert '"status": "interrupted"' in m.read_text()
     r = run(REEMVS, "sweep", str(c), "--out", str(d), "--jobs", "2")
-    assert "1 run now" in r.stdout, r.stdout
+    assert "2 run now" in r.stdout, r.stdout
     # Half the runs missing: a partial summary that says so.
     for i in range(0, RUNS, 2):
         shutil.rmtree(d / "runs" / f"{i:04d}" / "out", ignore_errors=True)
