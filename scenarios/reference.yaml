@@ -51,10 +51,16 @@ camera:
     shadows: false                 # triples the render cost with Mesa
     reflections: false
     skybox: false
+  distortion: [0, 0, 0, 0, 0]      # the lens, OpenCV's k1, k2, p1, p2, k3 (|k_i| <= 2); zero: a pinhole.
+                                   # The rendered image is remapped through it; ArUco undistorts with its calibration
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)
   hold_time_s: 1                   # 0..3600 s: a marker unseen for longer is lost (2013: 1 s)
+  calibration:                     # what ArUco believes about the camera, against the truth (calibration error)
+    focal_scale: 1                 # 0.5..2: believed fx, fy = true x this
+    principal_offset_px: [0, 0]    # |x| <= 100 px: believed cx, cy = true + this
+    distortion_offset: [0, 0, 0, 0, 0]  # |k_i| <= 2: believed coefficients = camera.distortion + this
   ideal:                           # used when mode is ideal: ground truth where ArUco would see the marker
     noise: fixed                   # fixed (the two stds below) | from_rig (ArUco's, measured on the rendered rig)
     translation_noise_std: 0       # 0..1 m, per axis

@@ -9,6 +9,17 @@
 
 namespace reemvs {
 
+namespace {
+// The intrinsics the detector believes: the true ones with the calibration error.
+CameraIntrinsics believedIntrinsics(CameraIntrinsics K, const CalibrationError& e) {
+  K.fx *= e.focal_scale;
+  K.fy *= e.focal_scale;
+  K.cx += e.principal_offset_px.x();
+  K.cy += e.principal_offset_px.y();
+  return K;
+}
+}  // namespace
+
 HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, bool need_images)
     : m_(m),
       s_(s),
@@ -20,7 +31,10 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       object_site_(requireId(m, mjOBJ_SITE, object_spec_.site)),
       frame_every_(std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s))),
       latency_steps_(std::lround(s.camera.latency_s / s.timestep_s)),
-      aruco_(K_, hand_spec_, object_spec_),
+      lens_(K_, s.camera.distortion),
+      rectification_(believedIntrinsics(K_, s.perception.calibration),
+                     s.camera.distortion + s.perception.calibration.distortion_offset),
+      aruco_(believedIntrinsics(K_, s.perception.calibration), hand_spec_, object_spec_),
       ideal_(K_, hand_spec_, object_spec_, s.perception.ideal, s.seed),
       hand_occlusion_(m, hand_spec_),
       object_occlusion_(m, object_spec_) {
@@ -57,6 +71,7 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     last_.image = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
     st.render += renderer_->lastDrawSeconds();
     st.readback += renderer_->lastReadbackSeconds();
+    throughTheLens(last_.image, st);
   }
   if (s_.perception.mode == PerceptionMode::Aruco) {
     const auto t1 = Clock::now();
@@ -81,14 +96,24 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
   return &last_;
 }
 
+void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
+  if (lens_.identity() && rectification_.identity()) return;  // a pinhole, believed a pinhole: the image as rendered
+  const auto t0 = Clock::now();  // image formation and rectification: counted with the render
+  lens_.apply(*img, distorted_);
+  rectification_.apply(distorted_, rectified_);
+  img = &rectified_;
+  st.render += since(t0);
+}
+
 std::optional<Observations> HeadCamera::arrived(long k, StageTimes& st) {
   std::optional<Observations> out;
   while (!pending_.empty() && pending_.front().due <= k) {
     Pending& f = pending_.front();
     if (worker_) {
-      const cv::Mat& img = worker_->oldest();
+      const cv::Mat* img = &worker_->oldest();
+      throughTheLens(img, st);
       const auto t1 = Clock::now();
-      f.ob = aruco_.detect(img, f.stamp);
+      f.ob = aruco_.detect(*img, f.stamp);
       st.detection += since(t1);
       worker_->release();
       maskHidden(f.ob, f.stamp);

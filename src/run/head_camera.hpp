@@ -17,6 +17,7 @@
 #include "camera_worker.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/occlusion.hpp"
 #include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
@@ -67,6 +68,12 @@ class HeadCamera {
   long frame_every_, latency_steps_;
   std::unique_ptr<CameraWorker> worker_;
   std::unique_ptr<OffscreenRenderer> renderer_;
+  LensDistortion lens_;          // the true lens
+  Rectification rectification_;  // the robot's, from its calibration
+  cv::Mat distorted_, rectified_;  // the image through the lens, then rectified, when there is a lens
+  // Through the lens and back with the believed calibration; `img` is
+  // replaced by what the detector sees.
+  void throughTheLens(const cv::Mat*& img, StageTimes& st);
   ArucoPerception aruco_;
   IdealPerception ideal_;
   OcclusionTest hand_occlusion_, object_occlusion_;

@@ -155,10 +155,16 @@ void visitSchema(A& a, Scenario& s) {
       f.boolean("reflections", s.camera.render.reflections);
       f.boolean("skybox", s.camera.render.skybox);
     });
+    c.vector("distortion", s.camera.distortion, between(-2, 2, "|k_i| <= 2"));
   });
   a.section("perception", [&](auto& p) {
     p.choice("mode", s.perception.mode);
     p.number("hold_time_s", s.perception.hold_time_s, between(0, 3600, "0..3600 s"));
+    p.section("calibration", [&](auto& k) {
+      k.number("focal_scale", s.perception.calibration.focal_scale, between(0.5, 2, "0.5..2"));
+      k.vector("principal_offset_px", s.perception.calibration.principal_offset_px, between(-100, 100, "|x| <= 100 px"));
+      k.vector("distortion_offset", s.perception.calibration.distortion_offset, between(-2, 2, "|k_i| <= 2"));
+    });
     p.section("ideal", [&](auto& i) {
       IdealPerceptionParams& ip = s.perception.ideal;
       i.choice("noise", ip.noise);

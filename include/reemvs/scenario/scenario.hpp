@@ -14,6 +14,7 @@
 #include "reemvs/core/errors.hpp"
 #include "reemvs/control/hand_task.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/lens.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -33,12 +34,22 @@ struct CameraConfig {
   int width = 656, height = 492;
   double latency_s = 0.0;    // image time to availability
   RenderFlags render{};
+  DistortionCoeffs distortion = DistortionCoeffs::Zero();  // the lens (k1, k2, p1, p2, k3); zero: a pinhole
+};
+
+// What the detector believes about the camera, against the truth: the
+// calibration errors a real robot has.
+struct CalibrationError {
+  double focal_scale = 1.0;                  // believed fx, fy = true x this
+  Vec2 principal_offset_px = Vec2::Zero();   // believed cx, cy = true + this
+  DistortionCoeffs distortion_offset = DistortionCoeffs::Zero();  // believed = true + this
 };
 
 struct PerceptionConfig {
   PerceptionMode mode = PerceptionMode::Aruco;
   IdealPerceptionParams ideal{};
   double hold_time_s = 1.0;  // 2013: a marker older than 1 s counts as lost
+  CalibrationError calibration{};
 };
 
 struct EncoderConfig {

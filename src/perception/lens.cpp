@@ -1,0 +1,63 @@
+#include "reemvs/perception/lens.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace reemvs {
+
+cv::Mat distortionRow(const DistortionCoeffs& d) { return (cv::Mat_<double>(1, 5) << d[0], d[1], d[2], d[3], d[4]); }
+
+LensDistortion::LensDistortion(const CameraIntrinsics& K, const DistortionCoeffs& d)
+    : K_(K), d_(d), identity_(d.isZero(0.0)) {
+  if (identity_) return;
+  // For every pixel of the distorted image, the pixel of the ideal image its
+  // ray comes from: undistort the pixel grid with the true coefficients.
+  std::vector<cv::Point2f> grid;
+  grid.reserve(static_cast<size_t>(K.width) * K.height);
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) grid.emplace_back(static_cast<float>(u), static_cast<float>(v));
+  std::vector<cv::Point2f> src;
+  const cv::Matx33d Km = K.K();
+  cv::undistortPoints(grid, src, Km, distortionRow(d), cv::noArray(), Km);
+  cv::Mat mapx(K.height, K.width, CV_32F), mapy(K.height, K.width, CV_32F);
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const cv::Point2f& s = src[static_cast<size_t>(v) * K.width + u];
+      mapx.at<float>(v, u) = s.x;
+      mapy.at<float>(v, u) = s.y;
+    }
+  cv::convertMaps(mapx, mapy, map1_, map2_, CV_16SC2);
+}
+
+void LensDistortion::apply(const cv::Mat& ideal, cv::Mat& distorted) const {
+  if (identity_) {
+    ideal.copyTo(distorted);
+    return;
+  }
+  cv::remap(ideal, distorted, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+}
+
+Rectification::Rectification(const CameraIntrinsics& K, const DistortionCoeffs& d) : identity_(d.isZero(0.0)) {
+  if (identity_) return;
+  const cv::Matx33d Km = K.K();
+  cv::initUndistortRectifyMap(Km, distortionRow(d), cv::noArray(), Km, cv::Size(K.width, K.height), CV_16SC2, map1_, map2_);
+}
+
+void Rectification::apply(const cv::Mat& distorted, cv::Mat& rectified) const {
+  if (identity_) {
+    distorted.copyTo(rectified);
+    return;
+  }
+  cv::remap(distorted, rectified, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+}
+
+Vec2 LensDistortion::distortPixel(const Vec2& p) const {
+  const Vec2 n = K_.normalise(p);
+  std::vector<cv::Point3d> ray{{n.x(), n.y(), 1.0}};
+  std::vector<cv::Point2d> out;
+  cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K_.K(), distortionRow(d_), out);
+  return {out[0].x, out[0].y};
+}
+
+}  // namespace reemvs
