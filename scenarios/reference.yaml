@@ -52,7 +52,8 @@ camera:
     reflections: false
     skybox: false
   distortion: [0, 0, 0, 0, 0]      # the lens, OpenCV's k1, k2, p1, p2, k3 (|k_i| <= 2); zero: a pinhole.
-                                   # The rendered image is remapped through it; ArUco undistorts with its calibration
+                                   # The rendered image is remapped through it; the robot rectifies it with its
+                                   # calibration (below) before ArUco.  Ideal perception ignores the lens.
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)
