@@ -95,6 +95,100 @@ struct Pending {
   const ModelPtr* model;
 };
 
+// One self-contained command per run (every run, finished or not, so that
+// line i is run i on any engine), and an array job over the lines.
+void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const SweepOptions& opt) {
+  const fs::path exe = fs::absolute(opt.executable);
+  const fs::path dir = fs::absolute(opt.out).lexically_normal();
+  std::ostringstream jobs;
+  for (const Draw& d : draws)
+    jobs << shellQuote(exe.string()) << " run " << shellQuote((dir / "runs" / d.id / "scenario.yaml").string())
+         << " --out " << shellQuote((dir / "runs" / d.id / "out").string()) << " --quiet --no-plots\n";
+  writeFileAtomic(opt.out / "jobs.txt", jobs.str());
+  std::ostringstream sb;
+  sb << "#!/bin/bash\n"
+     << "# Slurm array job for campaign " << c.name << ": task i runs line i+1 of jobs.txt.\n"
+     << "# Submit from any directory: sbatch " << shellQuote((dir / "slurm_array.sh").string()) << "\n"
+     << "# A run's own exit status (1: not converged) is its result, not a job failure.\n"
+     << "#SBATCH --job-name=reemvs-" << c.name << "\n"
+     << "#SBATCH --array=0-" << draws.size() - 1 << "\n"
+     << "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n"
+     << "#SBATCH --time=" << static_cast<long>(std::ceil(c.run_timeout_s / 60.0)) << "\n"
+     << "#SBATCH --output=" << (dir / "slurm" / "%A_%a.out").string() << "\n"
+     << "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shellQuote((dir / "jobs.txt").string()) << ")\n"
+     << "eval \"$line\"\nstatus=$?\n[ \"$status\" -le 1 ] && exit 0\nexit \"$status\"\n";
+  fs::create_directories(opt.out / "slurm");
+  writeFileAtomic(opt.out / "slurm_array.sh", sb.str());
+  fs::permissions(opt.out / "slurm_array.sh", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
+}
+
+// The local pool: `jobs` forked workers at a time, each run watched for its
+// wall-time limit; counts into res.
+void runPool(const Campaign& c, const std::vector<Pending>& pending, const SweepOptions& opt,
+             SteadyClock::time_point t0, SweepResult& res) {
+  const int jobs = std::max(1, opt.jobs);
+  const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int raster = opt.raster_threads > 0 ? opt.raster_threads : (jobs > 1 ? std::max(1, cores / jobs) : 0);
+  struct Running {
+    Pending p;
+    SteadyClock::time_point start;
+    bool hung = false;  // killed by the pool for its time limit (outcome.json written)
+  };
+  std::map<pid_t, Running> running;
+  size_t next = 0;
+  const bool tty = isatty(STDERR_FILENO);
+  int done = 0;
+  const auto progress = [&] {
+    if (!opt.progress) return;
+    const double el = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+    const double eta = done ? el / done * (static_cast<double>(pending.size()) - done) : 0.0;
+    std::fprintf(stderr, tty ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
+                 done, pending.size(), res.successes, res.crashed, res.hung, eta);
+  };
+  std::fflush(nullptr);  // nothing buffered is written twice by the children
+  while (next < pending.size() || !running.empty()) {
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+      const Pending& p = pending[next++];
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("sweep: fork failed");
+      if (pid == 0) workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster);
+      running.emplace(pid, Running{p, SteadyClock::now()});
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      const Running r = running.at(pid);
+      running.erase(pid);
+      ++done;
+      ++res.ran;
+      if (r.hung) {
+        // outcome.json says hung
+      } else if (WIFSIGNALED(status)) {
+        writeOutcome(r.p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(WTERMSIG(status)));
+        ++res.crashed;
+      } else if (WEXITSTATUS(status) > 1) {
+        writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(WEXITSTATUS(status)));
+        ++res.crashed;
+      } else if (readRun(opt.out, r.p.id, c.success).outcome == Outcome::Success) {
+        ++res.successes;
+      }
+      progress();
+      continue;
+    }
+    for (auto& [cpid, r] : running) {
+      if (!r.hung && std::chrono::duration<double>(SteadyClock::now() - r.start).count() > c.run_timeout_s) {
+        r.hung = true;
+        writeOutcome(r.p.dir, Outcome::Hung, "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
+        ++res.hung;
+        kill(cpid, SIGKILL);
+      }
+    }
+    std::this_thread::sleep_for(kPollPeriod);
+  }
+  if (opt.progress && tty) std::fprintf(stderr, "\n");
+}
+
 }  // namespace
 
 SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
@@ -137,9 +231,9 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
     const bool same = readFile(yaml) == texts[i];
     // A run cut short by a signal (a sweep stopped with Ctrl-C) has a result
     // of sorts; resuming runs it again, as it does a run left INCOMPLETE.
-    const bool interrupted = readFile(run / "out" / "metrics.json").find("\"status\": \"interrupted\"") != std::string::npos;
-    if (same && readRun(opt.out, draws[i].id, c.success).outcome != Outcome::Missing &&
-        !fs::exists(run / "out" / "INCOMPLETE") && !interrupted) {
+    const RunRecord done = readRun(opt.out, draws[i].id, c.success);
+    const bool interrupted = done.metrics.is_object() && done.metrics.value("status", "") == "interrupted";
+    if (same && done.outcome != Outcome::Missing && !fs::exists(run / "out" / "INCOMPLETE") && !interrupted) {
       ++res.skipped;  // resume: this draw has its result
       continue;
     }
@@ -154,96 +248,10 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   }
   writeFileAtomic(opt.out / "campaign.json", cj.dump(2) + "\n");
 
-  if (opt.emit_jobs) {
-    // One self-contained command per run (every run, finished or not, so that
-    // line i is run i on any engine), and an array job over the lines.
-    const fs::path exe = fs::absolute(opt.executable);
-    const fs::path dir = fs::absolute(opt.out).lexically_normal();
-    std::ostringstream jobs;
-    for (const Draw& d : draws)
-      jobs << shellQuote(exe.string()) << " run " << shellQuote((dir / "runs" / d.id / "scenario.yaml").string())
-           << " --out " << shellQuote((dir / "runs" / d.id / "out").string()) << " --quiet --no-plots\n";
-    writeFileAtomic(opt.out / "jobs.txt", jobs.str());
-    std::ostringstream sb;
-    sb << "#!/bin/bash\n"
-       << "# Slurm array job for campaign " << c.name << ": task i runs line i+1 of jobs.txt.\n"
-       << "# Submit from any directory: sbatch " << shellQuote((dir / "slurm_array.sh").string()) << "\n"
-       << "# A run's own exit status (1: not converged) is its result, not a job failure.\n"
-       << "#SBATCH --job-name=reemvs-" << c.name << "\n"
-       << "#SBATCH --array=0-" << draws.size() - 1 << "\n"
-       << "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n"
-       << "#SBATCH --time=" << static_cast<long>(std::ceil(c.run_timeout_s / 60.0)) << "\n"
-       << "#SBATCH --output=" << (dir / "slurm" / "%A_%a.out").string() << "\n"
-       << "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shellQuote((dir / "jobs.txt").string()) << ")\n"
-       << "eval \"$line\"\nstatus=$?\n[ \"$status\" -le 1 ] && exit 0\nexit \"$status\"\n";
-    fs::create_directories(opt.out / "slurm");
-    writeFileAtomic(opt.out / "slurm_array.sh", sb.str());
-    fs::permissions(opt.out / "slurm_array.sh", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
-                    fs::perm_options::add);
-    res.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
-    return res;
-  }
-
-  // The local pool.
-  const int jobs = std::max(1, opt.jobs);
-  const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  const int raster = opt.raster_threads > 0 ? opt.raster_threads : (jobs > 1 ? std::max(1, cores / jobs) : 0);
-  struct Running {
-    Pending p;
-    SteadyClock::time_point start;
-  };
-  std::map<pid_t, Running> running;
-  size_t next = 0;
-  const bool tty = isatty(STDERR_FILENO);
-  int done = 0;
-  const auto progress = [&] {
-    if (!opt.progress) return;
-    const double el = std::chrono::duration<double>(SteadyClock::now() - t0).count();
-    const double eta = done ? el / done * (static_cast<double>(pending.size()) - done) : 0.0;
-    std::fprintf(stderr, tty ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
-                 done, pending.size(), res.successes, res.crashed, res.hung, eta);
-  };
-  std::fflush(nullptr);  // nothing buffered is written twice by the children
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
-      const Pending& p = pending[next++];
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("sweep: fork failed");
-      if (pid == 0) workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster);
-      running.emplace(pid, Running{p, SteadyClock::now()});
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      const Running r = running.at(pid);
-      running.erase(pid);
-      ++done;
-      ++res.ran;
-      if (WIFSIGNALED(status) && r.p.id.size() && fs::exists(r.p.dir / "outcome.json")) {
-        // killed by the pool for its time limit: outcome.json says hung
-      } else if (WIFSIGNALED(status)) {
-        writeOutcome(r.p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(WTERMSIG(status)));
-        ++res.crashed;
-      } else if (WEXITSTATUS(status) > 1) {
-        writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(WEXITSTATUS(status)));
-        ++res.crashed;
-      } else if (readRun(opt.out, r.p.id, c.success).outcome == Outcome::Success) {
-        ++res.successes;
-      }
-      progress();
-      continue;
-    }
-    for (auto& [cpid, r] : running) {
-      if (std::chrono::duration<double>(SteadyClock::now() - r.start).count() > c.run_timeout_s &&
-          !fs::exists(r.p.dir / "outcome.json")) {
-        writeOutcome(r.p.dir, Outcome::Hung, "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
-        ++res.hung;
-        kill(cpid, SIGKILL);
-      }
-    }
-    std::this_thread::sleep_for(kPollPeriod);
-  }
-  if (opt.progress && tty) std::fprintf(stderr, "\n");
+  if (opt.emit_jobs)
+    writeJobFiles(c, draws, opt);
+  else
+    runPool(c, pending, opt, t0, res);
   res.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
   return res;
 }
