@@ -117,6 +117,55 @@ std::pair<double, double> wilsonInterval(int k, int n) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+// Success rate per bin of each factor column, over finished runs: numeric
+// factors in kFactorBins equal-width bins over their drawn range (when they
+// took more values than that), others per value.
+static nlohmann::ordered_json perFactorBins(const nlohmann::json& c, const std::vector<RunRecord>& records,
+                                     const std::vector<std::string>& columns) {
+  nlohmann::ordered_json per;
+  for (const auto& k : columns) {
+    std::vector<std::pair<nlohmann::json, bool>> vals;
+    for (size_t i = 0; i < records.size(); ++i)
+      if (records[i].outcome != Outcome::Missing && c["runs"][i]["values"].contains(k))
+        vals.emplace_back(c["runs"][i]["values"][k], records[i].outcome == Outcome::Success);
+    nlohmann::ordered_json bins = nlohmann::ordered_json::array();
+    const bool numeric = !vals.empty() && std::all_of(vals.begin(), vals.end(), [](const auto& v) { return v.first.is_number(); });
+    std::set<double> distinct;
+    if (numeric)
+      for (const auto& v : vals) distinct.insert(v.first.get<double>());
+    if (numeric && distinct.size() > static_cast<size_t>(kFactorBins)) {
+      const double a = *distinct.begin(), b = *distinct.rbegin();
+      std::vector<int> n(kFactorBins, 0), ok(kFactorBins, 0);
+      for (const auto& [v, good] : vals) {
+        const int i = std::min(kFactorBins - 1, static_cast<int>((v.get<double>() - a) / (b - a) * kFactorBins));
+        ++n[static_cast<size_t>(i)];
+        ok[static_cast<size_t>(i)] += good ? 1 : 0;
+      }
+      for (int i = 0; i < kFactorBins; ++i) {
+        const auto [wl, wh] = wilsonInterval(ok[static_cast<size_t>(i)], n[static_cast<size_t>(i)]);
+        bins.push_back({{"lo", a + (b - a) * i / kFactorBins}, {"hi", a + (b - a) * (i + 1) / kFactorBins},
+                        {"runs", n[static_cast<size_t>(i)]}, {"successes", ok[static_cast<size_t>(i)]},
+                        {"rate", n[static_cast<size_t>(i)] ? double(ok[static_cast<size_t>(i)]) / n[static_cast<size_t>(i)] : 0.0},
+                        {"wilson95", {wl, wh}}});
+      }
+    } else {
+      std::map<std::string, std::pair<int, int>> cat;
+      for (const auto& [v, good] : vals) {
+        auto& e = cat[valueText(v)];
+        ++e.first;
+        e.second += good ? 1 : 0;
+      }
+      for (const auto& [v, e] : cat) {
+        const auto [wl, wh] = wilsonInterval(e.second, e.first);
+        bins.push_back({{"value", v}, {"runs", e.first}, {"successes", e.second},
+                        {"rate", double(e.second) / e.first}, {"wilson95", {wl, wh}}});
+      }
+    }
+    per[k] = bins;
+  }
+  return per;
+}
+
 CampaignReport reportCampaign(const std::filesystem::path& dir) {
   const nlohmann::json c = readJson(dir / "campaign.json");
   if (!c.is_object() || !c.contains("runs"))
@@ -182,49 +231,8 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   s["final_true_error_r_rad"] = {{"median", stat(quantile(err_r, 0.5))}, {"p95", stat(quantile(err_r, 0.95))}};
   s["run_wall_time_s"] = {{"sum", wall}, {"setup_sum", setup}, {"setup_share", wall > 0 ? setup / wall : 0.0}};
 
-  // Success rate per factor bin, over finished runs.
-  nlohmann::ordered_json per;
-  for (const auto& k : columns) {
-    std::vector<std::pair<nlohmann::json, bool>> vals;
-    for (size_t i = 0; i < records.size(); ++i)
-      if (records[i].outcome != Outcome::Missing && c["runs"][i]["values"].contains(k))
-        vals.emplace_back(c["runs"][i]["values"][k], records[i].outcome == Outcome::Success);
-    nlohmann::ordered_json bins = nlohmann::ordered_json::array();
-    const bool numeric = !vals.empty() && std::all_of(vals.begin(), vals.end(), [](const auto& v) { return v.first.is_number(); });
-    std::set<double> distinct;
-    if (numeric)
-      for (const auto& v : vals) distinct.insert(v.first.get<double>());
-    if (numeric && distinct.size() > static_cast<size_t>(kFactorBins)) {
-      const double a = *distinct.begin(), b = *distinct.rbegin();
-      std::vector<int> n(kFactorBins, 0), ok(kFactorBins, 0);
-      for (const auto& [v, good] : vals) {
-        const int i = std::min(kFactorBins - 1, static_cast<int>((v.get<double>() - a) / (b - a) * kFactorBins));
-        ++n[static_cast<size_t>(i)];
-        ok[static_cast<size_t>(i)] += good ? 1 : 0;
-      }
-      for (int i = 0; i < kFactorBins; ++i) {
-        const auto [wl, wh] = wilsonInterval(ok[static_cast<size_t>(i)], n[static_cast<size_t>(i)]);
-        bins.push_back({{"lo", a + (b - a) * i / kFactorBins}, {"hi", a + (b - a) * (i + 1) / kFactorBins},
-                        {"runs", n[static_cast<size_t>(i)]}, {"successes", ok[static_cast<size_t>(i)]},
-                        {"rate", n[static_cast<size_t>(i)] ? double(ok[static_cast<size_t>(i)]) / n[static_cast<size_t>(i)] : 0.0},
-                        {"wilson95", {wl, wh}}});
-      }
-    } else {
-      std::map<std::string, std::pair<int, int>> cat;
-      for (const auto& [v, good] : vals) {
-        auto& e = cat[valueText(v)];
-        ++e.first;
-        e.second += good ? 1 : 0;
-      }
-      for (const auto& [v, e] : cat) {
-        const auto [wl, wh] = wilsonInterval(e.second, e.first);
-        bins.push_back({{"value", v}, {"runs", e.first}, {"successes", e.second},
-                        {"rate", double(e.second) / e.first}, {"wilson95", {wl, wh}}});
-      }
-    }
-    per[k] = bins;
-  }
-  s["per_factor"] = per;
+  s["per_factor"] = perFactorBins(c, records, columns);
+  const nlohmann::ordered_json& per = s["per_factor"];
 
   std::ostringstream t;
   char line[256];
