@@ -110,6 +110,19 @@ EncoderParams encoderParams(const Scenario& s) {
   return ep;
 }
 
+// The head pane's caption: the last recorded errors, none before the first cycle.
+std::string caption(double t, const std::vector<TraceRow>& trace) {
+  char buf[160];
+  if (trace.empty()) {
+    std::snprintf(buf, sizeof buf, "t %.2f s", t);
+  } else {
+    const TraceRow& r = trace.back();
+    std::snprintf(buf, sizeof buf, "t %.2f s  |e_t| %.1f mm  |e_r| %.2f deg  gaze %.1f px", t, 1000 * r.e.head<3>().norm(),
+                  r.e.tail<3>().norm() * 180 / M_PI, r.gaze_e_px.norm());
+  }
+  return buf;
+}
+
 // Everything a run is made of, built once from the compiled model and the
 // scenario: the true world (its own copy of the model, at the scenario's
 // timestep) with its motors, encoders and head camera; the marker tracker;
@@ -117,13 +130,14 @@ EncoderParams encoderParams(const Scenario& s) {
 struct Rig {
   Rig(const ModelPtr& model, const Scenario& s, const RunOptions& opt)
       : world(physicsModel(*model, s.timestep_s)),
+        hand_site(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site)),
         motors(world.robot(), s.motors),
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),
         camera(world.model(), s, opt.pipelined_camera, opt.video),
         tracker(s.perception.hold_time_s),
         control(opt.controller ? opt.controller(model, controlParams(s, camera.intrinsics()))
                                : std::make_unique<PaperController>(model, controlParams(s, camera.intrinsics()))),
-        recorder(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site),
+        recorder(hand_site,
                  requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(), s.camera.width,
                  s.camera.height, model) {
     if (!control) throw std::invalid_argument("RunOptions::controller made no controller");
@@ -138,7 +152,18 @@ struct Rig {
                                          cv::Size(kExternalWidth, kExternalHeight));
     }
   }
+  // The video's frame of a capture made in the loop: what the controllers
+  // saw, with the last recorded errors, beside the external view.
+  void filmFrame(const HeadCamera::Capture& cap, double t, const std::vector<TraceRow>& trace, StageTimes& st) {
+    const auto tv = Clock::now();
+    const bool jla_on = !trace.empty() && trace.back().jla.maxCoeff() > 0;
+    video->addFrame(*cap.image, cap.observations, camera.intrinsics(), caption(t, trace), world.data(),
+                    world.siteWorldPose(hand_site).translation(), jla_on);
+    st.video += since(tv);
+  }
+
   World world;
+  int hand_site;  // the true hand-marker site, for the video's trail
   MotorLoops motors;
   Encoders encoders;
   HeadCamera camera;
@@ -170,18 +195,6 @@ class ConvergenceCheck {
   double since_ = -1;
 };
 
-// The head pane's caption: the last recorded errors, none before the first cycle.
-std::string caption(double t, const std::vector<TraceRow>& trace) {
-  char buf[160];
-  if (trace.empty()) {
-    std::snprintf(buf, sizeof buf, "t %.2f s", t);
-  } else {
-    const TraceRow& r = trace.back();
-    std::snprintf(buf, sizeof buf, "t %.2f s  |e_t| %.1f mm  |e_r| %.2f deg  gaze %.1f px", t, 1000 * r.e.head<3>().norm(),
-                  r.e.tail<3>().norm() * 180 / M_PI, r.gaze_e_px.norm());
-  }
-  return buf;
-}
 
 // Per joint: the velocity bound of the controller that owns it (0: none).
 VecX velocityBounds(const Scenario& s, int n) {
@@ -228,7 +241,6 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   const long steps = std::lround(s.stop.duration_s / dt);
   // Controllers on each new image, or at their own rate on the last one (zero-order hold).
   const long control_every = s.control.rate_hz > 0 ? std::max(1L, std::lround(1.0 / s.control.rate_hz / dt)) : 0;
-  const int hand_site = requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site);
   Observations latest;  // of the newest image that has arrived
   bool have_new = false;
   VecX q_true = world.trueJointPositions();
@@ -245,13 +257,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
     if (rig.camera.due(k)) {
       world.syncPositions();  // the image is of the current joint positions
       const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, res.stages);
-      if (rig.video && cap) {
-        const auto tv = Clock::now();
-        const bool jla_on = !res.trace.empty() && res.trace.back().jla.maxCoeff() > 0;
-        rig.video->addFrame(*cap->image, cap->observations, rig.camera.intrinsics(), caption(t, res.trace),
-                            world.data(), world.siteWorldPose(hand_site).translation(), jla_on);
-        res.stages.video += since(tv);
-      }
+      if (rig.video && cap) rig.filmFrame(*cap, t, res.trace, res.stages);
     }
     if (auto ob = rig.camera.arrived(k, res.stages)) {
       latest = *ob;
