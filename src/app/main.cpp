@@ -47,6 +47,52 @@ int runCommand(const std::string& file, std::vector<std::string> sets, std::stri
   return reemvs::runToDirectory(model, s, out, o);
 }
 
+// reemvs sweep: the campaign's draws run (or written as jobs), a line of counts.
+int sweepCommand(const std::string& sweep_file, const std::string& sweep_out, int sweep_jobs,
+                 const std::vector<std::string>& sweep_sets, const std::string& sweep_perception, bool sweep_emit,
+                 bool sweep_quiet, int sweep_raster) {
+  reemvs::Campaign c = reemvs::loadCampaign(sweep_file);
+  reemvs::SweepOptions so;
+  so.out = sweep_out.empty() ? std::filesystem::path("campaigns") / c.name : std::filesystem::path(sweep_out);
+  so.jobs = sweep_jobs;
+  so.sets = sweep_sets;
+  if (!sweep_perception.empty()) so.sets.push_back("perception.mode=" + sweep_perception);
+  so.emit_jobs = sweep_emit;
+  so.progress = !sweep_quiet;
+  so.raster_threads = sweep_raster;
+  so.executable = std::filesystem::canonical("/proc/self/exe");
+  const reemvs::SweepResult r = reemvs::runSweep(c, so);
+  if (!sweep_quiet) {
+    if (sweep_emit)
+      std::printf("%d runs written; jobs in %s/jobs.txt and %s/slurm_array.sh\n", r.runs, so.out.c_str(), so.out.c_str());
+    else
+      std::printf("%d runs: %d run now (%d successes, %d crash, %d hung), %d already done; %.1f s\n"
+                  "report: reemvs report %s\n",
+                  r.runs, r.ran, r.successes, r.crashed, r.hung, r.skipped, r.wall_s, so.out.c_str());
+  }
+  return 0;
+}
+
+// reemvs report: summary files, the table, the comparison and the plots.
+int reportCommand(const std::string& report_dir, const std::string& report_against, bool report_no_plots) {
+  const reemvs::CampaignReport rep = reemvs::reportCampaign(report_dir);
+  reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.json", rep.summary.dump(2) + "\n");
+  reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
+  std::cout << rep.table;
+  if (!report_against.empty()) {
+    const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(report_dir, report_against);
+    reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "agreement.json", cmp.json.dump(2) + "\n");
+    std::cout << "against " << report_against << ": " << cmp.table;
+  }
+  if (!report_no_plots) {
+    const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() + "' '" +
+                            report_dir + "' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
+    else std::cout << "plots in " << report_dir << "/plots\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,46 +200,10 @@ int main(int argc, char** argv) {
       if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");
       return 0;
     }
-    if (*sweep) {
-      reemvs::Campaign c = reemvs::loadCampaign(sweep_file);
-      reemvs::SweepOptions so;
-      so.out = sweep_out.empty() ? std::filesystem::path("campaigns") / c.name : std::filesystem::path(sweep_out);
-      so.jobs = sweep_jobs;
-      so.sets = sweep_sets;
-      if (!sweep_perception.empty()) so.sets.push_back("perception.mode=" + sweep_perception);
-      so.emit_jobs = sweep_emit;
-      so.progress = !sweep_quiet;
-      so.raster_threads = sweep_raster;
-      so.executable = std::filesystem::canonical("/proc/self/exe");
-      const reemvs::SweepResult r = reemvs::runSweep(c, so);
-      if (!sweep_quiet) {
-        if (sweep_emit)
-          std::printf("%d runs written; jobs in %s/jobs.txt and %s/slurm_array.sh\n", r.runs, so.out.c_str(), so.out.c_str());
-        else
-          std::printf("%d runs: %d run now (%d successes, %d crash, %d hung), %d already done; %.1f s\n"
-                      "report: reemvs report %s\n",
-                      r.runs, r.ran, r.successes, r.crashed, r.hung, r.skipped, r.wall_s, so.out.c_str());
-      }
-      return 0;
-    }
-    if (*report) {
-      const reemvs::CampaignReport rep = reemvs::reportCampaign(report_dir);
-      reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.json", rep.summary.dump(2) + "\n");
-      reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
-      std::cout << rep.table;
-      if (!report_against.empty()) {
-        const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(report_dir, report_against);
-        reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "agreement.json", cmp.json.dump(2) + "\n");
-        std::cout << "against " << report_against << ": " << cmp.table;
-      }
-      if (!report_no_plots) {
-        const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() + "' '" +
-                                report_dir + "' > /dev/null 2>&1";
-        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
-        else std::cout << "plots in " << report_dir << "/plots\n";
-      }
-      return 0;
-    }
+    if (*sweep)
+      return sweepCommand(sweep_file, sweep_out, sweep_jobs, sweep_sets, sweep_perception, sweep_emit, sweep_quiet,
+                          sweep_raster);
+    if (*report) return reportCommand(report_dir, report_against, report_no_plots);
     if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots, force);
     std::cout << app.help();
     return 0;
