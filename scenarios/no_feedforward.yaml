@@ -13,3 +13,9 @@ gaze:
   feed_forward: none
 stop:
   duration_s: 40
+# The 2013 controller: no object memory, no marker acquisition (a marker lost
+# beyond the hold time stops the hand and the gaze).  The limit guard stays
+# on, as in every mode: no joint is driven past its limit less 0.06 rad.
+robust:
+  object_memory: false
+  acquisition: false

@@ -1,9 +1,18 @@
 #include "reemvs/run/control_cycle.hpp"
 
+#include <algorithm>
+
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/hand_task.hpp"
 
 namespace reemvs {
+
+namespace {
+// How long the controller keeps its encoder readings, to find those of an
+// image's time for the object memory: above the largest camera latency a
+// scenario may set (camera.latency_s <= 1 s).
+constexpr double kReadingsHistoryS = 1.1;
+}  // namespace
 
 ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K) {
   ControlParams p;
@@ -12,34 +21,93 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K) {
   p.oMmstar = s.goal();
   p.camera = s.camera.name;
   p.K = K;
+  p.robust = s.robust;
   return p;
 }
 
-PaperController::PaperController(ModelPtr nominal, ControlParams params)
-    : p_(std::move(params)), belief_(std::move(nominal), "arm_right_tool", "hand_marker", p_.camera) {}
+ServoController::ServoController(ModelPtr nominal, ControlParams params)
+    : p_(std::move(params)),
+      belief_(nominal, "arm_right_tool", "hand_marker", p_.camera),
+      past_(std::move(nominal), "arm_right_tool", "hand_marker", p_.camera),
+      scan_(p_.robust) {}
 
-ControlOutput PaperController::step(const ControlInput& in) {
+Pose ServoController::cameraPoseAt(double t) {
+  // The readings at t, interpolated between the two cycles around it (the
+  // oldest or newest kept when t lies outside them).
+  const auto after = std::find_if(recent_q_.begin(), recent_q_.end(), [t](const auto& r) { return r.first >= t; });
+  VecX q;
+  if (after == recent_q_.begin()) {
+    q = after->second;
+  } else if (after == recent_q_.end()) {
+    q = recent_q_.back().second;
+  } else {
+    const auto before = std::prev(after);
+    const double w = (t - before->first) / std::max(after->first - before->first, 1e-12);
+    q = (1 - w) * before->second + w * after->second;
+  }
+  past_.update(MeasuredJoints::fromReadings(q, t));
+  return past_.cameraPose();
+}
+
+MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
+  const MarkerObservation& ob = in.markers.object;
+  if (!p_.robust.object_memory) {
+    cMo = ob.cMx.cMx();
+    return ob.status;
+  }
+  if (ob.detected) {
+    // The can is static: its pose in the world, through the camera pose at the image's readings.
+    wMo_remembered_ = cameraPoseAt(ob.stamp) * ob.cMx.cMx();
+    object_remembered_ = true;
+    cMo = ob.cMx.cMx();
+    return MarkerStatus::Fresh;
+  }
+  if (!object_remembered_) return MarkerStatus::Lost;
+  cMo = belief_.cameraPose().inverse() * wMo_remembered_;
+  return MarkerStatus::Remembered;
+}
+
+VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, double margin) const {
+  const int n = joints.size();
+  VecX q(n), qmin(n), qmax(n);
+  for (int k = 0; k < n; ++k) {
+    const JointInfo& j = belief_.robot().joint(joints[k]);
+    q[k] = belief_.q()[joints[k]];
+    qmin[k] = j.lower;
+    qmax[k] = j.upper;
+  }
+  LimitGuardParams g = p_.robust.limit_guard;
+  g.margin = margin;
+  return limitVelocityBox(q, qmin, qmax, vmax, g);
+}
+
+ControlOutput ServoController::step(const ControlInput& in) {
   const int n = belief_.robot().size();
   ControlOutput out;
   out.qdot = VecX::Zero(n);
   out.jla = VecX::Zero(n);
   belief_.update(in.joints);
+  recent_q_.emplace_back(in.t, in.joints.q());
+  while (recent_q_.size() > 2 && in.t - recent_q_[1].first > kReadingsHistoryS) recent_q_.pop_front();
+
   const MarkerObservation& hand_ob = in.markers.hand;
-  const MarkerObservation& obj_ob = in.markers.object;
-  const bool object_ok = obj_ob.status != MarkerStatus::Lost;
+  Pose cMo = Pose::Identity();
+  out.object_source = objectPose(in, cMo);
+  const bool object_ok = out.object_source != MarkerStatus::Lost;
   const bool hand_ok = hand_ob.status != MarkerStatus::Lost;
   const bool kinematic = p_.hand.error_source == HandErrorSource::Kinematic;
   if (kinematic && !kinematic_goal_set_ && object_ok) {
     // Open loop: the goal is fixed once, from the first look at the object.
-    wMmstar_believed_ = belief_.cameraPose() * obj_ob.cMx.cMx() * p_.oMmstar;
+    wMmstar_believed_ = belief_.cameraPose() * cMo * p_.oMmstar;
     kinematic_goal_set_ = true;
   }
   const bool servo_ok = kinematic ? kinematic_goal_set_ : (object_ok && hand_ok);
+  out.acquiring = p_.robust.acquisition && !servo_ok;
   const HandTaskParams& hp = p_.hand.params;
   VecX qdot_h = VecX::Zero(hp.joints.size());
   if (p_.hand.enabled && servo_ok) {
     const Pose mstarMm = kinematic ? Pose(wMmstar_believed_.inverse() * belief_.handMarkerPose())
-                                   : relativeToGoal(p_.oMmstar, obj_ob.cMx.cMx(), hand_ob.cMx.cMx());
+                                   : relativeToGoal(p_.oMmstar, cMo, hand_ob.cMx.cMx());
     const HandCommand hc = computeHandCommand(mstarMm, belief_, hp);
     if (!hc.finite) {
       out.qdot.setZero();
@@ -47,8 +115,13 @@ ControlOutput PaperController::step(const ControlInput& in) {
       return out;
     }
     qdot_h = hc.qdot;
+    if (p_.robust.limit_guard.enabled) {
+      const GuardedVelocity g = saturateInNullSpace(hc.J, hc.qdot, guardBox(hp.joints, hp.max_velocity, p_.robust.limit_guard.margin));
+      qdot_h = g.qdot;
+      out.saturated += g.saturated;
+    }
     for (int i = 0; i < hp.joints.size(); ++i) {
-      out.qdot[hp.joints[i]] = hc.qdot[i];
+      out.qdot[hp.joints[i]] = qdot_h[i];
       out.jla[hp.joints[i]] = hc.jla_activation[i];
     }
     out.e = hc.e;
@@ -56,25 +129,47 @@ ControlOutput PaperController::step(const ControlInput& in) {
     out.hand_scale = hc.scale;
     out.hand_active = true;
   }
-  if (p_.gaze.enabled && object_ok && (hand_ok || kinematic)) {
-    // The point to centre: between the hand marker (seen, or where the model puts it) and the object marker.
-    const Vec3 cPm = hand_ok ? hand_ob.cMx.translation()
-                             : Vec3((belief_.cameraPose().inverse() * belief_.handMarkerPose()).translation());
-    const GazeCommand gc = computeGazeCommand(cPm, obj_ob.cMx.translation(), belief_, hp.joints, qdot_h, p_.gaze.params);
-    if (gc.finite) {
-      for (int i = 0; i < p_.gaze.params.joints.size(); ++i) out.qdot[p_.gaze.params.joints[i]] = gc.qdot[i];
-      out.gaze_e = gc.e;
-      out.gaze_e_px = Vec2(gc.e.x() * p_.K.fx, gc.e.y() * p_.K.fy);
-      out.gaze_scale = gc.scale;
-      out.gaze_active = true;
-    }
-  }
+  if (p_.gaze.enabled) runGaze(hand_ok, object_ok, hand_ob, cMo, qdot_h, out);
   if (!out.qdot.allFinite()) {
     out.qdot.setZero();
     out.fault = "non-finite command; robot stopped";
     return out;
   }
   return out;
+}
+
+void ServoController::runGaze(bool hand_ok, bool object_ok, const MarkerObservation& hand_ob, const Pose& cMo,
+                              const VecX& qdot_h, ControlOutput& out) {
+  const GazeTaskParams& gp = p_.gaze.params;
+  const bool kinematic = p_.hand.error_source == HandErrorSource::Kinematic;
+  // Where the model puts the hand marker, in the optical frame.
+  const auto modelHand = [&] { return Vec3((belief_.cameraPose().inverse() * belief_.handMarkerPose()).translation()); };
+  VecX qdot_n;
+  if (object_ok && (hand_ok || kinematic || p_.robust.acquisition)) {
+    // The point to centre: between the hand marker (seen, or where the model
+    // puts it: open loop, or looking for it) and the object marker.
+    scan_.reset();
+    const Vec3 cPm = hand_ok ? hand_ob.cMx.translation() : modelHand();
+    const GazeCommand gc = computeGazeCommand(cPm, cMo.translation(), belief_, p_.hand.params.joints, qdot_h, gp);
+    if (!gc.finite) return;
+    qdot_n = gc.qdot;
+    out.gaze_e = gc.e;
+    out.gaze_e_px = Vec2(gc.e.x() * p_.K.fx, gc.e.y() * p_.K.fy);
+    out.gaze_scale = gc.scale;
+  } else if (!object_ok && p_.robust.acquisition && gp.joints.size() == 2) {
+    // The object never seen: scan the workspace with the head.
+    const Vec2 head(belief_.q()[gp.joints[0]], belief_.q()[gp.joints[1]]);
+    qdot_n = scan_.velocity(head, gp.max_velocity);
+  } else {
+    return;
+  }
+  if (p_.robust.limit_guard.enabled) {
+    const GuardedVelocity g = clipToBox(qdot_n, guardBox(gp.joints, gp.max_velocity, p_.robust.neck_limit_margin));
+    qdot_n = g.qdot;
+    out.saturated += g.saturated;
+  }
+  for (int i = 0; i < gp.joints.size(); ++i) out.qdot[gp.joints[i]] = qdot_n[i];
+  out.gaze_active = true;
 }
 
 }  // namespace reemvs

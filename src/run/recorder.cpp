@@ -12,7 +12,8 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   const MarkerObservation& hand = in.markers.hand;
   const MarkerObservation& object = in.markers.object;
   row.hand_status = hand.status;
-  row.object_status = object.status;
+  // The object pose the controller acted on: the tracker's, or its memory's.
+  row.object_status = out.object_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : object.status;
   row.both_visible = in.fresh_image && hand.detected && object.detected;
   row.hand_margin_px = hand.detected ? borderMargin(hand.corners, width_, height_) : -1;
   row.object_margin_px = object.detected ? borderMargin(object.corners, width_, height_) : -1;

@@ -136,7 +136,7 @@ struct Rig {
         camera(world.model(), s, opt.pipelined_camera, opt.video),
         tracker(s.perception.hold_time_s),
         control(opt.controller ? opt.controller(model, controlParams(s, camera.intrinsics()))
-                               : std::make_unique<PaperController>(model, controlParams(s, camera.intrinsics()))),
+                               : std::make_unique<ServoController>(model, controlParams(s, camera.intrinsics()))),
         recorder(hand_site,
                  requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(), s.camera.width,
                  s.camera.height, model) {
@@ -248,6 +248,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   VecX qdot_cmd = VecX::Zero(n);
   ConvergenceCheck converged(s.stop);
   double last_progress = -1;
+  double acquiring_since = -1;  // s: since when the controller has been looking for a marker (-1: it is not)
 
   const auto loop0 = Clock::now();
   res.setup_time_s = since(wall0);
@@ -292,6 +293,13 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
         // A non-finite error or state: nothing after it can be trusted.
         res.status = RunStatus::Fault;
         res.message = "non-finite value in the recorded errors or joint state; robot stopped";
+        qdot_cmd.setZero();
+        break;
+      }
+      acquiring_since = out.acquiring ? (acquiring_since < 0 ? t : acquiring_since) : -1;
+      if (acquiring_since >= 0 && t - acquiring_since > s.robust.acquisition_timeout_s) {
+        res.status = RunStatus::Lost;
+        res.message = "the markers were not acquired within robust.acquisition_timeout_s";
         qdot_cmd.setZero();
         break;
       }

@@ -218,6 +218,21 @@ void visitSchema(A& a, Scenario& s) {
     g.choice("feed_forward", s.gaze.params.feed_forward);
     g.vector("desired", s.gaze.params.desired, between(-2, 2, "|x| <= 2 (normalised image coordinates)"));
   });
+  a.section("robust", [&](auto& r) {
+    RobustParams& rp = s.robust;
+    r.boolean("limit_guard", rp.limit_guard.enabled);
+    r.number("limit_margin_rad", rp.limit_guard.margin, between(0, 0.5, "0..0.5 rad"));
+    r.number("neck_limit_margin_rad", rp.neck_limit_margin, between(0, 0.5, "0..0.5 rad"));
+    r.number("limit_gain", rp.limit_guard.gain, above(0, 1000, "0 < gain <= 1000 1/s"));
+    r.boolean("object_memory", rp.object_memory);
+    r.boolean("acquisition", rp.acquisition);
+    r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
+    const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
+    r.vector("scan_pan", rp.scan_pan, head);
+    r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");
+    r.vector("scan_tilt", rp.scan_tilt, head);
+    r.require("scan_tilt", rp.scan_tilt[0] < rp.scan_tilt[1], "[min, max] with min < max");
+  });
   a.list("events", s.events, [&](auto& e, Event& x) {
     e.text("type", x.type, {"hide_marker"});
     e.text("marker", x.marker, {"hand", "object"});

@@ -60,7 +60,7 @@ TEST(RunScenario, TheBeliefLooksThroughTheCameraTheImagesComeFrom) {
   checkScenarioAgainstModel(s, *model);
   // The cycle's belief: the scenario's camera, not the model's first.
   World w(model);
-  const PaperController cycle(model, controlParams(s, intrinsicsFromModel(*model, requireId(*model, mjOBJ_CAMERA, s.camera.name),
+  const ServoController cycle(model, controlParams(s, intrinsicsFromModel(*model, requireId(*model, mjOBJ_CAMERA, s.camera.name),
                                                                         s.camera.width, s.camera.height)));
   EXPECT_EQ(cycle.belief().camera(), requireId(*model, mjOBJ_CAMERA, "head_camera_right"));
   // And closed: the open loop reaches the goal only if both agree.
@@ -71,39 +71,109 @@ TEST(RunScenario, TheBeliefLooksThroughTheCameraTheImagesComeFrom) {
   fs::remove_all(scene.parent_path().parent_path());
 }
 
-TEST(PaperController, CommandsNothingWhileAMarkerIsLostAndServoesWhenBothAreSeen) {
-  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
-  const ModelPtr model = loadModel(s.modelPath());
-  const int cam = requireId(*model, mjOBJ_CAMERA, s.camera.name);
-  const CameraIntrinsics K = intrinsicsFromModel(*model, cam, s.camera.width, s.camera.height);
-  PaperController cycle(model, controlParams(s, K));
-  // Observations as the world gives them at the start pose (ideal, exact).
-  World w(model);
+namespace {
+// Observations as the world gives them at a scenario's start pose (ideal, exact), and the readings there.
+struct StartView {
+  ModelPtr model;
+  CameraIntrinsics K;
+  VecX q_true;
+  Observations seen;
+};
+StartView startView(const Scenario& s) {
+  StartView v;
+  v.model = loadModel(s.modelPath());
+  const int cam = requireId(*v.model, mjOBJ_CAMERA, s.camera.name);
+  v.K = intrinsicsFromModel(*v.model, cam, s.camera.width, s.camera.height);
+  World w(v.model);
   w.reset(s.initialQ());
   w.setObjectPose(s.objectPose());
+  v.q_true = w.trueJointPositions();
   const Pose cMw = opticalCameraPose(w.data(), cam).inverse();
-  const MeasuredJoints q = MeasuredJoints::fromReadings(w.trueJointPositions(), 0.0);
-  Observations seen;
-  for (auto [ob, site] : {std::pair{&seen.hand, "hand_marker"}, std::pair{&seen.object, "object_marker"}}) {
+  for (auto [ob, site] : {std::pair{&v.seen.hand, "hand_marker"}, std::pair{&v.seen.object, "object_marker"}}) {
     ob->detected = true;
     ob->status = MarkerStatus::Fresh;
-    ob->cMx = ObservedPose::fromGroundTruth(cMw * w.siteWorldPose(requireId(*model, mjOBJ_SITE, site)));
+    ob->cMx = ObservedPose::fromGroundTruth(cMw * w.siteWorldPose(requireId(*v.model, mjOBJ_SITE, site)));
   }
-  Observations hand_lost = seen;
-  hand_lost.hand.detected = false;
-  hand_lost.hand.status = MarkerStatus::Lost;
+  return v;
+}
+Observations withLost(Observations o, MarkerObservation Observations::*which) {
+  (o.*which).detected = false;
+  (o.*which).status = MarkerStatus::Lost;
+  return o;
+}
+}  // namespace
 
-  const ControlOutput lost = cycle.step(ControlInput{0.0, q, hand_lost, true});
+TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBothAreSeen) {
+  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const StartView v = startView(s);
+  ControlParams cp = controlParams(s, v.K);
+  cp.robust = paperBehaviour();
+  ServoController cycle(v.model, cp);
+  const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
+
+  const ControlOutput lost = cycle.step(ControlInput{0.0, q, withLost(v.seen, &Observations::hand), true});
   EXPECT_FALSE(lost.fault.has_value());
   EXPECT_FALSE(lost.hand_active);
   EXPECT_FALSE(lost.gaze_active);
+  EXPECT_FALSE(lost.acquiring);
   EXPECT_EQ(lost.qdot.norm(), 0.0);
 
-  const ControlOutput both = cycle.step(ControlInput{0.04, q, seen, true});
+  const ControlOutput both = cycle.step(ControlInput{0.04, q, v.seen, true});
   EXPECT_FALSE(both.fault.has_value());
   EXPECT_TRUE(both.hand_active);
   EXPECT_TRUE(both.gaze_active);
   EXPECT_GT(both.qdot.norm(), 0.0);
   EXPECT_TRUE(both.qdot.allFinite());
   EXPECT_GT(both.e.norm(), 0.1);  // the start is far from the goal (~0.4 m)
+
+  // The object lost: the paper's controller stops.
+  const ControlOutput object_lost = cycle.step(ControlInput{0.08, q, withLost(v.seen, &Observations::object), true});
+  EXPECT_FALSE(object_lost.hand_active);
+  EXPECT_EQ(object_lost.qdot.norm(), 0.0);
+}
+
+TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
+  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const StartView v = startView(s);
+  ServoController cycle(v.model, controlParams(s, v.K));  // the defaults: every robust switch on
+  const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
+  const JointSet neck = JointSet::neck();
+  const auto neckSpeed = [&](const ControlOutput& o) { return Vec2(o.qdot[neck[0]], o.qdot[neck[1]]).norm(); };
+
+  // The hand not seen: the hand task waits, the head looks at where the model puts the hand.
+  const ControlOutput hand_lost = cycle.step(ControlInput{0.0, q, withLost(v.seen, &Observations::hand), true});
+  EXPECT_TRUE(hand_lost.acquiring);
+  EXPECT_FALSE(hand_lost.hand_active);
+  EXPECT_TRUE(hand_lost.gaze_active);
+  // Only the neck moves, toward the hand the exact model puts where the image would show it.
+  EXPECT_GT(neckSpeed(hand_lost), 0.0);
+  EXPECT_NEAR(hand_lost.qdot.norm(), neckSpeed(hand_lost), 1e-12);
+
+  // Both seen: the servo; then the object hidden: its remembered pose, the same as the last seen at the same readings.
+  const ControlOutput both = cycle.step(ControlInput{0.04, q, v.seen, true});
+  EXPECT_TRUE(both.hand_active);
+  EXPECT_EQ(both.object_source, MarkerStatus::Fresh);
+  const ControlOutput remembered = cycle.step(ControlInput{0.08, q, withLost(v.seen, &Observations::object), true});
+  EXPECT_EQ(remembered.object_source, MarkerStatus::Remembered);
+  EXPECT_TRUE(remembered.hand_active);
+  EXPECT_FALSE(remembered.acquiring);
+  // Same readings, same object pose: the same error (to rounding through the world frame).
+  constexpr double kRoundTripTolerance = 1e-9;
+  EXPECT_LT((remembered.e - both.e).norm(), kRoundTripTolerance);
+}
+
+TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
+  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const StartView v = startView(s);
+  ServoController cycle(v.model, controlParams(s, v.K));
+  const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
+  const ControlOutput out = cycle.step(ControlInput{0.0, q, withLost(withLost(v.seen, &Observations::hand),
+                                                                          &Observations::object), true});
+  EXPECT_TRUE(out.acquiring);
+  EXPECT_FALSE(out.hand_active);
+  EXPECT_TRUE(out.gaze_active);
+  const JointSet neck = JointSet::neck();
+  // The scan moves the head at the gaze task's velocity bound (its leading joint), nothing else.
+  EXPECT_NEAR(std::max(std::abs(out.qdot[neck[0]]), std::abs(out.qdot[neck[1]])), s.gaze.params.max_velocity, 1e-12);
+  EXPECT_NEAR(out.qdot.norm(), Vec2(out.qdot[neck[0]], out.qdot[neck[1]]).norm(), 1e-12);
 }

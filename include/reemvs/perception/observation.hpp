@@ -18,9 +18,14 @@ inline const char* toString(PerceptionMode m) { return nameOf(m); }
 
 // Fresh: detected in the image of `stamp`.  Held: the last fresh estimate,
 // re-used while younger than the hold time.  Lost: not seen for longer.
-enum class MarkerStatus { Fresh, Held, Lost };
-inline constexpr EnumName<MarkerStatus> kMarkerStatusNames[] = {
-    {MarkerStatus::Fresh, "fresh"}, {MarkerStatus::Held, "held"}, {MarkerStatus::Lost, "lost"}};
+// Remembered: never set by perception or the tracker; a controller with
+// object memory (control/acquisition.hpp) reports that it acted on the
+// object's last detected pose carried through its kinematic model.
+enum class MarkerStatus { Fresh, Held, Lost, Remembered };
+inline constexpr EnumName<MarkerStatus> kMarkerStatusNames[] = {{MarkerStatus::Fresh, "fresh"},
+                                                                {MarkerStatus::Held, "held"},
+                                                                {MarkerStatus::Lost, "lost"},
+                                                                {MarkerStatus::Remembered, "remembered"}};
 constexpr const auto& enumNames(MarkerStatus) { return kMarkerStatusNames; }
 inline const char* toString(MarkerStatus s) { return nameOf(s); }
 

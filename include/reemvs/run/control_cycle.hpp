@@ -2,16 +2,19 @@
 // One control cycle as data (shared/DESIGN.md, "One control cycle"), in the
 // spirit of ruckig's per-cycle input and output structs: ControlInput holds
 // only what a robot has (encoder readings, marker observations tracked over
-// time); a Controller (PaperController, or yours) holds the nominal
+// time); a Controller (ServoController, or yours) holds the nominal
 // kinematic model and its parameters, and step() returns the joint velocity
 // commands with what it computed, for the record.  Nothing here can reach the true
 // world: the input's types (MeasuredJoints, ObservedPose) are made only by
 // the encoders and by perception, and the nominal model is a compiled
 // mjModel the cycle owns its own data for.
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+
+#include "reemvs/control/acquisition.hpp"
 
 #include "reemvs/perception/observation.hpp"
 #include "reemvs/scenario/scenario.hpp"
@@ -42,6 +45,10 @@ struct ControlOutput {
   Vec2 gaze_e = Vec2::Zero();     // normalised image coordinates
   Vec2 gaze_e_px = Vec2::Zero();  // px
   double gaze_scale = 1;
+  // What the robust switches did (control/acquisition.hpp).
+  MarkerStatus object_source = MarkerStatus::Lost;  // the object pose acted on: the tracker's, or Remembered
+  bool acquiring = false;   // a marker is being looked for; the hand task waits
+  int saturated = 0;        // joints the limit guard held at their box's edge this cycle
 };
 
 // The controllers' parameters: no truth in them (the scenario's object pose
@@ -52,6 +59,7 @@ struct ControlParams {
   Pose oMmstar = Pose::Identity();   // the goal: hand-marker pose in the object-marker frame
   std::string camera = "head_camera";  // the camera the observations come from, in the nominal model
   CameraIntrinsics K{};              // its intrinsics (gaze error in px)
+  RobustParams robust{};             // beyond the paper; paperBehaviour() for the 2013 controller
 };
 ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K);
 
@@ -74,23 +82,40 @@ class Controller {
 // parameters.
 using ControllerFactory = std::function<std::unique_ptr<Controller>(ModelPtr nominal, const ControlParams& params)>;
 
-// The paper's controllers (the default): the hand task (PBVS, eq. 5-7, with
-// JLA and velocity scaling) on the observed markers, or, with error_source
-// kinematic, on the kinematic model and one look at the object (the
-// open-loop baseline); the gaze task (IBVS, eq. 8-11) with the hand command
-// fed forward.  Markers lost: no command.
-class PaperController : public Controller {
+// The built-in controller (the default): the paper's laws, the hand task
+// (PBVS, eq. 5-7, with JLA and velocity scaling) on the observed markers, or,
+// with error_source kinematic, on the kinematic model and one look at the
+// object (the open-loop baseline); the gaze task (IBVS, eq. 8-11) with the
+// hand command fed forward; plus, switch by switch (params.robust), the
+// limit guard, the object memory and marker acquisition.  With every switch
+// off (paperBehaviour()) it is the 2013 controller: markers lost, no command.
+class ServoController : public Controller {
  public:
-  PaperController(ModelPtr nominal, ControlParams params);
+  ServoController(ModelPtr nominal, ControlParams params);
   ControlOutput step(const ControlInput& in) override;
   const KinematicModel& belief() const { return belief_; }
   const ControlParams& params() const { return p_; }
 
  private:
+  // The object pose to act on (cMo, in this cycle's camera frame) and where it came from.
+  MarkerStatus objectPose(const ControlInput& in, Pose& cMo);
+  // The believed camera pose at the encoder readings of time t (interpolated over the recent cycles).
+  Pose cameraPoseAt(double t);
+  // The gaze task (or the head scan) into out.qdot's neck joints.
+  void runGaze(bool hand_ok, bool object_ok, const MarkerObservation& hand_ob, const Pose& cMo, const VecX& qdot_h,
+               ControlOutput& out);
+  // The limit guard's box over a joint set at the believed configuration.
+  VelocityBox guardBox(const JointSet& joints, double vmax, double margin) const;
+
   ControlParams p_;
   KinematicModel belief_;
+  KinematicModel past_;  // the belief at an earlier image's readings (object memory)
   bool kinematic_goal_set_ = false;
   Pose wMmstar_believed_ = Pose::Identity();  // open loop: the goal, fixed at the first look at the object
+  bool object_remembered_ = false;
+  Pose wMo_remembered_ = Pose::Identity();    // the object, at its last detection, in the (believed) world frame
+  std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
+  HeadScan scan_;
 };
 
 }  // namespace reemvs

@@ -52,7 +52,7 @@ struct RunOptions {
   bool pipelined_camera = true;
   bool video = false;
   std::filesystem::path video_path;  // required with video
-  // The controller of the run; empty: the paper's (PaperController).
+  // The controller of the run; empty: the built-in one (ServoController).
   ControllerFactory controller;
   // Each trace row as it is recorded (trace.csv streamed to disk).
   std::function<void(const TraceRow&)> on_row;

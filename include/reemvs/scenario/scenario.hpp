@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "reemvs/control/acquisition.hpp"
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/control/hand_task.hpp"
@@ -107,6 +108,7 @@ struct Scenario {
   ControlConfig control{};
   HandConfig hand{};
   GazeConfig gaze{};
+  RobustParams robust{};  // beyond the paper (control/acquisition.hpp): on by default
   std::vector<Event> events;
   StopConfig stop{};
   std::uint64_t seed = 1;

@@ -1,0 +1,61 @@
+#pragma once
+// What the controller does beyond the paper's laws (issue 16), each a
+// scenario switch (`robust.*`), on by default; the paper's behaviour is every
+// switch off:
+//  - limit_guard: no joint of any task is driven past its limit less a margin
+//    (limit_guard.hpp), the neck included;
+//  - object_memory: the can is static, so when the object marker is not seen
+//    its last detected pose, stored in the world frame through the kinematic
+//    model at the image's encoder readings, stands in for it (carried through
+//    the neck and torso motion);
+//  - acquisition: while a marker is not seen (never, or lost beyond the hold
+//    time) the hand task waits (zero command) and the gaze task looks for it:
+//    at where the kinematic model puts the hand, and, for an object never
+//    seen, over a bounded head scan (HeadScan); the run ends `lost` only when
+//    the markers have not been acquired for acquisition_timeout_s.
+#include "reemvs/core/pose.hpp"
+#include "reemvs/control/limit_guard.hpp"
+
+namespace reemvs {
+
+struct RobustParams {
+  LimitGuardParams limit_guard{};  // its margin: the hand task's joints
+  // The neck's margin (rad), smaller: the neck carries no encoder bias in the
+  // shipped scenarios, and the pregrasp scene needs head_2 within 0.015 rad
+  // of its limit to see both markers (pregrasp starts at 0.77 of 0.785).
+  double neck_limit_margin = 0.01;
+  bool object_memory = true;
+  bool acquisition = true;
+  double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
+  // The head scan's box (rad): head_1 (pan) and head_2 (tilt, + looks down).
+  // The default covers the counter in front of and to the right of REEM
+  // from the 2013 poses (head_1 -0.3/-0.4, head_2 0.47).
+  Vec2 scan_pan{-0.9, 0.3};
+  Vec2 scan_tilt{0.25, 0.7};
+};
+
+// The paper's behaviour: every switch off.
+RobustParams paperBehaviour();
+
+// A bounded head scan: back and forth over the pan range on two tilt rows,
+// corner to corner, at the velocity bound; from the corner nearest the head's
+// position when it starts.
+class HeadScan {
+ public:
+  explicit HeadScan(const RobustParams& p) : pan_(p.scan_pan), tilt_(p.scan_tilt) {}
+  // The neck velocity (head_1, head_2) toward the current corner at neck
+  // position `head` (rad), at most vmax per joint; moves on to the next
+  // corner when within kReached of it.
+  Vec2 velocity(const Vec2& head, double vmax);
+  void reset() { started_ = false; }
+
+  static constexpr double kReached = 0.02;  // rad: a corner counts as reached (a tenth of the 0.2 rad/s bound x 1 s)
+
+ private:
+  Vec2 corner(int k) const;
+  Vec2 pan_, tilt_;
+  bool started_ = false;
+  int next_ = 0;
+};
+
+}  // namespace reemvs

@@ -1,0 +1,39 @@
+#include "reemvs/control/acquisition.hpp"
+
+namespace reemvs {
+
+RobustParams paperBehaviour() {
+  RobustParams p;
+  p.limit_guard.enabled = false;
+  p.object_memory = false;
+  p.acquisition = false;
+  return p;
+}
+
+Vec2 HeadScan::corner(int k) const {
+  // (pan min, tilt min) -> (pan max, tilt min) -> (pan max, tilt max) -> (pan min, tilt max)
+  switch (k % 4) {
+    case 0: return {pan_[0], tilt_[0]};
+    case 1: return {pan_[1], tilt_[0]};
+    case 2: return {pan_[1], tilt_[1]};
+    default: return {pan_[0], tilt_[1]};
+  }
+}
+
+Vec2 HeadScan::velocity(const Vec2& head, double vmax) {
+  if (!started_) {
+    started_ = true;
+    next_ = 0;
+    for (int k = 1; k < 4; ++k)
+      if ((corner(k) - head).norm() < (corner(next_) - head).norm()) next_ = k;
+  }
+  if ((corner(next_) - head).norm() < kReached) next_ = (next_ + 1) % 4;
+  const Vec2 d = corner(next_) - head;
+  const double m = d.cwiseAbs().maxCoeff();
+  if (m < 1e-12) return Vec2::Zero();
+  // Straight to the corner, the leading joint at vmax (slowing within the last 0.1 rad).
+  const double speed = std::min(vmax, vmax * m / 0.1);
+  return d / m * speed;
+}
+
+}  // namespace reemvs
