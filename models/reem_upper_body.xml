@@ -58,6 +58,11 @@
     <!-- ArUco id 582, DICT_ARUCO_ORIGINAL, made by reemvs_make_markers (tools/make_markers.cpp). -->
     <texture name="aruco_582" type="2d" file="aruco_582.png"/>
     <material name="aruco_582" texture="aruco_582" specular="0" shininess="0" reflectance="0"/>
+    <!-- The hand marker set's other faces (perception.hand_markers: set): ids 300 and 700. -->
+    <texture name="aruco_300" type="2d" file="aruco_300.png"/>
+    <material name="aruco_300" texture="aruco_300" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_700" type="2d" file="aruco_700.png"/>
+    <material name="aruco_700" texture="aruco_700" specular="0" shininess="0" reflectance="0"/>
   </asset>
 
   <worldbody>
@@ -143,6 +148,19 @@
                         <site name="hand_marker" pos="0.063 -0.004 0.05" size="0.005" group="4"/>
                         <geom name="hand_marker_plate" type="box" size="0.0514286 0.0514286 0.001" pos="0.063 -0.004 0.049"
                               material="aruco_582" rgba="1 1 1 1"/>
+                        <!-- The hand marker set (perception.hand_markers: set; perception/marker_layout.hpp):
+                             sites hand_marker_<k> with plates hand_marker_<k>_plate on the same body, each
+                             plate's frame its ArUco frame, the site on the plate's textured face; the
+                             detector reads each id from the texture, each side from the plate, each pose
+                             in {m} from the sites.  They are in geom group 5 (not rendered, not occluders):
+                             the set mode moves them to the primary plate's group.  Dorsal face (palm -y): a 0.06 m marker (half-width
+                             0.03 x 9/7), the face being 0.096 m tall; lower face (palm -z): 0.08 m. -->
+                        <site name="hand_marker_2" pos="0.063 -0.028 0" euler="1.570796 0 0" size="0.005" group="4"/>
+                        <geom name="hand_marker_2_plate" type="box" size="0.0385714 0.0385714 0.001" pos="0.063 -0.027 0"
+                              euler="1.570796 0 0" material="aruco_300" rgba="1 1 1 1" group="5"/>
+                        <site name="hand_marker_3" pos="0.063 -0.004 -0.05" euler="3.141593 0 0" size="0.005" group="4"/>
+                        <geom name="hand_marker_3_plate" type="box" size="0.0514286 0.0514286 0.001" pos="0.063 -0.004 -0.049"
+                              euler="3.141593 0 0" material="aruco_700" rgba="1 1 1 1" group="5"/>
                       </body>
                     </body>
                   </body>

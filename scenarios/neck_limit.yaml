@@ -14,6 +14,9 @@ object:
   position: [0.44, -0.05, 1.08]
 stop:
   duration_s: 40
+# The paper's hand marker and controller otherwise.
+perception:
+  hand_markers: plate
 robust:
   object_memory: false
   acquisition: false

@@ -17,9 +17,12 @@ events:
     end_s: 8.0
 stop:
   duration_s: 45
-# The 2013 controller: no object memory, no marker acquisition (a marker lost
+# The 2013 hand marker (one plate) and controller: no object memory, no
+# marker acquisition (a marker lost
 # beyond the hold time stops the hand and the gaze).  The limit guard stays
 # on, as in every mode: no joint is driven past its limit less 0.06 rad.
+perception:
+  hand_markers: plate
 robust:
   object_memory: false
   acquisition: false

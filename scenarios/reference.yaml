@@ -57,6 +57,7 @@ camera:
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)
+  hand_markers: set                # plate (the paper: one marker on the hand) | set (markers on three faces of the hand)
   hold_time_s: 1                   # 0..3600 s: a marker unseen for longer is lost (2013: 1 s)
   calibration:                     # what ArUco believes about the camera, against the truth (calibration error)
     focal_scale: 1                 # 0.5..2: believed fx, fy = true x this

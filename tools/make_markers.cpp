@@ -5,6 +5,7 @@
 // what this tool makes.
 #include <filesystem>
 #include <iostream>
+#include <vector>
 #include <opencv2/imgcodecs.hpp>
 
 #include "reemvs/core/source_dir.hpp"
@@ -15,7 +16,9 @@ int main(int argc, char** argv) {
   const std::filesystem::path dir =
       argc > 1 ? std::filesystem::path(argv[1]) : std::filesystem::path(reemvs::kSourceDir) / "models" / "markers";
   std::filesystem::create_directories(dir);
-  for (int id : {reemvs::kHandMarkerId, reemvs::kObjectMarkerId}) {
+  std::vector<int> ids = {reemvs::kHandMarkerId, reemvs::kObjectMarkerId};
+  ids.insert(ids.end(), std::begin(reemvs::kHandSetMarkerIds), std::end(reemvs::kHandSetMarkerIds));
+  for (int id : ids) {
     const auto path = dir / reemvs::markerTextureFile(id);
     if (!cv::imwrite(path.string(), reemvs::makeMarkerTexture(id))) {
       std::cerr << "reemvs_make_markers: cannot write " << path << "\n";

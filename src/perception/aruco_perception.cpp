@@ -11,7 +11,7 @@
 
 namespace reemvs {
 
-ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object)
+ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object)
     : K_(K), hand_(hand), object_(object), dictionary_(markerDictionary()),
       params_(cv::aruco::DetectorParameters::create()) {
   params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
@@ -19,8 +19,7 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& ha
 }
 
 void ArucoPerception::reset() {
-  prev_hand_.reset();
-  prev_object_.reset();
+  previous_.clear();
   last_box_ = cv::Rect();
 }
 
@@ -31,7 +30,7 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
   if (edge_refine_)
     for (size_t k = 0; k < ids_.size(); ++k) {
-      if ((ids_[k] != hand_.id && ids_[k] != object_.id) || corners_[k].size() != 4) continue;
+      if (!wanted(ids_[k]) || corners_[k].size() != 4) continue;
       std::array<cv::Point2f, 4> q;
       std::copy(corners_[k].begin(), corners_[k].end(), q.begin());
       if (refineQuadByEdges(gray_, q)) std::copy(q.begin(), q.end(), corners_[k].begin());
@@ -39,7 +38,7 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   if (roi.x != 0 || roi.y != 0)
     for (auto& c : corners_)
       for (auto& p : c) p += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
-  const bool hand = std::find(ids_.begin(), ids_.end(), hand_.id) != ids_.end();
+  const bool hand = std::any_of(ids_.begin(), ids_.end(), [&](int id) { return hand_.find(id) >= 0; });
   const bool object = std::find(ids_.begin(), ids_.end(), object_.id) != ids_.end();
   return hand && object;
 }
@@ -60,20 +59,77 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
   }
   if (!found) findBoth(bgr, full);
   Observations out;
-  out.hand.id = hand_.id;
   out.object.id = object_.id;
-  out.hand.stamp = out.object.stamp = stamp;
+  out.object.stamp = stamp;
+  std::vector<std::pair<int, MarkerObservation>> hand_seen;
   for (size_t k = 0; k < ids_.size(); ++k) {
-    if (ids_[k] == hand_.id && !out.hand.detected) out.hand = estimate(hand_.id, hand_.side, corners_[k], stamp, prev_hand_);
-    else if (ids_[k] == object_.id && !out.object.detected)
-      out.object = estimate(object_.id, object_.side, corners_[k], stamp, prev_object_);
+    const int member = hand_.find(ids_[k]);
+    if (member >= 0) {
+      if (std::any_of(hand_seen.begin(), hand_seen.end(), [&](const auto& h) { return h.first == member; })) continue;
+      const MarkerSpec& spec = hand_.members[static_cast<size_t>(member)].spec;
+      MarkerObservation ob = estimate(spec.id, spec.side, corners_[k], stamp, previous_[spec.id]);
+      if (ob.detected) hand_seen.emplace_back(member, ob);
+    } else if (ids_[k] == object_.id && !out.object.detected) {
+      out.object = estimate(object_.id, object_.side, corners_[k], stamp, previous_[object_.id]);
+    }
   }
+  out.hand = fuseHand(hand_seen, stamp);
   last_box_ = cv::Rect();
   if (out.hand.detected && out.object.detected) {
-    std::vector<cv::Point2f> pts(out.hand.corners.begin(), out.hand.corners.end());
-    pts.insert(pts.end(), out.object.corners.begin(), out.object.corners.end());
+    std::vector<cv::Point2f> pts(out.object.corners.begin(), out.object.corners.end());
+    for (const auto& h : hand_seen) pts.insert(pts.end(), h.second.corners.begin(), h.second.corners.end());
     last_box_ = cv::boundingRect(pts);
   }
+  return out;
+}
+
+MarkerObservation ArucoPerception::fuseHand(const std::vector<std::pair<int, MarkerObservation>>& seen,
+                                            double stamp) const {
+  MarkerObservation out;
+  out.id = hand_.primary().id;
+  out.stamp = stamp;
+  if (seen.empty()) return out;
+  // The member that explains its corners best: the start (and, alone, the answer).
+  const auto best = std::min_element(seen.begin(), seen.end(), [](const auto& a, const auto& b) {
+    return a.second.reprojection_error < b.second.reprojection_error;
+  });
+  out = best->second;
+  out.id = hand_.primary().id;
+  out.markers_used = static_cast<int>(seen.size());
+  const Pose cMm0 = best->second.cMx.cMx() * hand_.members[static_cast<size_t>(best->first)].mMx.inverse();
+  out.cMx = ObservedPose::fromImage(cMm0);
+  if (seen.size() == 1) return out;
+  // Several: one pose of {m} over every corner seen.
+  std::vector<cv::Point3f> obj;
+  std::vector<cv::Point2f> img;
+  for (const auto& [member, ob] : seen) {
+    const HandMarker& hm = hand_.members[static_cast<size_t>(member)];
+    const double h = hm.spec.side / 2.0;
+    const Vec3 local[4] = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 p = hm.mMx * local[i];
+      obj.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      img.push_back(ob.corners[static_cast<size_t>(i)]);
+    }
+  }
+  cv::Mat R, rvec, tvec;
+  cv::eigen2cv(Mat3(cMm0.linear()), R);
+  cv::Rodrigues(R, rvec);
+  const Vec3 t0 = cMm0.translation();
+  tvec = (cv::Mat_<double>(3, 1) << t0.x(), t0.y(), t0.z());
+  if (!cv::solvePnP(obj, img, K_.K(), cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE) ||
+      !cv::checkRange(rvec) || !cv::checkRange(tvec))
+    return out;  // the best member's alone
+  cv::Rodrigues(rvec, R);
+  Mat3 Re;
+  cv::cv2eigen(R, Re);
+  const Pose fused = makePose(Re, Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+  std::vector<cv::Point2f> back;
+  cv::projectPoints(obj, rvec, tvec, K_.K(), cv::noArray(), back);
+  double sq = 0;
+  for (size_t i = 0; i < img.size(); ++i) sq += std::pow(cv::norm(back[i] - img[i]), 2);
+  out.cMx = ObservedPose::fromImage(fused);
+  out.reprojection_error = std::sqrt(sq / static_cast<double>(img.size()));
   return out;
 }
 
@@ -130,6 +186,7 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
   ob.reprojection_error = errs.at<double>(best);
   ob.detected = ob.cMx.allFinite();
   ob.status = ob.detected ? MarkerStatus::Fresh : MarkerStatus::Lost;
+  ob.markers_used = ob.detected ? 1 : 0;
   if (ob.detected) previous = ob.cMx.cMx();
   return ob;
 }

@@ -25,34 +25,46 @@ double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double s
   return std::min(cv::norm(mid(0, 1) - mid(3, 2)), cv::norm(mid(0, 3) - mid(1, 2)));
 }
 
-IdealPerception::IdealPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object,
+IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
                                  const IdealPerceptionParams& params, std::uint64_t seed)
     : K_(K), hand_(hand), object_(object), params_(params),
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
+bool IdealPerception::wouldDetect(double side, const Pose& cMx) const {
+  const Vec3 to_camera = -cMx.translation().normalized();
+  const double incidence = std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
+  return incidence <= params_.max_incidence_deg && projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px &&
+         borderMargin(projectMarkerCorners(K_, cMx, side), K_.width, K_.height) >= 0.0;
+}
+
 Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double stamp, const Occlusion& hidden) {
   Observations out;
-  out.hand = make(hand_.id, hand_.side, cMm, stamp, hidden.hand && params_.occlusion);
-  out.object = make(object_.id, object_.side, cMo, stamp, hidden.object && params_.occlusion);
+  // The hand: the first member that would be seen gives the corners (the primary's when none is).
+  int seen = -1;
+  for (size_t k = 0; k < hand_.members.size() && seen < 0; ++k) {
+    const HandMarker& hm = hand_.members[k];
+    const bool occluded = params_.occlusion && k < hidden.hand.size() && hidden.hand[k];
+    if (!occluded && wouldDetect(hm.spec.side, cMm * hm.mMx)) seen = static_cast<int>(k);
+  }
+  const HandMarker& shown = hand_.members[static_cast<size_t>(std::max(seen, 0))];
+  out.hand = make(hand_.primary().id, cMm, stamp, seen >= 0, projectMarkerCorners(K_, cMm * shown.mMx, shown.spec.side));
+  const bool object_seen = !(hidden.object && params_.occlusion) && wouldDetect(object_.side, cMo);
+  out.object = make(object_.id, cMo, stamp, object_seen, projectMarkerCorners(K_, cMo, object_.side));
   return out;
 }
 
-MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, double stamp, bool hidden) {
+MarkerObservation IdealPerception::make(int id, const Pose& cMx, double stamp, bool seen,
+                                        const std::array<cv::Point2f, 4>& corners) {
   MarkerObservation ob;
   ob.id = id;
   ob.stamp = stamp;
   ob.source = PerceptionMode::Ideal;
-  ob.corners = projectMarkerCorners(K_, cMx, side);
+  ob.corners = corners;
   // Draw every random number whatever the outcome, so streams stay aligned across scenarios.
   const Vec3 dt(noise_.normal(), noise_.normal(), noise_.normal());
   const Vec3 dr(noise_.normal(), noise_.normal(), noise_.normal());
   const bool dropped = dropout_.uniform() < params_.dropout_probability;
-  const Vec3 to_camera = -cMx.translation().normalized();
-  const double incidence = std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
-  const bool seen_enough = incidence <= params_.max_incidence_deg &&
-                           projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px;
-  const bool in_view = borderMargin(ob.corners, K_.width, K_.height) >= 0.0;
-  if (dropped || hidden || !seen_enough || !in_view) return ob;
+  if (dropped || !seen) return ob;
   const bool from_rig = params_.noise == IdealNoise::FromRig;
   const double t_std = from_rig ? kRigTranslationStdPerMetre * cMx.translation().norm() : params_.translation_noise_std;
   const double r_std = from_rig ? kRigRotationStdRad : params_.rotation_noise_std;
@@ -60,6 +72,7 @@ MarkerObservation IdealPerception::make(int id, double side, const Pose& cMx, do
       makePose(cMx.linear() * rotationFromThetaU(r_std * dr), cMx.translation() + t_std * dt));
   ob.detected = true;
   ob.status = MarkerStatus::Fresh;
+  ob.markers_used = 1;
   return ob;
 }
 

@@ -1,6 +1,7 @@
 #include "reemvs/perception/marker_layout.hpp"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "reemvs/core/errors.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -34,6 +35,75 @@ MarkerSpec handMarkerSpec(const mjModel& m) {
 }
 MarkerSpec objectMarkerSpec(const mjModel& m) {
   return {kObjectMarkerId, "object_marker", "object_marker_plate", markerSideFromModel(m, "object_marker_plate")};
+}
+
+int textureMarkerId(const mjModel& m, const std::string& plate_geom) {
+  const int g = mj_name2id(&m, mjOBJ_GEOM, plate_geom.c_str());
+  if (g < 0 || m.geom_matid[g] < 0) return -1;
+  const int tex = m.mat_texid[m.geom_matid[g]];
+  if (tex < 0) return -1;
+  const cv::Mat rgb(m.tex_height[tex], m.tex_width[tex], CV_8UC3, m.tex_rgb + m.tex_adr[tex]);
+  cv::Mat grey, padded;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  cv::copyMakeBorder(grey, padded, 16, 16, 16, 16, cv::BORDER_CONSTANT, cv::Scalar(255));
+  std::vector<int> ids;
+  std::vector<std::vector<cv::Point2f>> corners;
+  cv::aruco::detectMarkers(padded, markerDictionary(), corners, ids);
+  if (ids.empty()) {  // the texture may be mirrored as MuJoCo maps it: try the flips
+    for (int flip : {0, 1, -1}) {
+      cv::Mat f;
+      cv::flip(padded, f, flip);
+      cv::aruco::detectMarkers(f, markerDictionary(), corners, ids);
+      if (!ids.empty()) break;
+    }
+  }
+  return ids.size() == 1 ? ids.front() : -1;
+}
+
+int HandMarkerSet::find(int id) const {
+  for (size_t k = 0; k < members.size(); ++k)
+    if (members[k].spec.id == id) return static_cast<int>(k);
+  return -1;
+}
+
+namespace {
+Pose siteInBody(const mjModel& m, int site) {
+  const mjtNum* q = m.site_quat + 4 * site;
+  const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
+  return makePose(quat.normalized().toRotationMatrix(), Vec3(m.site_pos[3 * site], m.site_pos[3 * site + 1], m.site_pos[3 * site + 2]));
+}
+std::string setSiteName(int k) { return "hand_marker_" + std::to_string(k); }
+}  // namespace
+
+HandMarkerSet handMarkers(const mjModel& m, HandMarkers which) {
+  HandMarkerSet set(handMarkerSpec(m));
+  if (which == HandMarkers::Plate) return set;
+  const int primary = requireId(m, mjOBJ_SITE, set.primary().site);
+  const Pose bMm = siteInBody(m, primary);
+  for (int k = 2; mj_name2id(&m, mjOBJ_SITE, setSiteName(k).c_str()) >= 0; ++k) {
+    const std::string site = setSiteName(k), plate = site + "_plate";
+    const int sid = requireId(m, mjOBJ_SITE, site);
+    if (m.site_bodyid[sid] != m.site_bodyid[primary])
+      throw ModelError("hand marker site '" + site + "' is not on the body of '" + set.primary().site + "'");
+    const int id = textureMarkerId(m, plate);
+    if (id < 0) throw ModelError("hand marker plate '" + plate + "' shows no ArUco marker");
+    if (set.find(id) >= 0 || id == kObjectMarkerId)
+      throw ModelError("hand marker plate '" + plate + "' shows marker " + std::to_string(id) + ", already used");
+    set.members.push_back({MarkerSpec{id, site, plate, markerSideFromModel(m, plate)}, bMm.inverse() * siteInBody(m, sid)});
+  }
+  return set;
+}
+
+std::vector<int> extraHandPlates(const mjModel& m) {
+  std::vector<int> plates;
+  for (int k = 2; mj_name2id(&m, mjOBJ_SITE, setSiteName(k).c_str()) >= 0; ++k)
+    plates.push_back(requireId(m, mjOBJ_GEOM, setSiteName(k) + "_plate"));
+  return plates;
+}
+
+void showHandMarkerSet(mjModel& m) {
+  const int primary = requireId(m, mjOBJ_GEOM, handMarkerSpec(m).plate_geom);
+  for (int g : extraHandPlates(m)) m.geom_group[g] = m.geom_group[primary];
 }
 
 }  // namespace reemvs

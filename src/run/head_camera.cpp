@@ -25,19 +25,19 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       s_(s),
       cam_(requireId(m, mjOBJ_CAMERA, s.camera.name)),
       K_(intrinsicsFromModel(m, cam_, s.camera.width, s.camera.height)),
-      hand_spec_(handMarkerSpec(m)),
+      hand_set_(handMarkers(m, s.perception.hand_markers)),
       object_spec_(objectMarkerSpec(m)),
-      hand_site_(requireId(m, mjOBJ_SITE, hand_spec_.site)),
+      hand_site_(requireId(m, mjOBJ_SITE, hand_set_.primary().site)),
       object_site_(requireId(m, mjOBJ_SITE, object_spec_.site)),
       frame_every_(std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s))),
       latency_steps_(std::lround(s.camera.latency_s / s.timestep_s)),
       lens_(K_, s.camera.distortion),
       rectification_(believedIntrinsics(K_, s.perception.calibration),
                      s.camera.distortion + s.perception.calibration.distortion_offset),
-      aruco_(believedIntrinsics(K_, s.perception.calibration), hand_spec_, object_spec_),
-      ideal_(K_, hand_spec_, object_spec_, s.perception.ideal, s.seed),
-      hand_occlusion_(m, hand_spec_),
+      aruco_(believedIntrinsics(K_, s.perception.calibration), hand_set_, object_spec_),
+      ideal_(K_, hand_set_, object_spec_, s.perception.ideal, s.seed),
       object_occlusion_(m, object_spec_) {
+  for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
   // The image of a frame is due latency_steps after its capture: with one
   // step or more, it can be rendered meanwhile on a thread of its own.
@@ -85,7 +85,8 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     const auto t1 = Clock::now();
     Occlusion hidden;
     if (s_.perception.ideal.occlusion) {
-      hidden.hand = hand_occlusion_.hidden(m_, world.data(), wMc.translation(), wMm);
+      for (size_t k = 0; k < hand_occlusion_.size(); ++k)
+        hidden.hand.push_back(hand_occlusion_[k].hidden(m_, world.data(), wMc.translation(), wMm * hand_set_.members[k].mMx));
       hidden.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
     }
     last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, t, hidden);

@@ -63,7 +63,8 @@ class HeadCamera {
   const Scenario& s_;
   int cam_;
   CameraIntrinsics K_;
-  MarkerSpec hand_spec_, object_spec_;
+  HandMarkerSet hand_set_;  // the scenario's perception.hand_markers
+  MarkerSpec object_spec_;
   int hand_site_, object_site_;
   long frame_every_, latency_steps_;
   std::unique_ptr<CameraWorker> worker_;
@@ -76,7 +77,8 @@ class HeadCamera {
   void throughTheLens(const cv::Mat*& img, StageTimes& st);
   ArucoPerception aruco_;
   IdealPerception ideal_;
-  OcclusionTest hand_occlusion_, object_occlusion_;
+  std::vector<OcclusionTest> hand_occlusion_;  // one per member of the hand's set
+  OcclusionTest object_occlusion_;
   // Frames waiting for their latency: due step, capture time, observations
   // (made at capture, or when due from the camera thread's image).
   struct Pending {

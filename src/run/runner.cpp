@@ -22,31 +22,6 @@
 
 namespace reemvs {
 
-namespace {
-// The id the texture on a marker plate shows (ArUco on the texture itself), or -1.
-int textureMarkerId(const mjModel& m, const std::string& plate_geom) {
-  const int g = mj_name2id(&m, mjOBJ_GEOM, plate_geom.c_str());
-  if (g < 0 || m.geom_matid[g] < 0) return -1;
-  const int tex = m.mat_texid[m.geom_matid[g]];
-  if (tex < 0) return -1;
-  const cv::Mat rgb(m.tex_height[tex], m.tex_width[tex], CV_8UC3, m.tex_rgb + m.tex_adr[tex]);
-  cv::Mat grey, padded;
-  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
-  cv::copyMakeBorder(grey, padded, 16, 16, 16, 16, cv::BORDER_CONSTANT, cv::Scalar(255));
-  std::vector<int> ids;
-  std::vector<std::vector<cv::Point2f>> corners;
-  cv::aruco::detectMarkers(padded, markerDictionary(), corners, ids);
-  if (ids.empty()) {  // the texture may be mirrored as MuJoCo maps it: try the flips
-    for (int flip : {0, 1, -1}) {
-      cv::Mat f;
-      cv::flip(padded, f, flip);
-      cv::aruco::detectMarkers(f, markerDictionary(), corners, ids);
-      if (!ids.empty()) break;
-    }
-  }
-  return ids.size() == 1 ? ids.front() : -1;
-}
-}  // namespace
 
 void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) {
   // What the world and the robot need of the model: every joint with its
@@ -78,7 +53,8 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) 
                          std::to_string(m.vis.global.offheight) + ")");
   std::vector<MarkerSpec> specs;
   try {
-    specs = {handMarkerSpec(m), objectMarkerSpec(m)};
+    for (const HandMarker& hm : handMarkers(m, s.perception.hand_markers).members) specs.push_back(hm.spec);
+    specs.push_back(objectMarkerSpec(m));
     for (const MarkerSpec& spec : specs) requireId(m, mjOBJ_SITE, spec.site);
   } catch (const std::exception& e) {
     throw s.errorAt("model", e.what());
@@ -96,9 +72,12 @@ namespace {
 // The external view in the video (the pane beside the head camera's).
 constexpr int kExternalWidth = 640, kExternalHeight = 480;
 
-ModelPtr physicsModel(const mjModel& compiled, double timestep) {
+// The true world's model: the compiled one at the scenario's timestep, with
+// the hand's marker set shown when the scenario uses it.
+ModelPtr physicsModel(const mjModel& compiled, const Scenario& s) {
   std::shared_ptr<mjModel> m(mj_copyModel(nullptr, &compiled), MjModelDeleter{});
-  m->opt.timestep = timestep;
+  m->opt.timestep = s.timestep_s;
+  if (s.perception.hand_markers == HandMarkers::Set) showHandMarkerSet(*m);
   return m;
 }
 
@@ -129,7 +108,7 @@ std::string caption(double t, const std::vector<TraceRow>& trace) {
 // the controllers on the nominal model; the recorder; the video.
 struct Rig {
   Rig(const ModelPtr& model, const Scenario& s, const RunOptions& opt)
-      : world(physicsModel(*model, s.timestep_s)),
+      : world(physicsModel(*model, s)),
         hand_site(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site)),
         motors(world.robot(), s.motors),
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),

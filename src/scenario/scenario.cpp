@@ -159,6 +159,7 @@ void visitSchema(A& a, Scenario& s) {
   });
   a.section("perception", [&](auto& p) {
     p.choice("mode", s.perception.mode);
+    p.choice("hand_markers", s.perception.hand_markers);
     p.number("hold_time_s", s.perception.hold_time_s, between(0, 3600, "0..3600 s"));
     p.section("calibration", [&](auto& k) {
       k.number("focal_scale", s.perception.calibration.focal_scale, between(0.5, 2, "0.5..2"));

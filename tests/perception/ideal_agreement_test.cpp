@@ -160,7 +160,7 @@ AgreementCount scoreRenderedStates(int samples, std::uint64_t seed) {
     ArucoPerception aruco(K, hs, os);
     const Observations a = aruco.detect(renderer.render(*m, w.data(), cam, K.width, K.height, s.camera.render), 0.0);
     IdealPerception ideal(K, hs, os, IdealPerceptionParams{}, 1), before(K, hs, os, old_rules, 1);
-    const Occlusion hidden{hand_occ.hidden(*m, w.data(), wMc.translation(), wMm),
+    const Occlusion hidden{{hand_occ.hidden(*m, w.data(), wMc.translation(), wMm)},
                            object_occ.hidden(*m, w.data(), wMc.translation(), wMo)};
     const Observations b = ideal.observe(cMw * wMm, cMw * wMo, 0.0, hidden);
     const Observations o = before.observe(cMw * wMm, cMw * wMo, 0.0);
@@ -171,7 +171,7 @@ AgreementCount scoreRenderedStates(int samples, std::uint64_t seed) {
       c.aruco_missing += !x->detected;
       c.limits += z->detected && !y->detected;  // missing by the new rules alone
     }
-    c.occluded += hidden.hand + hidden.object;
+    c.occluded += hidden.hand[0] + hidden.object;
   }
   return c;
 }

@@ -119,7 +119,7 @@ TEST(Renderer, RowsAreTopDown) {
 }
 
 TEST(Aruco, CommittedTexturesAreTheGeneratedOnes) {
-  for (int id : {kHandMarkerId, kObjectMarkerId}) {
+  for (int id : {kHandMarkerId, kObjectMarkerId, kHandSetMarkerIds[0], kHandSetMarkerIds[1]}) {
     const cv::Mat file = cv::imread(std::string(kSourceDir) + "/models/markers/" + markerTextureFile(id), cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(file.empty()) << markerTextureFile(id);
     const cv::Mat made = makeMarkerTexture(id);

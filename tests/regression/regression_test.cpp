@@ -48,11 +48,6 @@ constexpr double kAtLimit = 1e-3;
 // noise (metrics norm_rise_fraction) stays below 5 % (measured with ArUco:
 // pregrasp 2.1 %, hand_only_joint_limit 0.7 %).
 constexpr double kMaxNormRiseFraction = 0.05;
-// MuJoCo's joint limits are soft constraints: a joint its controller drives into
-// the stop goes that far past it (measured: head_2 under the gaze task, which
-// has no avoidance, 1.6e-3 rad).  Joints of the hand task, which has
-// avoidance, must stay strictly inside.
-constexpr double kSoftLimitPenetration = 3e-3;
 // Two projectors "act alike" on a joint when its closest approach to the limit
 // differs by less than this (rad).
 constexpr double kAlikeMargin = 1e-3;
@@ -76,9 +71,14 @@ RunRecord run(const std::string& name, const std::function<void(Scenario&)>& twe
   if (tweak) tweak(x.s);
   x.r = runScenario(x.s);
   x.m = computeMetrics(x.r, x.s);
-  // Every run of the suite: velocity scaling holds and nothing non-finite reached a joint.
+  // Every run of the suite: velocity scaling holds and nothing non-finite reached a joint;
+  // with the limit guard (every shipped scenario) every joint stays strictly inside its limits.
   EXPECT_LE(x.m["peak_velocity_ratio"].get<double>(), 1.0 + kVelocityRatioSlack) << name;
   EXPECT_NE(x.r.status, RunStatus::Fault) << name << ": " << x.r.message;
+  if (x.s.robust.limit_guard.enabled) {
+    EXPECT_GT(x.m["min_joint_limit_margin"].get<double>(), 0.0)
+        << name << ": " << x.m["min_joint_limit_margin_joint"].get<std::string>() << " reached its limit";
+  }
   return x;
 }
 
@@ -131,7 +131,8 @@ TEST(Regression, HandOnlyJointLimitAvoidanceKeepsTheElbowInside) {
   EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
   EXPECT_GT(jlaTime(x.r, elbow), 0.0) << "the elbow never entered its avoidance zone";
   EXPECT_LE(num(x, "norm_rise_fraction"), kMaxNormRiseFraction);
-  EXPECT_LE(worstLimitViolation(x.r), kSoftLimitPenetration);
+  // Without the limit guard head_2 went 1.6 mrad past its limit here (the gaze task has no avoidance); with it, none.
+  EXPECT_EQ(worstLimitViolation(x.r), 0.0);
   for (int j : x.s.hand.params.joints.indices()) EXPECT_GT(closestApproachToLimit(x.r, j), 0.0) << kReemJointNames[j];
 }
 
@@ -256,6 +257,71 @@ TEST(Regression, OcclusionStopsSafelyThenConverges) {
   EXPECT_TRUE(saw_lost);
   EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
   EXPECT_LE(num(x, "final_true_error_t_m"), kFinalTranslation);
+}
+
+// --- beyond the paper (issue 16): each failure of the 2013 controller and its fix
+void thePapersSwitches(Scenario& s) {
+  s.robust.object_memory = false;
+  s.robust.acquisition = false;
+  s.perception.hand_markers = HandMarkers::Plate;
+}
+bool converged(const RunRecord& x) {
+  return x.r.status == RunStatus::Converged && num(x, "final_true_error_t_m") <= kFinalTranslation &&
+         num(x, "final_true_error_r_rad") <= kFinalRotation;
+}
+// The hand over the lid marker: the 2013 controller stops for good 12.4 cm
+// from the goal (measured, ArUco and ideal); asserted as more than 5 cm.
+constexpr double kStoppedFarFromTheGoal = 0.05;
+
+TEST(Regression, ObjectMemoryCarriesTheServoThroughTheHandsOcclusion) {
+  const RunRecord fixed = run("occlusion_by_hand");
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
+  int remembered = 0;
+  for (const auto& row : fixed.r.trace) remembered += row.object_status == MarkerStatus::Remembered;
+  EXPECT_GT(remembered, 0) << "the lid marker was never hidden: the scenario no longer shows the failure";
+  const RunRecord paper = run("occlusion_by_hand", [](Scenario& s) {
+    thePapersSwitches(s);
+    idealPerception(s);
+  });
+  EXPECT_EQ(paper.r.status, RunStatus::Lost);
+  EXPECT_GT(num(paper, "final_true_error_t_m"), kStoppedFarFromTheGoal);
+}
+
+TEST(Regression, AcquisitionFindsTheMarkersFromStep1) {
+  const RunRecord fixed = run("start_step1");
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
+  const RunRecord paper = run("start_step1", [](Scenario& s) {
+    thePapersSwitches(s);
+    idealPerception(s);
+    s.stop.duration_s = 10;  // nothing happens: 10 s show it
+  });
+  EXPECT_EQ(paper.r.status, RunStatus::Lost);
+  EXPECT_EQ(num(paper, "markers_visible_fraction"), 0.0);
+}
+
+TEST(Regression, AcquisitionGivesUpAfterItsTimeOut) {
+  // The scan kept away from the can: never found, the run ends lost at the time-out, not at the end.
+  const RunRecord x = run("start_step1", [](Scenario& s) {
+    idealPerception(s);
+    s.robust.scan_pan = Vec2(1.0, 1.2);
+    s.robust.scan_tilt = Vec2(-0.2, -0.1);
+    s.robust.acquisition_timeout_s = 3;
+  });
+  EXPECT_EQ(x.r.status, RunStatus::Lost);
+  EXPECT_LT(x.r.sim_time_s, 3.0 + 2.0 / x.s.camera.rate_hz);
+  EXPECT_GT(x.r.sim_time_s, 3.0);
+}
+
+TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
+  const RunRecord fixed = run("neck_limit");
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message;
+  // Without the guard head_1 ends past its limit (measured: 0.6 mrad past, ideal and ArUco).
+  const RunRecord paper = run("neck_limit", [](Scenario& s) {
+    s.robust.limit_guard.enabled = false;
+    idealPerception(s);
+  });
+  EXPECT_LT(num(paper, "min_joint_limit_margin"), 0.0);
+  EXPECT_EQ(paper.m["min_joint_limit_margin_joint"].get<std::string>(), "head_1");
 }
 
 // --- determinism ---------------------------------------------------------------

@@ -17,6 +17,15 @@
 // their ratio is noise), the one whose rotation is nearer the previous
 // estimate of that marker is kept, so the pose does not flip between frames
 // when the marker is seen nearly face-on.
+//
+// A hand marker set (marker_layout.hpp): each member seen is solved as
+// above; one seen gives the hand pose cMm = cMx xMm through its pose in {m};
+// several seen are fused by one least-squares pose over all their corners,
+// expressed in {m} (solvePnP's Levenberg-Marquardt, started from the member
+// with the smallest reprojection error): the pose that best explains every
+// corner seen, each weighted alike, so a marker seen large and square-on
+// pulls as much as its corners' accuracy earns it.
+#include <map>
 #include <opencv2/aruco.hpp>
 #include <optional>
 
@@ -38,7 +47,7 @@ class ArucoPerception {
   static constexpr double kRoiGrowth = 0.25;
   static constexpr int kRoiMarginPx = 24;
 
-  ArucoPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object);
+  ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object);
 
   // Detect both markers in a BGR image taken at `stamp`.  A marker not found
   // (or partly outside, or occluded) comes back with detected = false.
@@ -58,14 +67,19 @@ class ArucoPerception {
  private:
   MarkerObservation estimate(int id, double side, const std::vector<cv::Point2f>& corners, double stamp,
                              std::optional<Pose>& previous);
-  // Detect in bgr(roi) into corners_/ids_ (full-image coordinates); true if both ids were found.
+  // Detect in bgr(roi) into corners_/ids_ (full-image coordinates); true if
+  // the object and a hand marker were found.
   bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
+  bool wanted(int id) const { return id == object_.id || hand_.find(id) >= 0; }
+  // The hand observation from the members seen (index into hand_.members, observation).
+  MarkerObservation fuseHand(const std::vector<std::pair<int, MarkerObservation>>& seen, double stamp) const;
 
   CameraIntrinsics K_;
-  MarkerSpec hand_, object_;
+  HandMarkerSet hand_;
+  MarkerSpec object_;
   cv::Ptr<cv::aruco::Dictionary> dictionary_;
   cv::Ptr<cv::aruco::DetectorParameters> params_;
-  std::optional<Pose> prev_hand_, prev_object_;
+  std::map<int, std::optional<Pose>> previous_;  // by id: the last estimate (the ambiguity memory)
   cv::Mat gray_;
   std::vector<std::vector<cv::Point2f>> corners_, rejected_;
   std::vector<int> ids_;

@@ -8,6 +8,8 @@
 // normal; foreshortened to less than min_width_px; or, with occlusion, partly
 // hidden by scene geometry (OcclusionTest, decided by the caller, which has
 // the world).
+#include <vector>
+
 #include "reemvs/core/enum_names.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -49,23 +51,31 @@ struct IdealPerceptionParams {
   double min_width_px = kArucoMinWidthPx;
 };
 
-// Which markers scene geometry hides in this image (OcclusionTest).
+// Which markers scene geometry hides in this image (OcclusionTest): per
+// member of the hand's marker set (empty: none hidden), and the object's.
 struct Occlusion {
-  bool hand = false, object = false;
+  std::vector<bool> hand;
+  bool object = false;
 };
 
 class IdealPerception {
  public:
-  IdealPerception(const CameraIntrinsics& K, const MarkerSpec& hand, const MarkerSpec& object,
+  IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
                   const IdealPerceptionParams& params, std::uint64_t seed);
 
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
+  // The hand is detected when any member of its set would be (its pose is
+  // then the primary frame's, with the noise of one marker).
   Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {});
 
  private:
-  MarkerObservation make(int id, double side, const Pose& cMx, double stamp, bool hidden);
+  // Whether ArUco would find a marker of `side` at cMx (viewing angle, size, in the image).
+  bool wouldDetect(double side, const Pose& cMx) const;
+  // The observation of a marker at cMx, `seen` or not; corners of the marker of `side` at corners_at.
+  MarkerObservation make(int id, const Pose& cMx, double stamp, bool seen, const std::array<cv::Point2f, 4>& corners);
   CameraIntrinsics K_;
-  MarkerSpec hand_, object_;
+  HandMarkerSet hand_;
+  MarkerSpec object_;
   IdealPerceptionParams params_;
   Rng noise_, dropout_;
 };

@@ -63,6 +63,7 @@ struct MarkerObservation {
   double stamp = 0.0;                  // s, simulation time of the image it came from
   MarkerStatus status = MarkerStatus::Lost;
   PerceptionMode source = PerceptionMode::Aruco;
+  int markers_used = 0;                // markers that gave the pose (the hand's set: more than one when fused)
 };
 
 // Both markers of one image.

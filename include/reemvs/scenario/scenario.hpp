@@ -16,6 +16,7 @@
 #include "reemvs/control/hand_task.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/lens.hpp"
+#include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -48,6 +49,7 @@ struct CalibrationError {
 
 struct PerceptionConfig {
   PerceptionMode mode = PerceptionMode::Aruco;
+  HandMarkers hand_markers = HandMarkers::Set;  // the paper's: plate
   IdealPerceptionParams ideal{};
   double hold_time_s = 1.0;  // 2013: a marker older than 1 s counts as lost
   CalibrationError calibration{};
