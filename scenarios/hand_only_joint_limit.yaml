@@ -18,7 +18,7 @@ hand:
   joints: [arm_right_1, arm_right_2, arm_right_3, arm_right_4, arm_right_5, arm_right_6, arm_right_7]
 stop:
   duration_s: 45
-# The 2013 hand marker (one plate) and controller: no object memory, no
+# The 2013 hand marker (one plate) and controller: no marker memory, no
 # marker acquisition (a marker lost
 # beyond the hold time stops the hand and the gaze).  The limit guard stays
 # on, as in every mode: no joint is driven past its limit less 0.06 rad.
@@ -26,4 +26,5 @@ perception:
   hand_markers: plate
 robust:
   object_memory: false
+  hand_memory: false
   acquisition: false

@@ -19,4 +19,5 @@ perception:
   hand_markers: plate
 robust:
   object_memory: false
+  hand_memory: false
   acquisition: false

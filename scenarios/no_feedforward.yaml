@@ -13,7 +13,7 @@ gaze:
   feed_forward: none
 stop:
   duration_s: 40
-# The 2013 hand marker (one plate) and controller: no object memory, no
+# The 2013 hand marker (one plate) and controller: no marker memory, no
 # marker acquisition (a marker lost
 # beyond the hold time stops the hand and the gaze).  The limit guard stays
 # on, as in every mode: no joint is driven past its limit less 0.06 rad.
@@ -21,4 +21,5 @@ perception:
   hand_markers: plate
 robust:
   object_memory: false
+  hand_memory: false
   acquisition: false

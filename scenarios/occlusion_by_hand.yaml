@@ -4,7 +4,8 @@
 # marker about 5 s in.  The 2013 controller stops for good once the marker
 # has been hidden for the hold time (status lost, the hand ~12 cm from the
 # goal):
-#   reemvs run scenarios/occlusion_by_hand.yaml --set robust.object_memory=false --set robust.acquisition=false
+#   reemvs run scenarios/occlusion_by_hand.yaml --set robust.object_memory=false \
+#     --set robust.hand_memory=false --set robust.acquisition=false --set perception.hand_markers=plate
 # With object memory (the default) it servoes on the lid's remembered pose
 # until the marker shows again, and converges.
 name: occlusion_by_hand

@@ -11,7 +11,7 @@ initial_q:
   head_2: 0.77
 stop:
   duration_s: 40
-# The 2013 hand marker (one plate) and controller: no object memory, no
+# The 2013 hand marker (one plate) and controller: no marker memory, no
 # marker acquisition (a marker lost
 # beyond the hold time stops the hand and the gaze).  The limit guard stays
 # on, as in every mode: no joint is driven past its limit less 0.06 rad.
@@ -19,4 +19,5 @@ perception:
   hand_markers: plate
 robust:
   object_memory: false
+  hand_memory: false
   acquisition: false

@@ -107,12 +107,13 @@ gaze:                              # IBVS gaze task on head_1, head_2 (paper eq.
   feed_forward: torso_arm          # none | torso | torso_arm
   desired: [0, 0]                  # normalised image coordinates of the goal (the centre), |x_i| <= 2
 
-robust:                            # beyond the paper (control/acquisition.hpp); the 2013 controller: object_memory and acquisition false
+robust:                            # beyond the paper (control/acquisition.hpp); the 2013 controller: the memories and acquisition false
   limit_guard: true                # no joint of either task driven past (limit - limit_margin_rad), the neck included
   limit_margin_rad: 0.06           # 0..0.5 rad, the hand task's joints; on encoder readings: keep it above the largest bias
   neck_limit_margin_rad: 0.01      # 0..0.5 rad; the neck's (head_2 starts 0.015 rad from its limit in pregrasp)
   limit_gain: 4.0                  # 0 < gain <= 1000 1/s: velocity toward a limit <= gain x the distance left
   object_memory: true              # object not seen: its last detected pose, carried through the kinematic model
+  hand_memory: true                # no hand marker seen: the model's hand, corrected by the offset last measured
   acquisition: true                # a marker not seen: hand waits, the head looks at the model's hand / scans for the object
   acquisition_timeout_s: 15.0      # 0 < T <= 1e5 s: not acquired for this long, the run ends lost
   scan_pan: [-0.9, 0.3]            # head_1 range of the scan (rad), min < max

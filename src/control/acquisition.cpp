@@ -6,6 +6,7 @@ RobustParams paperBehaviour() {
   RobustParams p;
   p.limit_guard.enabled = false;
   p.object_memory = false;
+  p.hand_memory = false;
   p.acquisition = false;
   return p;
 }

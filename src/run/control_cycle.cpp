@@ -67,6 +67,25 @@ MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
   return MarkerStatus::Remembered;
 }
 
+MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
+  const MarkerObservation& ob = in.markers.hand;
+  if (!p_.robust.hand_memory) {
+    cMm = ob.cMx.cMx();
+    return ob.status;
+  }
+  if (ob.detected) {
+    // The calibration error, measured: the hand seen, in the frame where the model put it at the image's readings.
+    const Pose wMc = cameraPoseAt(ob.stamp);
+    hand_offset_ = past_.handMarkerPose().inverse() * wMc * ob.cMx.cMx();
+    hand_offset_known_ = true;
+    cMm = ob.cMx.cMx();
+    return MarkerStatus::Fresh;
+  }
+  if (!hand_offset_known_) return MarkerStatus::Lost;
+  cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose() * hand_offset_;
+  return MarkerStatus::Remembered;
+}
+
 VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, double margin) const {
   const int n = joints.size();
   VecX q(n), qmin(n), qmax(n);
@@ -90,11 +109,11 @@ ControlOutput ServoController::step(const ControlInput& in) {
   recent_q_.emplace_back(in.t, in.joints.q());
   while (recent_q_.size() > 2 && in.t - recent_q_[1].first > kReadingsHistoryS) recent_q_.pop_front();
 
-  const MarkerObservation& hand_ob = in.markers.hand;
-  Pose cMo = Pose::Identity();
+  Pose cMo = Pose::Identity(), cMm = Pose::Identity();
   out.object_source = objectPose(in, cMo);
+  out.hand_source = handPose(in, cMm);
   const bool object_ok = out.object_source != MarkerStatus::Lost;
-  const bool hand_ok = hand_ob.status != MarkerStatus::Lost;
+  const bool hand_ok = out.hand_source != MarkerStatus::Lost;
   const bool kinematic = p_.hand.error_source == HandErrorSource::Kinematic;
   if (kinematic && !kinematic_goal_set_ && object_ok) {
     // Open loop: the goal is fixed once, from the first look at the object.
@@ -107,7 +126,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
   VecX qdot_h = VecX::Zero(hp.joints.size());
   if (p_.hand.enabled && servo_ok) {
     const Pose mstarMm = kinematic ? Pose(wMmstar_believed_.inverse() * belief_.handMarkerPose())
-                                   : relativeToGoal(p_.oMmstar, cMo, hand_ob.cMx.cMx());
+                                   : relativeToGoal(p_.oMmstar, cMo, cMm);
     const HandCommand hc = computeHandCommand(mstarMm, belief_, hp);
     if (!hc.finite) {
       out.qdot.setZero();
@@ -129,7 +148,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
     out.hand_scale = hc.scale;
     out.hand_active = true;
   }
-  if (p_.gaze.enabled) runGaze(hand_ok, object_ok, hand_ob, cMo, qdot_h, out);
+  if (p_.gaze.enabled) runGaze(hand_ok, object_ok, cMm, cMo, qdot_h, out);
   if (!out.qdot.allFinite()) {
     out.qdot.setZero();
     out.fault = "non-finite command; robot stopped";
@@ -138,8 +157,8 @@ ControlOutput ServoController::step(const ControlInput& in) {
   return out;
 }
 
-void ServoController::runGaze(bool hand_ok, bool object_ok, const MarkerObservation& hand_ob, const Pose& cMo,
-                              const VecX& qdot_h, ControlOutput& out) {
+void ServoController::runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h,
+                              ControlOutput& out) {
   const GazeTaskParams& gp = p_.gaze.params;
   const bool kinematic = p_.hand.error_source == HandErrorSource::Kinematic;
   // Where the model puts the hand marker, in the optical frame.
@@ -149,7 +168,7 @@ void ServoController::runGaze(bool hand_ok, bool object_ok, const MarkerObservat
     // The point to centre: between the hand marker (seen, or where the model
     // puts it: open loop, or looking for it) and the object marker.
     scan_.reset();
-    const Vec3 cPm = hand_ok ? hand_ob.cMx.translation() : modelHand();
+    const Vec3 cPm = hand_ok ? Vec3(cMm.translation()) : modelHand();
     const GazeCommand gc = computeGazeCommand(cPm, cMo.translation(), belief_, p_.hand.params.joints, qdot_h, gp);
     if (!gc.finite) return;
     qdot_n = gc.qdot;

@@ -11,7 +11,7 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   row.jla = out.jla;
   const MarkerObservation& hand = in.markers.hand;
   const MarkerObservation& object = in.markers.object;
-  row.hand_status = hand.status;
+  row.hand_status = out.hand_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : hand.status;
   // The object pose the controller acted on: the tracker's, or its memory's.
   row.object_status = out.object_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : object.status;
   row.both_visible = in.fresh_image && hand.detected && object.detected;

@@ -226,6 +226,7 @@ void visitSchema(A& a, Scenario& s) {
     r.number("neck_limit_margin_rad", rp.neck_limit_margin, between(0, 0.5, "0..0.5 rad"));
     r.number("limit_gain", rp.limit_guard.gain, above(0, 1000, "0 < gain <= 1000 1/s"));
     r.boolean("object_memory", rp.object_memory);
+    r.boolean("hand_memory", rp.hand_memory);
     r.boolean("acquisition", rp.acquisition);
     r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
     const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");

@@ -259,9 +259,38 @@ TEST(Regression, OcclusionStopsSafelyThenConverges) {
   EXPECT_LE(num(x, "final_true_error_t_m"), kFinalTranslation);
 }
 
+// --- Fig. 7a: components rise while ||e|| decays --------------------------------
+// fig7a_joint_limit: the elbow enters its zone with ||e|| = 0.20 > e0, and the
+// avoidance, through the large operator's null space of ||e||, turns the
+// error: e_4 rises by 0.011 rad (measured, ideal perception) while ||e||
+// decays.  Asserted: some component rises by more than half that, in the
+// cycles where the avoidance acts on the elbow and ||e|| > e0.
+constexpr double kFig7aComponentRise = 0.005;
+TEST(Regression, Fig7aComponentsRiseWhileTheNormDecays) {
+  const RunRecord x = run("fig7a_joint_limit", idealPerception);
+  EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
+  EXPECT_LE(num(x, "norm_rise_fraction"), kMaxNormRiseFraction);
+  const int elbow = reemJointIndex("arm_right_4");
+  const double e0 = x.s.hand.params.projector.e0;
+  double rise = 0, entry_norm = -1;
+  for (int c = 0; c < 6; ++c) {
+    double low = 1e300;
+    for (const auto& row : x.r.trace) {
+      if (!row.hand_active || row.jla[elbow] <= 0 || row.e.norm() <= e0) continue;
+      if (entry_norm < 0) entry_norm = row.e.norm();
+      low = std::min(low, std::abs(row.e[c]));
+      rise = std::max(rise, std::abs(row.e[c]) - low);
+    }
+  }
+  EXPECT_GT(entry_norm, e0) << "the elbow entered its zone only below e0";
+  EXPECT_GT(rise, kFig7aComponentRise);
+  for (int j : x.s.hand.params.joints.indices()) EXPECT_GT(closestApproachToLimit(x.r, j), 0.0) << kReemJointNames[j];
+}
+
 // --- beyond the paper (issue 16): each failure of the 2013 controller and its fix
 void thePapersSwitches(Scenario& s) {
   s.robust.object_memory = false;
+  s.robust.hand_memory = false;
   s.robust.acquisition = false;
   s.perception.hand_markers = HandMarkers::Plate;
 }

@@ -8,6 +8,13 @@
 //    its last detected pose, stored in the world frame through the kinematic
 //    model at the image's encoder readings, stands in for it (carried through
 //    the neck and torso motion);
+//  - hand_memory: when no hand marker is seen (the hand turned so that every
+//    marker is at a grazing angle, or covered), the hand task goes on with the
+//    hand pose of the kinematic model, corrected by the offset between the
+//    hand last seen and where the model put it at that image's readings (the
+//    calibration error then measured, encoder bias included); it is exact
+//    for a constant offset and drifts as the arm moves away from the pose
+//    where it was measured, until a marker shows again;
 //  - acquisition: while a marker is not seen (never, or lost beyond the hold
 //    time) the hand task waits (zero command) and the gaze task looks for it:
 //    at where the kinematic model puts the hand, and, for an object never
@@ -25,6 +32,7 @@ struct RobustParams {
   // of its limit to see both markers (pregrasp starts at 0.77 of 0.785).
   double neck_limit_margin = 0.01;
   bool object_memory = true;
+  bool hand_memory = true;
   bool acquisition = true;
   double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
   // The head scan's box (rad): head_1 (pan) and head_2 (tilt, + looks down).

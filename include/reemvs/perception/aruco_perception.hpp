@@ -24,7 +24,18 @@
 // expressed in {m} (solvePnP's Levenberg-Marquardt, started from the member
 // with the smallest reprojection error): the pose that best explains every
 // corner seen, each weighted alike, so a marker seen large and square-on
-// pulls as much as its corners' accuracy earns it.
+// pulls as much as its corners' accuracy earns it.  With a set, a member is
+// not used when seen at more than kMaxSetIncidenceDeg from its normal (the
+// rig's accuracy figures hold up to 60 deg of tilt; the gate took the set's
+// p95 translation error on the hand rig from 0.76 % to 0.14 % of the
+// distance), or when its corners fit the square worse than
+// kMaxSetReprojectionPx: a plate partly hidden (the dorsal marker under the
+// overhang of the paper's plate, seen from above) is still found by ArUco
+// with displaced corners, and gave hand poses 3.5 cm off on which the servo
+// converged (robustness campaign, draw 44: 0.72-1.27 px against 0.000-0.01 px
+// for the markers seen whole).  The set has other faces for those views, and
+// the controller's hand memory bridges images with none.  The single plate
+// (the paper) keeps every detection.
 #include <map>
 #include <opencv2/aruco.hpp>
 #include <optional>
@@ -46,6 +57,10 @@ class ArucoPerception {
   // few px per image at the 0.2 rad/s velocity bound).
   static constexpr double kRoiGrowth = 0.25;
   static constexpr int kRoiMarginPx = 24;
+  // A member of a hand marker set seen beyond this incidence is not used (see above).
+  static constexpr double kMaxSetIncidenceDeg = 60.0;
+  // ... or whose RMS corner reprojection error exceeds this (px; see above).
+  static constexpr double kMaxSetReprojectionPx = 0.3;
 
   ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object);
 

@@ -47,6 +47,7 @@ struct ControlOutput {
   double gaze_scale = 1;
   // What the robust switches did (control/acquisition.hpp).
   MarkerStatus object_source = MarkerStatus::Lost;  // the object pose acted on: the tracker's, or Remembered
+  MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
   bool acquiring = false;   // a marker is being looked for; the hand task waits
   int saturated = 0;        // joints the limit guard held at their box's edge this cycle
 };
@@ -99,11 +100,12 @@ class ServoController : public Controller {
  private:
   // The object pose to act on (cMo, in this cycle's camera frame) and where it came from.
   MarkerStatus objectPose(const ControlInput& in, Pose& cMo);
+  // The hand-marker pose to act on (cMm, in this cycle's camera frame) and where it came from.
+  MarkerStatus handPose(const ControlInput& in, Pose& cMm);
   // The believed camera pose at the encoder readings of time t (interpolated over the recent cycles).
   Pose cameraPoseAt(double t);
   // The gaze task (or the head scan) into out.qdot's neck joints.
-  void runGaze(bool hand_ok, bool object_ok, const MarkerObservation& hand_ob, const Pose& cMo, const VecX& qdot_h,
-               ControlOutput& out);
+  void runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h, ControlOutput& out);
   // The limit guard's box over a joint set at the believed configuration.
   VelocityBox guardBox(const JointSet& joints, double vmax, double margin) const;
 
@@ -114,6 +116,8 @@ class ServoController : public Controller {
   Pose wMmstar_believed_ = Pose::Identity();  // open loop: the goal, fixed at the first look at the object
   bool object_remembered_ = false;
   Pose wMo_remembered_ = Pose::Identity();    // the object, at its last detection, in the (believed) world frame
+  bool hand_offset_known_ = false;
+  Pose hand_offset_ = Pose::Identity();       // the hand last seen, in the frame where the model put it then
   std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
   HeadScan scan_;
 };
