@@ -174,6 +174,20 @@ class ConvergenceCheck {
   double since_ = -1;
 };
 
+// Given up: the controller has been looking for a marker (ControlOutput::acquiring)
+// for longer than the scenario's acquisition time-out.
+class AcquisitionTimeout {
+ public:
+  explicit AcquisitionTimeout(double timeout_s) : timeout_(timeout_s) {}
+  bool update(double t, bool acquiring) {
+    since_ = acquiring ? (since_ < 0 ? t : since_) : -1;
+    return since_ >= 0 && t - since_ > timeout_;
+  }
+
+ private:
+  double timeout_;
+  double since_ = -1;  // s: since when it has been looking (-1: it is not)
+};
 
 // Per joint: the velocity bound of the controller that owns it (0: none).
 VecX velocityBounds(const Scenario& s, int n) {
@@ -227,7 +241,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   VecX qdot_cmd = VecX::Zero(n);
   ConvergenceCheck converged(s.stop);
   double last_progress = -1;
-  double acquiring_since = -1;  // s: since when the controller has been looking for a marker (-1: it is not)
+  AcquisitionTimeout given_up(s.robust.acquisition_timeout_s);
 
   const auto loop0 = Clock::now();
   res.setup_time_s = since(wall0);
@@ -275,8 +289,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
         qdot_cmd.setZero();
         break;
       }
-      acquiring_since = out.acquiring ? (acquiring_since < 0 ? t : acquiring_since) : -1;
-      if (acquiring_since >= 0 && t - acquiring_since > s.robust.acquisition_timeout_s) {
+      if (given_up.update(t, out.acquiring)) {
         res.status = RunStatus::Lost;
         res.message = "the markers were not acquired within robust.acquisition_timeout_s";
         qdot_cmd.setZero();
