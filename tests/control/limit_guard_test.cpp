@@ -1,0 +1,108 @@
+// The joint-limit guard (control/limit_guard.hpp) and the head scan (control/acquisition.hpp).
+#include <gtest/gtest.h>
+
+#include "reemvs/control/acquisition.hpp"
+#include "reemvs/control/limit_guard.hpp"
+#include "reemvs/core/rng.hpp"
+
+using namespace reemvs;
+
+namespace {
+constexpr double kTight = 1e-12;
+const LimitGuardParams kGuard{true, 0.06, 4.0};
+VecX vec(std::initializer_list<double> v) {
+  VecX x(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double a : v) x[i++] = a;
+  return x;
+}
+}  // namespace
+
+TEST(LimitGuard, BoxClosesTowardTheLimitAndServoesBackBeyondIt) {
+  const VecX qmin = vec({-1, -1, -1, -1}), qmax = vec({1, 1, 1, 1});
+  // Mid-range; 0.03 rad from (limit - margin); at it; 0.02 rad past it.
+  const VecX q = vec({0.0, 0.91, 0.94, 0.96});
+  const VelocityBox b = limitVelocityBox(q, qmin, qmax, 0.2, kGuard);
+  EXPECT_NEAR(b.hi[0], 0.2, kTight);  // the velocity bound
+  EXPECT_NEAR(b.lo[0], -0.2, kTight);
+  EXPECT_NEAR(b.hi[1], 4.0 * 0.03, kTight);  // gain x distance, under the bound
+  EXPECT_NEAR(b.hi[2], 0.0, kTight);
+  EXPECT_NEAR(b.hi[3], -4.0 * 0.02, kTight);  // beyond: back toward the margin
+  EXPECT_NEAR(b.lo[3], -0.2, kTight);
+  for (Eigen::Index i = 0; i < q.size(); ++i) EXPECT_LE(b.lo[i], b.hi[i]);
+  // The lower side mirrors it.
+  const VelocityBox m = limitVelocityBox(-q, qmin, qmax, 0.2, kGuard);
+  EXPECT_NEAR(m.lo[3], 4.0 * 0.02, kTight);
+}
+
+TEST(LimitGuard, ClipCountsTheJointsItHeld) {
+  const VelocityBox b{vec({-0.2, -0.2}), vec({0.2, 0.0})};
+  const GuardedVelocity g = clipToBox(vec({0.1, 0.1}), b);
+  EXPECT_EQ(g.saturated, 1);
+  EXPECT_NEAR(g.qdot[0], 0.1, kTight);
+  EXPECT_NEAR(g.qdot[1], 0.0, kTight);
+}
+
+TEST(LimitGuard, SaturationInTheNullSpaceKeepsTheTaskWhenTheOthersCan) {
+  // A 2-D task on 3 joints; joint 0 may not move toward its limit.
+  MatX J(2, 3);
+  J << 1, 1, 0,  //
+      0, 1, 1;
+  const VecX qdot = vec({0.1, 0.05, -0.05});
+  const VelocityBox box{vec({-0.2, -0.2, -0.2}), vec({0.0, 0.2, 0.2})};
+  const GuardedVelocity g = saturateInNullSpace(J, qdot, box);
+  EXPECT_EQ(g.saturated, 1);
+  EXPECT_NEAR(g.qdot[0], 0.0, kTight);
+  // The task velocity is the unguarded command's: the other two joints took it up.
+  EXPECT_LT((J * g.qdot - J * qdot).norm(), 1e-9);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    EXPECT_LE(g.qdot[i], box.hi[i] + kTight);
+    EXPECT_GE(g.qdot[i], box.lo[i] - kTight);
+  }
+}
+
+TEST(LimitGuard, SaturationInTheNullSpaceIsAlwaysInsideTheBox) {
+  Rng rng(16, 0);
+  const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
+  for (int trial = 0; trial < 200; ++trial) {
+    MatX J(6, 9);
+    for (Eigen::Index r = 0; r < 6; ++r)
+      for (Eigen::Index c = 0; c < 9; ++c) J(r, c) = u(-1, 1);
+    VecX qdot(9), lo(9), hi(9);
+    for (Eigen::Index i = 0; i < 9; ++i) {
+      qdot[i] = u(-0.2, 0.2);
+      hi[i] = u(-0.05, 0.2);
+      lo[i] = std::min(hi[i], u(-0.2, 0.0));
+    }
+    const GuardedVelocity g = saturateInNullSpace(J, qdot, VelocityBox{lo, hi});
+    for (Eigen::Index i = 0; i < 9; ++i) {
+      EXPECT_LE(g.qdot[i], hi[i] + kTight) << trial;
+      EXPECT_GE(g.qdot[i], lo[i] - kTight) << trial;
+    }
+    EXPECT_TRUE(g.qdot.allFinite());
+  }
+}
+
+TEST(HeadScan, VisitsTheFourCornersOfItsBoxInTurn) {
+  RobustParams p;
+  HeadScan scan(p);
+  Vec2 head(-0.3, 0.47);
+  constexpr double dt = 0.01;
+  int corners_reached = 0;
+  Vec2 last_target(1e9, 1e9);
+  for (int k = 0; k < 6000 && corners_reached < 5; ++k) {
+    const Vec2 v = scan.velocity(head, 0.2);
+    EXPECT_LE(v.cwiseAbs().maxCoeff(), 0.2 + kTight);
+    head += dt * v;
+    for (const Vec2& c : {Vec2(p.scan_pan[0], p.scan_tilt[0]), Vec2(p.scan_pan[1], p.scan_tilt[0]),
+                          Vec2(p.scan_pan[1], p.scan_tilt[1]), Vec2(p.scan_pan[0], p.scan_tilt[1])})
+      if ((head - c).norm() < HeadScan::kReached && (c - last_target).norm() > 1e-9) {
+        ++corners_reached;
+        last_target = c;
+      }
+    // Never outside the box by more than one step.
+    EXPECT_GE(head.x(), std::min(-0.3, p.scan_pan[0]) - 0.01);
+    EXPECT_LE(head.x(), std::max(-0.3, p.scan_pan[1]) + 0.01);
+  }
+  EXPECT_GE(corners_reached, 5);  // round the box and on
+}
