@@ -54,6 +54,12 @@ camera:
   distortion: [0, 0, 0, 0, 0]      # the lens, OpenCV's k1, k2, p1, p2, k3 (|k_i| <= 2); zero: a pinhole.
                                    # The rendered image is remapped through it; the robot rectifies it with its
                                    # calibration (below) before ArUco.  Ideal perception ignores the lens.
+  noise:                           # the sensor, after the lens (perception/sensor.hpp); ideal perception ignores it
+    read_std_dn: 0                 # 0..100 DN: Gaussian read noise
+    gain_e_per_dn: 0               # 0 (none) or up to 1e6 electrons per DN: shot noise sqrt(v / gain) DN
+    jpeg_quality: 0                # 0 (raw) or 1..100: JPEG transport at this quality
+  mount_offset_m: [0, 0, 0]        # the true camera's mounting against the model's, optical frame (x right, y down,
+  mount_offset_deg: [0, 0, 0]      # z forward); |x| <= 0.1 m, rotation vector |r_i| <= 10 deg; the robot believes the model's
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)

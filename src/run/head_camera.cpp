@@ -36,6 +36,7 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
                      s.camera.distortion + s.perception.calibration.distortion_offset),
       aruco_(believedIntrinsics(K_, s.perception.calibration), hand_set_, object_spec_),
       ideal_(K_, hand_set_, object_spec_, s.perception.ideal, s.seed),
+      sensor_(s.camera.noise, s.seed),
       object_occlusion_(m, object_spec_) {
   for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
@@ -98,11 +99,21 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
 }
 
 void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
-  if (lens_.identity() && rectification_.identity()) return;  // a pinhole, believed a pinhole: the image as rendered
-  const auto t0 = Clock::now();  // image formation and rectification: counted with the render
-  lens_.apply(*img, distorted_);
-  rectification_.apply(distorted_, rectified_);
-  img = &rectified_;
+  // A pinhole, believed a pinhole, an ideal sensor: the image as rendered.
+  if (lens_.identity() && rectification_.identity() && sensor_.identity()) return;
+  const auto t0 = Clock::now();  // image formation, transport and rectification: counted with the render
+  if (!lens_.identity() || !rectification_.identity()) {
+    lens_.apply(*img, distorted_);
+    img = &distorted_;
+  }
+  if (!sensor_.identity()) {
+    sensor_.apply(*img, sensed_);
+    img = &sensed_;
+  }
+  if (!lens_.identity() || !rectification_.identity()) {
+    rectification_.apply(*img, rectified_);
+    img = &rectified_;
+  }
   st.render += since(t0);
 }
 

@@ -19,6 +19,7 @@
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/occlusion.hpp"
+#include "reemvs/perception/sensor.hpp"
 #include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -71,12 +72,13 @@ class HeadCamera {
   std::unique_ptr<OffscreenRenderer> renderer_;
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
-  cv::Mat distorted_, rectified_;  // the image through the lens, then rectified, when there is a lens
+  cv::Mat distorted_, sensed_, rectified_;  // the image through the lens, the sensor, then rectified
   // Through the lens and back with the believed calibration; `img` is
   // replaced by what the detector sees.
   void throughTheLens(const cv::Mat*& img, StageTimes& st);
   ArucoPerception aruco_;
   IdealPerception ideal_;
+  SensorNoise sensor_;  // the sensor's noise and the transport's JPEG, between the lens and the rectification
   std::vector<OcclusionTest> hand_occlusion_;  // one per member of the hand's set
   OcclusionTest object_occlusion_;
   // Frames waiting for their latency: due step, capture time, observations

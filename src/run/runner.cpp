@@ -67,19 +67,31 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) 
                                    ", not marker " + std::to_string(spec.id) + " (" + s.modelPath().string() + ")");
 }
 
+ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
+  std::shared_ptr<mjModel> m(mj_copyModel(nullptr, &compiled), MjModelDeleter{});
+  m->opt.timestep = s.timestep_s;
+  if (s.perception.hand_markers == HandMarkers::Set) showHandMarkerSet(*m);
+  if (s.camera.mount_offset_m.norm() > 0 || s.camera.mount_offset_deg.norm() > 0) {
+    // The true camera moved on its body, in its optical frame; MuJoCo's camera
+    // frame is the optical one turned half a turn about x (y up, z backward).
+    const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+    const Vec3 t(s.camera.mount_offset_m.x(), -s.camera.mount_offset_m.y(), -s.camera.mount_offset_m.z());
+    const Vec3 r = Vec3(s.camera.mount_offset_deg.x(), -s.camera.mount_offset_deg.y(), -s.camera.mount_offset_deg.z()) * M_PI / 180.0;
+    mjtNum* pos = m->cam_pos + 3 * cam;
+    mjtNum* quat = m->cam_quat + 4 * cam;
+    const Eigen::Quaterniond q(quat[0], quat[1], quat[2], quat[3]);
+    const Vec3 moved = Vec3(pos[0], pos[1], pos[2]) + q.normalized() * t;
+    const Eigen::Quaterniond turned = q.normalized() * Eigen::Quaterniond(rotationFromThetaU(r));
+    for (int i = 0; i < 3; ++i) pos[i] = moved[i];
+    quat[0] = turned.w(), quat[1] = turned.x(), quat[2] = turned.y(), quat[3] = turned.z();
+  }
+  return m;
+}
+
 namespace {
 
 // The external view in the video (the pane beside the head camera's).
 constexpr int kExternalWidth = 640, kExternalHeight = 480;
-
-// The true world's model: the compiled one at the scenario's timestep, with
-// the hand's marker set shown when the scenario uses it.
-ModelPtr physicsModel(const mjModel& compiled, const Scenario& s) {
-  std::shared_ptr<mjModel> m(mj_copyModel(nullptr, &compiled), MjModelDeleter{});
-  m->opt.timestep = s.timestep_s;
-  if (s.perception.hand_markers == HandMarkers::Set) showHandMarkerSet(*m);
-  return m;
-}
 
 EncoderParams encoderParams(const Scenario& s) {
   EncoderParams ep;
@@ -108,7 +120,7 @@ std::string caption(double t, const std::vector<TraceRow>& trace) {
 // the controllers on the nominal model; the recorder; the video.
 struct Rig {
   Rig(const ModelPtr& model, const Scenario& s, const RunOptions& opt)
-      : world(physicsModel(*model, s)),
+      : world(trueWorldModel(*model, s)),
         hand_site(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site)),
         motors(world.robot(), s.motors),
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),

@@ -156,6 +156,13 @@ void visitSchema(A& a, Scenario& s) {
       f.boolean("skybox", s.camera.render.skybox);
     });
     c.vector("distortion", s.camera.distortion, between(-2, 2, "|k_i| <= 2"));
+    c.section("noise", [&](auto& n) {
+      n.number("read_std_dn", s.camera.noise.read_std_dn, between(0, 100, "0..100 DN"));
+      n.number("gain_e_per_dn", s.camera.noise.gain_e_per_dn, between(0, 1e6, "0 (no shot noise) or up to 1e6 e-/DN"));
+      n.integer("jpeg_quality", s.camera.noise.jpeg_quality, between(0, 100, "0 (raw) or 1..100"));
+    });
+    c.vector("mount_offset_m", s.camera.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
+    c.vector("mount_offset_deg", s.camera.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
   });
   a.section("perception", [&](auto& p) {
     p.choice("mode", s.perception.mode);

@@ -353,6 +353,16 @@ TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
   EXPECT_EQ(paper.m["min_joint_limit_margin_joint"].get<std::string>(), "head_1");
 }
 
+// --- a camera that behaves like a real one (issue 17) --------------------------
+// realistic_camera: sensor noise, JPEG 80, a barrel lens, calibration errors
+// and a mounting offset; measured 26.2 s, 1.8 mm / 0.24 deg.
+TEST(Regression, RealisticCameraConverges) {
+  const RunRecord x = run("realistic_camera");
+  EXPECT_TRUE(converged(x)) << x.r.message << " " << num(x, "final_true_error_t_m") << " m "
+                            << num(x, "final_true_error_r_rad") << " rad";
+  EXPECT_GE(num(x, "markers_visible_fraction"), kMinVisibleFraction);
+}
+
 // --- determinism ---------------------------------------------------------------
 TEST(Regression, SameSeedGivesByteIdenticalTrace) {
   auto shortRun = [](Scenario& s) { s.stop.duration_s = 3.0; };

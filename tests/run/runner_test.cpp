@@ -177,3 +177,26 @@ TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
   EXPECT_NEAR(std::max(std::abs(out.qdot[neck[0]]), std::abs(out.qdot[neck[1]])), s.gaze.params.max_velocity, 1e-12);
   EXPECT_NEAR(out.qdot.norm(), Vec2(out.qdot[neck[0]], out.qdot[neck[1]]).norm(), 1e-12);
 }
+
+TEST(TrueWorldModel, MovesTheCameraByTheMountingOffsetInItsOpticalFrame) {
+  Scenario s = parseScenario("name: x\ncamera:\n  mount_offset_m: [0.002, -0.001, 0.003]\n  mount_offset_deg: [0.3, -0.2, 0.5]\n",
+                             fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const ModelPtr nominal = loadModel(s.modelPath());
+  const ModelPtr truth = trueWorldModel(*nominal, s);
+  World wn(nominal), wt(truth);
+  for (World* w : {&wn, &wt}) {
+    w->reset(s.initialQ());
+    w->syncPositions();
+  }
+  const int cam = requireId(*nominal, mjOBJ_CAMERA, s.camera.name);
+  // true = nominal * offset, the offset in the nominal optical frame.
+  const Pose offset = opticalCameraPose(wn.data(), cam).inverse() * opticalCameraPose(wt.data(), cam);
+  constexpr double kExact = 1e-9;
+  EXPECT_LT((offset.translation() - s.camera.mount_offset_m).norm(), kExact);
+  EXPECT_LT((thetaU(offset.linear()) * 180 / M_PI - s.camera.mount_offset_deg).norm(), 1e-7);
+  // No offset: the model as compiled.
+  const Scenario plain = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const ModelPtr same = trueWorldModel(*nominal, plain);
+  EXPECT_EQ(same->cam_pos[3 * cam], nominal->cam_pos[3 * cam]);
+  EXPECT_EQ(same->cam_quat[4 * cam + 1], nominal->cam_quat[4 * cam + 1]);
+}

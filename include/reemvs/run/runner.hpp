@@ -79,4 +79,10 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 // with video, the external camera.  Throws InputError (file, key, line).
 void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video = false);
 
+// The true world's model of a run: a copy of the compiled one at the
+// scenario's timestep, with the hand marker set shown in set mode and the
+// head camera moved by camera.mount_offset_m / mount_offset_deg (the robot's
+// nominal model keeps the camera where the MJCF puts it).
+ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s);
+
 }  // namespace reemvs

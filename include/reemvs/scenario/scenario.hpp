@@ -17,6 +17,7 @@
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/perception/sensor.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -37,6 +38,11 @@ struct CameraConfig {
   double latency_s = 0.0;    // image time to availability
   RenderFlags render{};
   DistortionCoeffs distortion = DistortionCoeffs::Zero();  // the lens (k1, k2, p1, p2, k3); zero: a pinhole
+  SensorNoiseParams noise{};  // read and shot noise, JPEG transport; zero: an ideal sensor
+  // The true camera's mounting against the kinematic model's, in the optical
+  // frame (x right, y down, z forward): the robot believes the model's.
+  Vec3 mount_offset_m = Vec3::Zero();
+  Vec3 mount_offset_deg = Vec3::Zero();  // rotation vector (deg), optical frame
 };
 
 // What the detector believes about the camera, against the truth: the

@@ -1,0 +1,52 @@
+#pragma once
+// The head camera's sensor and transport (issue 17): per pixel and channel,
+// Gaussian read noise and signal-dependent shot noise on the image the lens
+// formed, then, optionally, JPEG compression at a quality (as a ROS
+// compressed image transport would), before the robot rectifies and detects.
+//
+//   v' = v + sigma(v) g,   sigma(v)^2 = read_std^2 + v / gain,   g ~ N(0, 1)
+//
+// v in DN (0-255); gain in electrons per DN, so that a pixel of v DN collected
+// v gain electrons, whose Poisson noise sqrt(v gain) e- is sqrt(v / gain) DN
+// (gain 0: no shot noise).  Seeded: g comes from a table of 2^21 standard
+// normals drawn once from the scenario's seed (stream kStreamImageNoise), read
+// from a seeded offset each frame, so that a frame costs one multiply-add per
+// byte (a Gaussian per byte would cost ~20 times that).  Consecutive frames
+// therefore share the table's values at other offsets: each frame's noise is
+// Gaussian and independent of the image, and frames are as independent as
+// shifted windows of one white-noise table are.
+#include <array>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "reemvs/core/rng.hpp"
+
+namespace reemvs {
+
+struct SensorNoiseParams {
+  double read_std_dn = 0.0;    // DN: read noise (0: none)
+  double gain_e_per_dn = 0.0;  // electrons per DN (0: no shot noise)
+  int jpeg_quality = 0;        // 1..100: JPEG at this quality; 0: raw
+};
+
+class SensorNoise {
+ public:
+  static constexpr std::size_t kTableSize = std::size_t{1} << 21;
+  SensorNoise(const SensorNoiseParams& p, std::uint64_t seed);
+  // No noise and no JPEG: the image passes untouched.
+  bool identity() const { return identity_; }
+  // in: 8-bit image (any channels, continuous or not); out: same size and type.
+  void apply(const cv::Mat& in, cv::Mat& out);
+
+ private:
+  SensorNoiseParams p_;
+  bool identity_;
+  bool noisy_;
+  std::array<float, 256> sigma_{};  // sigma(v), DN
+  std::vector<float> table_;        // standard normals
+  Rng rng_;
+  std::vector<unsigned char> jpeg_;
+};
+
+}  // namespace reemvs
