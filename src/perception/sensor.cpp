@@ -48,4 +48,12 @@ void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
   }
 }
 
+double autoExpose(const cv::Mat& in, cv::Mat& out, double target_dn) {
+  const cv::Scalar mu = cv::mean(in.reshape(1));
+  const double gain = std::clamp(mu[0] > 0 ? target_dn / mu[0] : kMaxAutoExposureGain, kMinAutoExposureGain,
+                                 kMaxAutoExposureGain);
+  in.convertTo(out, in.type(), gain);
+  return gain;
+}
+
 }  // namespace reemvs

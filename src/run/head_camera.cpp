@@ -100,11 +100,16 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
 
 void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
   // A pinhole, believed a pinhole, an ideal sensor: the image as rendered.
-  if (lens_.identity() && rectification_.identity() && sensor_.identity()) return;
+  const double ae_target = s_.camera.auto_exposure_target_dn;
+  if (lens_.identity() && rectification_.identity() && sensor_.identity() && ae_target <= 0) return;
   const auto t0 = Clock::now();  // image formation, transport and rectification: counted with the render
   if (!lens_.identity() || !rectification_.identity()) {
     lens_.apply(*img, distorted_);
     img = &distorted_;
+  }
+  if (ae_target > 0) {
+    autoExpose(*img, exposed_, ae_target);
+    img = &exposed_;
   }
   if (!sensor_.identity()) {
     sensor_.apply(*img, sensed_);

@@ -72,7 +72,7 @@ class HeadCamera {
   std::unique_ptr<OffscreenRenderer> renderer_;
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
-  cv::Mat distorted_, sensed_, rectified_;  // the image through the lens, the sensor, then rectified
+  cv::Mat distorted_, exposed_, sensed_, rectified_;  // the image through the lens, exposure, the sensor, then rectified
   // Through the lens and back with the believed calibration; `img` is
   // replaced by what the detector sees.
   void throughTheLens(const cv::Mat*& img, StageTimes& st);

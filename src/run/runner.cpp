@@ -85,6 +85,18 @@ ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
     for (int i = 0; i < 3; ++i) pos[i] = moved[i];
     quat[0] = turned.w(), quat[1] = turned.x(), quat[2] = turned.y(), quat[3] = turned.z();
   }
+  const LightingConfig& l = s.lighting;
+  for (int c = 0; c < 3; ++c) {
+    const float direct = static_cast<float>(l.scale * l.colour[c]), ambient = static_cast<float>(l.ambient_scale);
+    for (int i = 0; i < m->nlight; ++i) {
+      m->light_diffuse[3 * i + c] *= direct;
+      m->light_specular[3 * i + c] *= direct;
+      m->light_ambient[3 * i + c] *= ambient;
+    }
+    m->vis.headlight.diffuse[c] *= direct;
+    m->vis.headlight.specular[c] *= direct;
+    m->vis.headlight.ambient[c] *= ambient;
+  }
   return m;
 }
 

@@ -163,6 +163,12 @@ void visitSchema(A& a, Scenario& s) {
     });
     c.vector("mount_offset_m", s.camera.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
     c.vector("mount_offset_deg", s.camera.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
+    c.number("auto_exposure_target_dn", s.camera.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));
+  });
+  a.section("lighting", [&](auto& l) {
+    l.number("scale", s.lighting.scale, between(0, 10, "0..10"));
+    l.vector("colour", s.lighting.colour, between(0, 10, "0..10 per channel"));
+    l.number("ambient_scale", s.lighting.ambient_scale, between(0, 10, "0..10"));
   });
   a.section("perception", [&](auto& p) {
     p.choice("mode", s.perception.mode);

@@ -98,3 +98,16 @@ TEST(SensorNoise, JpegChangesTheImageLittleAtHighQuality) {
   EXPECT_LT(rms, kJpeg90RmsDn);
   std::printf("JPEG 90 on a smooth random image: %.2f DN RMS\n", rms);
 }
+
+TEST(AutoExposure, BringsTheMeanToItsTargetWithinTheGainRange) {
+  cv::Mat out;
+  EXPECT_NEAR(autoExpose(grey(50), out, 100.0), 2.0, 1e-12);
+  double mean = 0, std = 0;
+  stats(out, mean, std);
+  EXPECT_NEAR(mean, 100.0, 0.5);  // rounding to whole DN
+  // Too dark for the range: the gain stops at its limit.
+  EXPECT_NEAR(autoExpose(grey(10), out, 120.0), kMaxAutoExposureGain, 1e-12);
+  stats(out, mean, std);
+  EXPECT_NEAR(mean, 40.0, 0.5);
+  EXPECT_NEAR(autoExpose(grey(240), out, 30.0), kMinAutoExposureGain, 1e-12);
+}

@@ -13,6 +13,7 @@
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/camera.hpp"
+#include "reemvs/sim/renderer.hpp"
 #include "reemvs/sim/world.hpp"
 
 using namespace reemvs;
@@ -199,4 +200,25 @@ TEST(TrueWorldModel, MovesTheCameraByTheMountingOffsetInItsOpticalFrame) {
   const ModelPtr same = trueWorldModel(*nominal, plain);
   EXPECT_EQ(same->cam_pos[3 * cam], nominal->cam_pos[3 * cam]);
   EXPECT_EQ(same->cam_quat[4 * cam + 1], nominal->cam_quat[4 * cam + 1]);
+}
+
+TEST(TrueWorldModel, LightingScalesWhatTheCameraSees) {
+  const auto meanOf = [](const std::string& lighting) {
+    const Scenario s = parseScenario("name: x\n" + lighting, fs::path(kSourceDir) / "scenarios" / "x.yaml");
+    const ModelPtr m = trueWorldModel(*loadModel(s.modelPath()), s);
+    World w(m);
+    w.reset(s.initialQ());
+    w.setObjectPose(s.objectPose());
+    w.syncPositions();
+    OffscreenRenderer r(*m);
+    const cv::Mat& img = r.render(*m, w.data(), requireId(*m, mjOBJ_CAMERA, s.camera.name), 656, 492);
+    return cv::mean(img);
+  };
+  const cv::Scalar base = meanOf(""), dim = meanOf("lighting:\n  scale: 0.3\n  ambient_scale: 0.3\n"),
+                   red = meanOf("lighting:\n  colour: [1, 0.5, 0.5]\n");
+  EXPECT_LT(dim[0] + dim[1] + dim[2], 0.6 * (base[0] + base[1] + base[2]));
+  // BGR: red keeps its channel, loses blue and green.
+  EXPECT_NEAR(red[2], base[2], 1.0);
+  EXPECT_LT(red[0], base[0] - 5.0);
+  EXPECT_LT(red[1], base[1] - 5.0);
 }

@@ -49,4 +49,12 @@ class SensorNoise {
   std::vector<unsigned char> jpeg_;
 };
 
+// Auto-exposure: `in` scaled by one gain so that its mean (over all channels)
+// becomes target_dn, the gain limited to [kMinAutoExposureGain,
+// kMaxAutoExposureGain] (a camera's exposure and gain range), saturating at
+// 255.  Returns the gain applied.  Applied before the sensor's noise, which
+// therefore follows the exposed signal.
+inline constexpr double kMinAutoExposureGain = 0.25, kMaxAutoExposureGain = 4.0;
+double autoExpose(const cv::Mat& in, cv::Mat& out, double target_dn);
+
 }  // namespace reemvs

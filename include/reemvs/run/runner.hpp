@@ -82,7 +82,8 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video =
 // The true world's model of a run: a copy of the compiled one at the
 // scenario's timestep, with the hand marker set shown in set mode and the
 // head camera moved by camera.mount_offset_m / mount_offset_deg (the robot's
-// nominal model keeps the camera where the MJCF puts it).
+// nominal model keeps the camera where the MJCF puts it), its lights scaled
+// and coloured by the scenario's lighting.
 ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s);
 
 }  // namespace reemvs

@@ -43,6 +43,16 @@ struct CameraConfig {
   // frame (x right, y down, z forward): the robot believes the model's.
   Vec3 mount_offset_m = Vec3::Zero();
   Vec3 mount_offset_deg = Vec3::Zero();  // rotation vector (deg), optical frame
+  // Auto-exposure: each image scaled so that its mean is this (DN) before the
+  // sensor's noise, the gain limited to [1/4, 4]; 0: fixed exposure.
+  double auto_exposure_target_dn = 0.0;
+};
+
+// The scene's lighting against the model's (the MJCF's lights and headlight).
+struct LightingConfig {
+  double scale = 1.0;               // every light's diffuse and specular term
+  Vec3 colour{1.0, 1.0, 1.0};       // their colour (r, g, b), multiplied in
+  double ambient_scale = 1.0;       // the ambient term (lights' and headlight's)
 };
 
 // What the detector believes about the camera, against the truth: the
@@ -110,6 +120,7 @@ struct Scenario {
   Eigen::Vector4d goal_quaternion_xyzw{-0.655569879633558, 0.0111028802485602, 0.0444558360360455,
                                        0.7537430182826};
   CameraConfig camera{};
+  LightingConfig lighting{};
   PerceptionConfig perception{};
   EncoderConfig encoders{};
   MotorLoopParams motors{};
