@@ -1,0 +1,124 @@
+// The perception rig through the camera's effects (issue 17), each alone: pose
+// error (median, p95) of both markers over 50 poses each, and the detection
+// rate, as a function of the effect's level; the level where detection
+// starts to fail (below 99 %).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "marker_rig.hpp"
+#include "reemvs/core/rng.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/sensor.hpp"
+
+using namespace reemvs;
+using reemvs::testing::facingPose;
+using reemvs::testing::MarkerRig;
+
+namespace {
+constexpr int kPosesPerMarker = 50;
+// "Detection starts to fail": the rate over both markers' poses below this (issue 17).
+constexpr double kDetectionRateFloor = 0.99;
+// The single-marker rig's accuracy thresholds (perception_test.cpp,
+// Aruco.PoseAccuracyOverTheWorkspace): an effect at a level a 2012 camera has
+// (read noise 2 DN with shot noise, JPEG 80) must keep them.
+constexpr double kMedianTranslationShare = 0.001;
+constexpr double kP95TranslationShare = 0.012;
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+struct Level {
+  double rate = 0, t_median = 0, t_p95 = 0, r_median_deg = 0, r_p95_deg = 0;
+};
+
+// Both markers over the same 50 poses each, every image through `effect`.
+Level measure(MarkerRig& rig, const std::function<void(const cv::Mat&, cv::Mat&)>& effect) {
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  Rng rng(1717, 0);
+  std::vector<double> t, r;
+  int seen = 0, total = 0;
+  cv::Mat img;
+  for (const char* body : {"hand", "object"}) {
+    for (const char* b : {"occluder", "ball", "hand", "object"}) rig.park(b);
+    for (int i = 0; i < kPosesPerMarker; ++i) {
+      const double z = 0.4 + 0.8 * rng.uniform();
+      const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
+      const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
+      rig.place(body, facingPose(Vec3(x, y, z), (M_PI / 3.0) * rng.uniform(), 2 * M_PI * rng.uniform(),
+                                 2 * M_PI * rng.uniform()));
+      effect(rig.render(), img);
+      aruco.reset();
+      const Observations ob = aruco.detect(img, 0.0);
+      const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
+      ++total;
+      if (!o.detected) continue;
+      ++seen;
+      const Pose truth = rig.truth(body);
+      t.push_back((o.cMx.translation() - truth.translation()).norm() / z);
+      r.push_back(rotationAngle(truth.linear().transpose() * o.cMx.rotation()) * 180 / M_PI);
+    }
+  }
+  return {static_cast<double>(seen) / total, percentile(t, 0.5), percentile(t, 0.95), percentile(r, 0.5),
+          percentile(r, 0.95)};
+}
+
+void print(const char* what, double level, const Level& l) {
+  std::printf("%-14s %6.2f  detected %5.1f %%  translation median %.3f %% p95 %.3f %%  rotation median %.3f deg p95 %.3f deg\n",
+              what, level, 100 * l.rate, 100 * l.t_median, 100 * l.t_p95, l.r_median_deg, l.r_p95_deg);
+}
+}  // namespace
+
+TEST(CameraEffects, ReadNoiseSweep) {
+  MarkerRig rig;
+  double fails_at = -1;
+  for (double read : {0.0, 2.0, 8.0, 16.0, 32.0, 64.0}) {
+    SensorNoise noise({read, 25.0, 0}, 3);
+    const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) { noise.apply(in, out); });
+    print("read noise DN", read, l);
+    if (read <= 2.0) {
+      EXPECT_LE(l.t_median, kMedianTranslationShare) << read;
+      EXPECT_LE(l.t_p95, kP95TranslationShare) << read;
+      EXPECT_GE(l.rate, kDetectionRateFloor) << read;
+    }
+    if (fails_at < 0 && l.rate < kDetectionRateFloor) fails_at = read;
+  }
+  std::printf("detection below 99 %% from read noise %.0f DN\n", fails_at);
+  EXPECT_GT(fails_at, 2.0) << "the sweep should reach the level where detection fails";
+}
+
+TEST(CameraEffects, JpegSweep) {
+  MarkerRig rig;
+  for (int q : {95, 80, 50, 20, 5}) {
+    SensorNoise jpeg({0, 0, q}, 3);
+    const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) { jpeg.apply(in, out); });
+    print("JPEG quality", q, l);
+    if (q >= 80) {
+      EXPECT_LE(l.t_median, kMedianTranslationShare) << q;
+      EXPECT_GE(l.rate, kDetectionRateFloor) << q;
+    }
+  }
+}
+
+TEST(CameraEffects, ExposureSweep) {
+  // The image scaled as a darker or brighter exposure would (saturating), then 2 DN of read noise.
+  MarkerRig rig;
+  SensorNoise noise({2.0, 25.0, 0}, 3);
+  for (double gain : {1.0, 0.3, 0.1, 0.05, 2.0, 4.0}) {
+    const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) {
+      cv::Mat scaled;
+      in.convertTo(scaled, in.type(), gain);
+      noise.apply(scaled, out);
+    });
+    print("exposure x", gain, l);
+    if (gain == 1.0) {
+      EXPECT_GE(l.rate, kDetectionRateFloor);
+    }
+  }
+}
