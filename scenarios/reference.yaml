@@ -45,7 +45,9 @@ camera:
   rate_hz: 25                      # 0 < rate <= 1000
   width: 656                       # px, 16..4096 and at most the model's offwidth (656 here)
   height: 492
-  latency_s: 0                     # 0..1 s: image time to availability (simulated time); from one physics step, ArUco
+  latency_s: 0                     # 0..1 s: from the end of the exposure to availability (simulated time); from one physics step, ArUco
+  exposure_s: 0                    # 0..0.5 s, below 1 / rate_hz: motion blur over the exposure (ArUco); 0: an instant
+  blur_subframes: 4                # 1..64: renders averaged over the exposure (each costs a render)
                                    # runs without video render it on a thread of their own meanwhile (same trace)
   render:
     shadows: false                 # triples the render cost with Mesa

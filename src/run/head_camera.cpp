@@ -1,5 +1,7 @@
 #include "head_camera.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -40,9 +42,13 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       object_occlusion_(m, object_spec_) {
   for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
+  if (aruco && s.camera.exposure_s > 0 && s.camera.blur_subframes >= 2) {
+    exposure_steps_ = std::max(1L, std::lround(s.camera.exposure_s / s.timestep_s));
+    subframes_ = s.camera.blur_subframes;
+  }
   // The image of a frame is due latency_steps after its capture: with one
   // step or more, it can be rendered meanwhile on a thread of its own.
-  if (may_pipeline && !need_images && aruco && latency_steps_ >= 1) {
+  if (may_pipeline && !need_images && aruco && latency_steps_ >= 1 && exposure_steps_ == 0) {
     const int in_flight = static_cast<int>((latency_steps_ + frame_every_ - 1) / frame_every_) + 1;
     worker_ = std::make_unique<CameraWorker>(m, cam_, cv::Size(s.camera.width, s.camera.height), s.camera.render,
                                              in_flight + 1);
@@ -61,11 +67,20 @@ void HeadCamera::maskHidden(Observations& ob, double stamp) const {
 }
 
 const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, StageTimes& st) {
-  ++frames_;
+  if (due(k)) ++frames_;
   if (worker_) {
     worker_->submit(world.data());  // observed when due, in arrived()
     pending_.push_back({k + latency_steps_, t, {}});
     return nullptr;
+  }
+  if (exposure_steps_ > 0) {
+    if (due(k)) {
+      exposing_ = true;
+      subframe_ = 0;
+      exposure_start_ = k;
+      exposure_stamp_ = t + 0.5 * static_cast<double>(exposure_steps_) * s_.timestep_s;
+    }
+    return exposeSubframe(k, world, st);
   }
   last_ = Capture{};
   if (renderer_) {
@@ -74,9 +89,37 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     st.readback += renderer_->lastReadbackSeconds();
     throughTheLens(last_.image, st);
   }
+  return observe(k, t, world, st);
+}
+
+const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, StageTimes& st) {
+  const cv::Mat& img = renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
+  st.render += renderer_->lastDrawSeconds();
+  st.readback += renderer_->lastReadbackSeconds();
+  const auto t0 = Clock::now();
+  if (subframe_ == 0) accumulated_ = cv::Mat::zeros(img.size(), CV_32FC3);
+  cv::accumulate(img, accumulated_);
+  ++subframe_;
+  if (subframe_ < subframes_) {
+    // The next render: evenly from the exposure's start (render 0) to its end (render n - 1).
+    next_subframe_ = exposure_start_ + std::lround(static_cast<double>(subframe_) * static_cast<double>(exposure_steps_) /
+                                                   static_cast<double>(subframes_ - 1));
+    st.render += since(t0);
+    return nullptr;
+  }
+  exposing_ = false;
+  accumulated_.convertTo(exposed_image_, CV_8UC3, 1.0 / subframes_);
+  st.render += since(t0);
+  last_ = Capture{};
+  last_.image = &exposed_image_;
+  throughTheLens(last_.image, st);
+  return observe(k, exposure_stamp_, world, st);
+}
+
+const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& world, StageTimes& st) {
   if (s_.perception.mode == PerceptionMode::Aruco) {
     const auto t1 = Clock::now();
-    last_.observations = aruco_.detect(*last_.image, t);
+    last_.observations = aruco_.detect(*last_.image, stamp);
     st.detection += since(t1);
   } else {
     const Pose wMc = opticalCameraPose(world.data(), cam_);
@@ -86,15 +129,15 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     const auto t1 = Clock::now();
     Occlusion hidden;
     if (s_.perception.ideal.occlusion) {
-      for (size_t k = 0; k < hand_occlusion_.size(); ++k)
-        hidden.hand.push_back(hand_occlusion_[k].hidden(m_, world.data(), wMc.translation(), wMm * hand_set_.members[k].mMx));
+      for (size_t i = 0; i < hand_occlusion_.size(); ++i)
+        hidden.hand.push_back(hand_occlusion_[i].hidden(m_, world.data(), wMc.translation(), wMm * hand_set_.members[i].mMx));
       hidden.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
     }
-    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, t, hidden);
+    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden);
     st.detection += since(t1);
   }
-  maskHidden(last_.observations, t);
-  pending_.push_back({k + latency_steps_, t, last_.observations});
+  maskHidden(last_.observations, stamp);
+  pending_.push_back({k + latency_steps_, stamp, last_.observations});
   return &last_;
 }
 

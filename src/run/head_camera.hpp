@@ -7,6 +7,14 @@
 // (CameraWorker) meanwhile: detection stays on the loop's thread, in frame
 // order, so the trace is the same either way.
 //
+// Exposure (camera.exposure_s > 0, ArUco): the image of a frame integrates
+// the scene over the exposure, as camera.blur_subframes renders spread evenly
+// from the frame's start to its end, averaged (motion blur rendered honestly:
+// the joints and the hand move between them); the image is complete at the
+// end of the exposure, its observations carry the exposure's middle as their
+// stamp and arrive camera.latency_s after its end.  The camera then renders
+// in the loop (no thread of its own).
+//
 // This stage is the simulated sensor: it reads the true world (to render, or,
 // for ideal perception, to take the true marker poses), and hands on only
 // observations.
@@ -45,6 +53,8 @@ class HeadCamera {
   int frames() const { return frames_; }
   // A frame is captured at step k.
   bool due(long k) const { return k % frame_every_ == 0; }
+  // The camera needs the world's image at step k: a frame starts, or an exposure goes on.
+  bool wantsImage(long k) const { return due(k) || (exposing_ && k == next_subframe_); }
 
   // Captures frame k (time t) of the world, whose positions must be current
   // (World::syncPositions).  In the loop: renders and observes it now and
@@ -91,6 +101,18 @@ class HeadCamera {
   std::deque<Pending> pending_;
   Capture last_;
   int frames_ = 0;
+  // Exposure: steps it lasts, renders averaged, and the one in progress.
+  long exposure_steps_ = 0;
+  int subframes_ = 1;
+  bool exposing_ = false;
+  int subframe_ = 0;           // renders accumulated so far
+  long exposure_start_ = 0, next_subframe_ = 0;
+  double exposure_stamp_ = 0;  // s: the exposure's middle
+  cv::Mat accumulated_, exposed_image_;
+  // One render of the exposure in progress; returns the frame's capture when it was the last.
+  const Capture* exposeSubframe(long k, World& world, StageTimes& st);
+  // Detection (or ideal perception) on the frame's image, then queued for its latency.
+  const Capture* observe(long k, double stamp, World& world, StageTimes& st);
 };
 
 }  // namespace reemvs

@@ -272,7 +272,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
     // --- camera and perception: frame k's image now, its observations after the latency
-    if (rig.camera.due(k)) {
+    if (rig.camera.wantsImage(k)) {
       world.syncPositions();  // the image is of the current joint positions
       const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, res.stages);
       if (rig.video && cap) rig.filmFrame(*cap, t, res.trace, res.stages);

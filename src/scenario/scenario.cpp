@@ -150,6 +150,9 @@ void visitSchema(A& a, Scenario& s) {
     c.integer("width", s.camera.width, size);
     c.integer("height", s.camera.height, size);
     c.number("latency_s", s.camera.latency_s, between(0, 1, "0..1 s"));
+    c.number("exposure_s", s.camera.exposure_s, between(0, 0.5, "0..0.5 s"));
+    c.require("exposure_s", s.camera.exposure_s < 1.0 / s.camera.rate_hz, "the exposure must end before the next frame (< 1 / rate_hz)");
+    c.integer("blur_subframes", s.camera.blur_subframes, between(1, 64, "1..64"));
     c.section("render", [&](auto& f) {
       f.boolean("shadows", s.camera.render.shadows);
       f.boolean("reflections", s.camera.render.reflections);

@@ -9,6 +9,8 @@
 #include <functional>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "marker_rig.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
@@ -119,6 +121,54 @@ TEST(CameraEffects, ExposureSweep) {
     print("exposure x", gain, l);
     if (gain == 1.0) {
       EXPECT_GE(l.rate, kDetectionRateFloor);
+    }
+  }
+}
+
+TEST(CameraEffects, MotionBlurSweep) {
+  // Each marker moving across the image during the exposure by `blur` px (8
+  // renders averaged, as camera.blur_subframes does); the truth is the
+  // exposure's middle.
+  MarkerRig rig;
+  constexpr int kSubframes = 8;
+  for (double blur : {0.0, 2.0, 5.0, 10.0, 20.0, 40.0}) {
+    ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+    Rng rng(1717, 0);
+    std::vector<double> t, r;
+    int seen = 0, total = 0;
+    for (const char* body : {"hand", "object"}) {
+      for (const char* b : {"occluder", "ball", "hand", "object"}) rig.park(b);
+      for (int i = 0; i < kPosesPerMarker; ++i) {
+        const double z = 0.4 + 0.8 * rng.uniform();
+        const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
+        const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
+        const Pose mid = facingPose(Vec3(x, y, z), (M_PI / 3.0) * rng.uniform(), 2 * M_PI * rng.uniform(),
+                                    2 * M_PI * rng.uniform());
+        const double direction = 2 * M_PI * rng.uniform();
+        const Vec3 sweep = blur * z / rig.intrinsics().fx * Vec3(std::cos(direction), std::sin(direction), 0);
+        cv::Mat acc = cv::Mat::zeros(MarkerRig::kHeight, MarkerRig::kWidth, CV_32FC3), img;
+        for (int k = 0; k < kSubframes; ++k) {
+          const double s = static_cast<double>(k) / (kSubframes - 1) - 0.5;
+          rig.place(body, makePose(mid.linear(), mid.translation() + s * sweep));
+          cv::accumulate(rig.render(), acc);
+        }
+        acc.convertTo(img, CV_8UC3, 1.0 / kSubframes);
+        aruco.reset();
+        const Observations ob = aruco.detect(img, 0.0);
+        const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
+        ++total;
+        if (!o.detected) continue;
+        ++seen;
+        t.push_back((o.cMx.translation() - mid.translation()).norm() / z);
+        r.push_back(rotationAngle(mid.linear().transpose() * o.cMx.rotation()) * 180 / M_PI);
+      }
+    }
+    const Level l{static_cast<double>(seen) / total, percentile(t, 0.5), percentile(t, 0.95), percentile(r, 0.5),
+                  percentile(r, 0.95)};
+    print("blur px", blur, l);
+    if (blur == 0.0) {
+      EXPECT_GE(l.rate, kDetectionRateFloor);
+      EXPECT_LE(l.t_median, kMedianTranslationShare);
     }
   }
 }

@@ -10,6 +10,7 @@
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/control_cycle.hpp"
+#include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/camera.hpp"
@@ -221,4 +222,24 @@ TEST(TrueWorldModel, LightingScalesWhatTheCameraSees) {
   EXPECT_NEAR(red[2], base[2], 1.0);
   EXPECT_LT(red[0], base[0] - 5.0);
   EXPECT_LT(red[1], base[1] - 5.0);
+}
+
+TEST(RunScenario, ZeroExposureIsTodaysImageAndBlurKeepsTheFrameRate) {
+  const auto runWith = [](const std::string& camera) {
+    const Scenario s = parseScenario("name: x\ncamera:\n" + camera + "stop:\n  duration_s: 1.5\n",
+                                     fs::path(kSourceDir) / "scenarios" / "x.yaml");
+    RunResult r = runScenario(s);
+    return std::pair{traceCsv(r, s), r};
+  };
+  const auto [plain, plain_r] = runWith("  rate_hz: 25\n");
+  const auto [zero, zero_r] = runWith("  exposure_s: 0\n  blur_subframes: 8\n");
+  EXPECT_EQ(plain, zero);  // no exposure: byte for byte the instantaneous camera's run
+  const auto [blurred, blurred_r] = runWith("  exposure_s: 0.03\n  blur_subframes: 4\n");
+  EXPECT_EQ(blurred_r.frames, plain_r.frames);  // subframes are not frames
+  EXPECT_NE(blurred, plain);
+  // Each frame's observation comes at the end of its exposure, stamped at its middle: the first
+  // control cycle waits for the first exposure to end.
+  ASSERT_FALSE(blurred_r.trace.empty());
+  EXPECT_GE(blurred_r.trace.front().t, 0.03 - 1e-9);
+  EXPECT_NEAR(plain_r.trace.front().t, 0.0, 1e-12);
 }

@@ -35,7 +35,9 @@ struct CameraConfig {
   std::string name = "head_camera";
   double rate_hz = 25.0;     // REEM's stereo camera
   int width = 656, height = 492;
-  double latency_s = 0.0;    // image time to availability
+  double latency_s = 0.0;    // image time to availability (from the end of the exposure)
+  double exposure_s = 0.0;   // motion blur: the scene integrated over this (ArUco); 0: an instant
+  int blur_subframes = 4;    // renders averaged over the exposure (>= 2 for blur)
   RenderFlags render{};
   DistortionCoeffs distortion = DistortionCoeffs::Zero();  // the lens (k1, k2, p1, p2, k3); zero: a pinhole
   SensorNoiseParams noise{};  // read and shot noise, JPEG transport; zero: an ideal sensor
