@@ -2,7 +2,7 @@
 //   reemvs run SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--video] [--perception aruco|ideal]
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
-//   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE]
+//   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE] [--camera-effects]
 //   reemvs sweep CAMPAIGN.yaml [--out DIR] [--jobs N] [--perception aruco|ideal] [--set KEY=VALUE ...] [--emit-jobs]
 //   reemvs report DIR [--no-plots]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
@@ -139,6 +139,9 @@ int main(int argc, char** argv) {
   bench->add_option("--repeat", bench_repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
       ->check(CLI::PositiveNumber);
   bench->add_option("--json", bench_json, "also write the figures as JSON to this file (default: none)");
+  bool bench_camera_effects = false;
+  bench->add_flag("--camera-effects", bench_camera_effects,
+                  "also time each camera effect alone (noise, JPEG, lens, exposure, blur): ms per frame (default: off)");
   std::vector<std::string> bench_sets;
   bench->add_option("--set", bench_sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
 
@@ -195,6 +198,7 @@ int main(int argc, char** argv) {
       reemvs::BenchOptions bo;
       bo.duration_s = bench_duration;
       bo.repeat = bench_repeat;
+      bo.camera_effects = bench_camera_effects;
       const auto b = reemvs::runBenchmark(s, bo);
       std::cout << reemvs::benchTable(b);
       if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");

@@ -114,6 +114,17 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
   b["irreducible_ratio"] = aruco.loop_time_s / (st.render + st.readback + st.detection + st.physics);
   // Loop against loop: bare stepping has no setup in its timing either.
   b["ideal_over_physics"] = (ideal.loop_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
+  if (opt.camera_effects) {
+    const auto imageMsPerFrame = [](const RunResult& r) {
+      return 1e3 * (r.stages.render + r.stages.readback) / std::max(1, r.frames);
+    };
+    const double plain = imageMsPerFrame(aruco);
+    for (const CameraEffect& e : cameraEffects()) {
+      Scenario with = s;
+      e.apply(with);
+      b["camera_effect_ms_per_frame"][e.name] = imageMsPerFrame(timedRun(model, with, opt.duration_s, PerceptionMode::Aruco, false)) - plain;
+    }
+  }
   return b;
 }
 
@@ -141,6 +152,23 @@ nlohmann::json medianOf(const std::vector<nlohmann::json>& rounds) {
 }
 
 }  // namespace
+
+const std::vector<CameraEffect>& cameraEffects() {
+  // Levels of scenarios/realistic_camera.yaml, each alone.
+  static const std::vector<CameraEffect> effects = {
+      {"sensor_noise", [](Scenario& s) { s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25; }},
+      {"jpeg_80", [](Scenario& s) { s.camera.noise.jpeg_quality = 80; }},
+      {"lens_and_rectification", [](Scenario& s) { s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0; }},
+      {"lens_and_noise",
+       [](Scenario& s) {
+         s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
+         s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25;
+       }},
+      {"auto_exposure", [](Scenario& s) { s.camera.auto_exposure_target_dn = 110; }},
+      {"blur_30ms_4_renders", [](Scenario& s) { s.camera.exposure_s = 0.03, s.camera.blur_subframes = 4; }},
+  };
+  return effects;
+}
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   if (opt.repeat < 1) throw std::invalid_argument("bench: repeat must be at least 1");
@@ -217,6 +245,10 @@ std::string benchTable(const nlohmann::json& b) {
   for (const auto& [k, v] : b["per_call_ms"].items()) row(k.c_str(), v.get<double>(), "ms");
   o << "stage time per simulated second (aruco run)\n";
   for (const auto& [k, v] : b["stage_time_s"].items()) row(k.c_str(), v.get<double>(), "s/s");
+  if (b.contains("camera_effect_ms_per_frame")) {
+    o << "camera effects, each alone: image cost per frame over the plain camera's\n";
+    for (const auto& [k, v] : b["camera_effect_ms_per_frame"].items()) row(k.c_str(), v.get<double>(), "ms");
+  }
   return o.str();
 }
 

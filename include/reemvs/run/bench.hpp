@@ -20,10 +20,15 @@
 //                    are on the video's worker thread, concurrent with the loop)
 //   per_call_ms      mean cost of one physics step, render, readback, detection, ...
 //   video_over_aruco rtf_aruco_video / rtf_aruco
+//   camera_effect_ms_per_frame  (with camera_effects) each camera effect alone
+//                    (cameraEffects()): its ArUco run's render + readback per
+//                    frame, where image formation is counted, less the plain
+//                    ArUco run's of the same round
 // Each figure is the median over `repeat` rounds, each round running the five
 // configurations in turn; range gives the headline figures' min and max, rounds
 // each round's.
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "reemvs/scenario/scenario.hpp"
 
@@ -32,7 +37,15 @@ namespace reemvs {
 struct BenchOptions {
   double duration_s = 10.0;  // simulated seconds per configuration
   int repeat = 3;            // rounds of the five configurations, interleaved; figures are medians
+  bool camera_effects = false;  // also time each camera effect alone (issue 17)
 };
+
+// The camera effects the benchmark times, each a change to the scenario: name and change.
+struct CameraEffect {
+  const char* name;
+  void (*apply)(Scenario&);
+};
+const std::vector<CameraEffect>& cameraEffects();
 
 nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt);
 
