@@ -29,17 +29,20 @@ void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
     in.copyTo(out);
   } else {
     out.create(in.size(), in.type());
-    std::size_t k = static_cast<std::size_t>(rng_.next() % kTableSize);  // this frame's window
     const int row_bytes = in.cols * in.channels();
+    const std::size_t bytes = static_cast<std::size_t>(row_bytes) * static_cast<std::size_t>(in.rows);
+    // This frame's window of the table: one contiguous run when it fits, else from the start again.
+    std::size_t k = bytes < kTableSize ? static_cast<std::size_t>(rng_.next() % (kTableSize - bytes)) : 0;
     for (int r = 0; r < in.rows; ++r) {
       const unsigned char* src = in.ptr<unsigned char>(r);
       unsigned char* dst = out.ptr<unsigned char>(r);
+      if (k + static_cast<std::size_t>(row_bytes) > kTableSize) k = 0;
+      const float* g = table_.data() + k;
       for (int i = 0; i < row_bytes; ++i) {
-        const float v = src[i] + sigma_[src[i]] * table_[k];
-        k = k + 1 == kTableSize ? 0 : k + 1;
-        const int x = static_cast<int>(v + 0.5f);  // rounds v >= 0; anything below 0.5 becomes 0 after the clamp
-        dst[i] = static_cast<unsigned char>(x < 0 ? 0 : x > 255 ? 255 : x);
+        const float v = static_cast<float>(src[i]) + sigma_[src[i]] * g[i] + 0.5f;  // + 0.5: rounds v >= 0
+        dst[i] = static_cast<unsigned char>(v < 0.0f ? 0.0f : v > 255.0f ? 255.0f : v);
       }
+      k += static_cast<std::size_t>(row_bytes);
     }
   }
   if (p_.jpeg_quality > 0) {
