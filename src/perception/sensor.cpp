@@ -30,6 +30,7 @@ void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
   } else {
     out.create(in.size(), in.type());
     const int row_bytes = in.cols * in.channels();
+    row_sigma_.resize(static_cast<size_t>(row_bytes));
     const std::size_t bytes = static_cast<std::size_t>(row_bytes) * static_cast<std::size_t>(in.rows);
     // This frame's window of the table: one contiguous run when it fits, else from the start again.
     std::size_t k = bytes < kTableSize ? static_cast<std::size_t>(rng_.next() % (kTableSize - bytes)) : 0;
@@ -38,9 +39,12 @@ void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
       unsigned char* dst = out.ptr<unsigned char>(r);
       if (k + static_cast<std::size_t>(row_bytes) > kTableSize) k = 0;
       const float* g = table_.data() + k;
+      // Two passes, so that the second vectorises: sigma(v) looked up, then v + sigma g rounded and clipped.
+      float* sig = row_sigma_.data();
+      for (int i = 0; i < row_bytes; ++i) sig[i] = sigma_[src[i]];
       for (int i = 0; i < row_bytes; ++i) {
-        const float v = static_cast<float>(src[i]) + sigma_[src[i]] * g[i] + 0.5f;  // + 0.5: rounds v >= 0
-        dst[i] = static_cast<unsigned char>(v < 0.0f ? 0.0f : v > 255.0f ? 255.0f : v);
+        const float noisy = static_cast<float>(src[i]) + sig[i] * g[i] + 0.5f;  // + 0.5: rounds v >= 0
+        dst[i] = static_cast<unsigned char>(std::min(std::max(noisy, 0.0f), 255.0f));
       }
       k += static_cast<std::size_t>(row_bytes);
     }

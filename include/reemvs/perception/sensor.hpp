@@ -44,6 +44,7 @@ class SensorNoise {
   bool identity_;
   bool noisy_;
   std::array<float, 256> sigma_{};  // sigma(v), DN
+  std::vector<float> row_sigma_;    // sigma of each byte of the row being processed
   std::vector<float> table_;        // standard normals
   Rng rng_;
   std::vector<unsigned char> jpeg_;
