@@ -102,8 +102,10 @@ const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, Stag
   ++subframe_;
   if (subframe_ < subframes_) {
     // The next render: evenly from the exposure's start (render 0) to its end (render n - 1).
-    next_subframe_ = exposure_start_ + std::lround(static_cast<double>(subframe_) * static_cast<double>(exposure_steps_) /
-                                                   static_cast<double>(subframes_ - 1));
+    // An exposure of fewer steps than renders: one render per step, the exposure a few steps longer.
+    next_subframe_ = std::max(k + 1, exposure_start_ + std::lround(static_cast<double>(subframe_) *
+                                                                   static_cast<double>(exposure_steps_) /
+                                                                   static_cast<double>(subframes_ - 1)));
     st.render += since(t0);
     return nullptr;
   }
