@@ -247,3 +247,18 @@ TEST(RunScenario, ZeroExposureIsTodaysImageAndBlurKeepsTheFrameRate) {
   EXPECT_EQ(short_r.frames, plain_r.frames);
   EXPECT_EQ(short_r.trace.size(), plain_r.trace.size());
 }
+
+TEST(RunScenario, EveryCameraEffectIsDeterministicForASeed) {
+  // realistic_camera (noise, JPEG, lens, calibration and mounting errors) with blur, auto-exposure and dim lights.
+  const auto runWith = [](std::uint64_t seed) {
+    Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "realistic_camera.yaml",
+                              {"camera.exposure_s=0.02", "camera.auto_exposure_target_dn=110", "lighting.scale=0.5",
+                               "stop.duration_s=1.2"});
+    s.seed = seed;
+    const RunResult r = runScenario(s);
+    return traceCsv(r, s);
+  };
+  const std::string a = runWith(1), b = runWith(1), c = runWith(2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);  // another seed, other sensor noise
+}
