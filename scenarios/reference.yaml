@@ -47,7 +47,7 @@ camera:
   height: 492
   latency_s: 0                     # 0..1 s: from the end of the exposure to availability (simulated time); from one physics step, ArUco
   exposure_s: 0                    # 0..0.5 s, below 1 / rate_hz: motion blur over the exposure (ArUco); 0: an instant
-  blur_subframes: 4                # 1..64: renders averaged over the exposure (each costs a render)
+  blur_subframes: 4                # 1..64: renders averaged over the exposure, at most one per physics step (each costs a render)
                                    # runs without video render it on a thread of their own meanwhile (same trace)
   render:
     shadows: false                 # triples the render cost with Mesa

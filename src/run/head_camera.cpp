@@ -44,7 +44,9 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
   if (aruco && s.camera.exposure_s > 0 && s.camera.blur_subframes >= 2) {
     exposure_steps_ = std::max(1L, std::lround(s.camera.exposure_s / s.timestep_s));
-    subframes_ = s.camera.blur_subframes;
+    // At most one render per physics step of the exposure (its first and last step included), so that
+    // the renders never outlast it into the next frame.
+    subframes_ = static_cast<int>(std::min<long>(s.camera.blur_subframes, exposure_steps_ + 1));
   }
   // The image of a frame is due latency_steps after its capture: with one
   // step or more, it can be rendered meanwhile on a thread of its own.
@@ -101,8 +103,8 @@ const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, Stag
   cv::accumulate(img, accumulated_);
   ++subframe_;
   if (subframe_ < subframes_) {
-    // The next render: evenly from the exposure's start (render 0) to its end (render n - 1).
-    // An exposure of fewer steps than renders: one render per step, the exposure a few steps longer.
+    // The next render: evenly from the exposure's start (render 0) to its end (render n - 1), each on a
+    // step of its own (subframes_ <= exposure steps + 1).
     next_subframe_ = std::max(k + 1, exposure_start_ + std::lround(static_cast<double>(subframe_) *
                                                                    static_cast<double>(exposure_steps_) /
                                                                    static_cast<double>(subframes_ - 1)));

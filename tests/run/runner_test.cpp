@@ -242,7 +242,7 @@ TEST(RunScenario, ZeroExposureIsTodaysImageAndBlurKeepsTheFrameRate) {
   ASSERT_FALSE(blurred_r.trace.empty());
   EXPECT_GE(blurred_r.trace.front().t, 0.03 - 1e-9);
   EXPECT_NEAR(plain_r.trace.front().t, 0.0, 1e-12);
-  // An exposure shorter than its renders need steps (0.7 ms, one step, 4 renders): still every frame.
+  // An exposure of fewer steps than renders (0.7 ms: one step, 4 renders asked, 2 made): still every frame.
   const auto [short_exposure, short_r] = runWith("  exposure_s: 0.0007\n  blur_subframes: 4\n");
   EXPECT_EQ(short_r.frames, plain_r.frames);
   EXPECT_EQ(short_r.trace.size(), plain_r.trace.size());
