@@ -69,9 +69,7 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
       const MarkerSpec& spec = hand_.members[static_cast<size_t>(member)].spec;
       MarkerObservation ob = estimate(spec.id, spec.side, corners_[k], stamp, previous_[spec.id]);
       if (ob.detected && hand_.members.size() > 1) {
-        const Vec3 to_camera = -ob.cMx.translation().normalized();
-        const double incidence = std::acos(std::clamp(ob.cMx.rotation().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
-        if (incidence > kMaxSetIncidenceDeg || ob.reprojection_error > kMaxSetReprojectionPx) continue;
+        if (incidenceDeg(ob.cMx.cMx()) > kMaxSetIncidenceDeg || ob.reprojection_error > kMaxSetReprojectionPx) continue;
       }
       if (ob.detected) hand_seen.emplace_back(member, ob);
     } else if (ids_[k] == object_.id && !out.object.detected) {

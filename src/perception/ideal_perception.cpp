@@ -31,9 +31,7 @@ IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet&
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
 bool IdealPerception::wouldDetect(double side, const Pose& cMx) const {
-  const Vec3 to_camera = -cMx.translation().normalized();
-  const double incidence = std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
-  return incidence <= params_.max_incidence_deg && projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px &&
+  return incidenceDeg(cMx) <= params_.max_incidence_deg && projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px &&
          borderMargin(projectMarkerCorners(K_, cMx, side), K_.width, K_.height) >= 0.0;
 }
 

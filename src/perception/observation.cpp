@@ -1,9 +1,15 @@
 #include "reemvs/perception/observation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace reemvs {
+
+double incidenceDeg(const Pose& cMx) {
+  const Vec3 to_camera = -cMx.translation().normalized();
+  return std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
+}
 
 double borderMargin(const std::array<cv::Point2f, 4>& c, int width, int height) {
   double m = std::numeric_limits<double>::infinity();

@@ -5,9 +5,6 @@
 #include <cstdio>
 #include <memory>
 
-#include <opencv2/aruco.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "reemvs/core/errors.hpp"
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"

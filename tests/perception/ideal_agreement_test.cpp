@@ -56,7 +56,7 @@ TEST(IdealAgreement, ArucoStopsWhereTheRulesSay) {
       for (double axis : {0.0, 30.0, 60.0, 90.0, 120.0, 150.0})
         for (int t = 50; t <= 88; t += 2) {
           const Pose p = facingPose(Vec3(0.02, -0.01, z), rad(t), rad(axis), 0.3);
-          const double inc = std::acos(p.linear().col(2).dot(-p.translation().normalized())) * 180 / M_PI;
+          const double inc = incidenceDeg(p);
           samples.push_back({projectedMarkerWidth(rig.intrinsics(), p, 0.08), inc, arucoSees(rig, body, p)});
         }
     for (double z = 1.5; z <= 8.0; z += 0.25) {

@@ -72,6 +72,10 @@ struct Observations {
   MarkerObservation object;  // id 26: object.cMx is cMo
 };
 
+// Angle (deg) between a marker's normal (z of cMx) and the line of sight to
+// its centre: 0 face-on, 90 edge-on.
+double incidenceDeg(const Pose& cMx);
+
 // Smallest distance (px) of the corners to the image border; negative if outside.
 double borderMargin(const std::array<cv::Point2f, 4>& corners, int width, int height);
 
