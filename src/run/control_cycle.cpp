@@ -32,6 +32,7 @@ ServoController::ServoController(ModelPtr nominal, ControlParams params)
       scan_(p_.robust) {}
 
 Pose ServoController::cameraPoseAt(double t) {
+  if (past_t_ == t) return past_wMc_;  // both markers of one image: the belief set once
   // The readings at t, interpolated between the two cycles around it (the
   // oldest or newest kept when t lies outside them).
   const auto after = std::find_if(recent_q_.begin(), recent_q_.end(), [t](const auto& r) { return r.first >= t; });
@@ -46,7 +47,9 @@ Pose ServoController::cameraPoseAt(double t) {
     q = (1 - w) * before->second + w * after->second;
   }
   past_.update(MeasuredJoints::fromReadings(q, t));
-  return past_.cameraPose();
+  past_t_ = t;
+  past_wMc_ = past_.cameraPose();
+  return past_wMc_;
 }
 
 MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
@@ -58,12 +61,11 @@ MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
   if (ob.detected) {
     // The can is static: its pose in the world, through the camera pose at the image's readings.
     wMo_remembered_ = cameraPoseAt(ob.stamp) * ob.cMx.cMx();
-    object_remembered_ = true;
     cMo = ob.cMx.cMx();
     return MarkerStatus::Fresh;
   }
-  if (!object_remembered_) return MarkerStatus::Lost;
-  cMo = belief_.cameraPose().inverse() * wMo_remembered_;
+  if (!wMo_remembered_) return MarkerStatus::Lost;
+  cMo = belief_.cameraPose().inverse() * *wMo_remembered_;
   return MarkerStatus::Remembered;
 }
 
@@ -77,12 +79,11 @@ MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
     // The calibration error, measured: the hand seen, in the frame where the model put it at the image's readings.
     const Pose wMc = cameraPoseAt(ob.stamp);
     hand_offset_ = past_.handMarkerPose().inverse() * wMc * ob.cMx.cMx();
-    hand_offset_known_ = true;
     cMm = ob.cMx.cMx();
     return MarkerStatus::Fresh;
   }
-  if (!hand_offset_known_) return MarkerStatus::Lost;
-  cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose() * hand_offset_;
+  if (!hand_offset_) return MarkerStatus::Lost;
+  cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose() * *hand_offset_;
   return MarkerStatus::Remembered;
 }
 

@@ -102,7 +102,8 @@ class ServoController : public Controller {
   MarkerStatus objectPose(const ControlInput& in, Pose& cMo);
   // The hand-marker pose to act on (cMm, in this cycle's camera frame) and where it came from.
   MarkerStatus handPose(const ControlInput& in, Pose& cMm);
-  // The believed camera pose at the encoder readings of time t (interpolated over the recent cycles).
+  // The believed camera pose at the encoder readings of time t (interpolated
+  // over the recent cycles); past_ is left at those readings.
   Pose cameraPoseAt(double t);
   // The gaze task (or the head scan) into out.qdot's neck joints.
   void runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h, ControlOutput& out);
@@ -114,10 +115,10 @@ class ServoController : public Controller {
   KinematicModel past_;  // the belief at an earlier image's readings (object memory)
   bool kinematic_goal_set_ = false;
   Pose wMmstar_believed_ = Pose::Identity();  // open loop: the goal, fixed at the first look at the object
-  bool object_remembered_ = false;
-  Pose wMo_remembered_ = Pose::Identity();    // the object, at its last detection, in the (believed) world frame
-  bool hand_offset_known_ = false;
-  Pose hand_offset_ = Pose::Identity();       // the hand last seen, in the frame where the model put it then
+  std::optional<Pose> wMo_remembered_;  // the object, at its last detection, in the (believed) world frame
+  std::optional<Pose> hand_offset_;     // the hand last seen, in the frame where the model put it then
+  double past_t_ = -1;                  // s: the time past_ was last set to (-1: never)
+  Pose past_wMc_ = Pose::Identity();    // the believed camera pose then
   std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
   HeadScan scan_;
 };
