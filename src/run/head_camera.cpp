@@ -99,7 +99,10 @@ const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, Stag
   st.render += renderer_->lastDrawSeconds();
   st.readback += renderer_->lastReadbackSeconds();
   const auto t0 = Clock::now();
-  if (subframe_ == 0) accumulated_ = cv::Mat::zeros(img.size(), CV_32FC3);
+  if (subframe_ == 0) {
+    accumulated_.create(img.size(), CV_32FC3);  // allocated once, for the first frame
+    accumulated_.setTo(0);
+  }
   cv::accumulate(img, accumulated_);
   ++subframe_;
   if (subframe_ < subframes_) {
