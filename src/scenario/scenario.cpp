@@ -125,6 +125,51 @@ void visitGain(A& a, GainParams& g) {
 }
 
 template <class A>
+void visitCamera(A& c, CameraConfig& cam) {
+  c.text("name", cam.name);
+  c.number("rate_hz", cam.rate_hz, Range{[](double v) { return v > 0 && v <= 1000; }, "0 < rate <= 1000"});
+  const Range size{[](double v) { return v >= 16 && v <= 4096; }, "16..4096"};
+  c.integer("width", cam.width, size);
+  c.integer("height", cam.height, size);
+  c.number("latency_s", cam.latency_s, between(0, 1, "0..1 s"));
+  c.number("exposure_s", cam.exposure_s, between(0, 0.5, "0..0.5 s"));
+  c.require("exposure_s", cam.exposure_s < 1.0 / cam.rate_hz, "the exposure must end before the next frame (< 1 / rate_hz)");
+  c.integer("blur_subframes", cam.blur_subframes, between(1, 64, "1..64"));
+  c.section("render", [&](auto& f) {
+    f.boolean("shadows", cam.render.shadows);
+    f.boolean("reflections", cam.render.reflections);
+    f.boolean("skybox", cam.render.skybox);
+  });
+  c.vector("distortion", cam.distortion, between(-2, 2, "|k_i| <= 2"));
+  c.section("noise", [&](auto& n) {
+    n.number("read_std_dn", cam.noise.read_std_dn, between(0, 100, "0..100 DN"));
+    n.number("gain_e_per_dn", cam.noise.gain_e_per_dn, between(0, 1e6, "0 (no shot noise) or up to 1e6 e-/DN"));
+    n.integer("jpeg_quality", cam.noise.jpeg_quality, between(0, 100, "0 (raw) or 1..100"));
+  });
+  c.vector("mount_offset_m", cam.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
+  c.vector("mount_offset_deg", cam.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
+  c.number("auto_exposure_target_dn", cam.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));
+}
+
+// Beyond the paper (control/acquisition.hpp).
+template <class A>
+void visitRobust(A& r, RobustParams& rp) {
+  r.boolean("limit_guard", rp.limit_guard.enabled);
+  r.number("limit_margin_rad", rp.limit_guard.margin, between(0, 0.5, "0..0.5 rad"));
+  r.number("neck_limit_margin_rad", rp.neck_limit_margin, between(0, 0.5, "0..0.5 rad"));
+  r.number("limit_gain", rp.limit_guard.gain, above(0, 1000, "0 < gain <= 1000 1/s"));
+  r.boolean("object_memory", rp.object_memory);
+  r.boolean("hand_memory", rp.hand_memory);
+  r.boolean("acquisition", rp.acquisition);
+  r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
+  const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
+  r.vector("scan_pan", rp.scan_pan, head);
+  r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");
+  r.vector("scan_tilt", rp.scan_tilt, head);
+  r.require("scan_tilt", rp.scan_tilt[0] < rp.scan_tilt[1], "[min, max] with min < max");
+}
+
+template <class A>
 void visitSchema(A& a, Scenario& s) {
   a.text("name", s.name);
   a.require("name", safeName(s.name),
@@ -143,31 +188,7 @@ void visitSchema(A& a, Scenario& s) {
     g.vector("quaternion_xyzw", s.goal_quaternion_xyzw, between(-10, 10, "|q_i| <= 10 (normalised)"));
     g.require("quaternion_xyzw", s.goal_quaternion_xyzw.norm() >= 1e-6, "zero quaternion");
   });
-  a.section("camera", [&](auto& c) {
-    c.text("name", s.camera.name);
-    c.number("rate_hz", s.camera.rate_hz, Range{[](double v) { return v > 0 && v <= 1000; }, "0 < rate <= 1000"});
-    const Range size{[](double v) { return v >= 16 && v <= 4096; }, "16..4096"};
-    c.integer("width", s.camera.width, size);
-    c.integer("height", s.camera.height, size);
-    c.number("latency_s", s.camera.latency_s, between(0, 1, "0..1 s"));
-    c.number("exposure_s", s.camera.exposure_s, between(0, 0.5, "0..0.5 s"));
-    c.require("exposure_s", s.camera.exposure_s < 1.0 / s.camera.rate_hz, "the exposure must end before the next frame (< 1 / rate_hz)");
-    c.integer("blur_subframes", s.camera.blur_subframes, between(1, 64, "1..64"));
-    c.section("render", [&](auto& f) {
-      f.boolean("shadows", s.camera.render.shadows);
-      f.boolean("reflections", s.camera.render.reflections);
-      f.boolean("skybox", s.camera.render.skybox);
-    });
-    c.vector("distortion", s.camera.distortion, between(-2, 2, "|k_i| <= 2"));
-    c.section("noise", [&](auto& n) {
-      n.number("read_std_dn", s.camera.noise.read_std_dn, between(0, 100, "0..100 DN"));
-      n.number("gain_e_per_dn", s.camera.noise.gain_e_per_dn, between(0, 1e6, "0 (no shot noise) or up to 1e6 e-/DN"));
-      n.integer("jpeg_quality", s.camera.noise.jpeg_quality, between(0, 100, "0 (raw) or 1..100"));
-    });
-    c.vector("mount_offset_m", s.camera.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
-    c.vector("mount_offset_deg", s.camera.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
-    c.number("auto_exposure_target_dn", s.camera.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));
-  });
+  a.section("camera", [&](auto& c) { visitCamera(c, s.camera); });
   a.section("lighting", [&](auto& l) {
     l.number("scale", s.lighting.scale, between(0, 10, "0..10"));
     l.vector("colour", s.lighting.colour, between(0, 10, "0..10 per channel"));
@@ -235,22 +256,7 @@ void visitSchema(A& a, Scenario& s) {
     g.choice("feed_forward", s.gaze.params.feed_forward);
     g.vector("desired", s.gaze.params.desired, between(-2, 2, "|x| <= 2 (normalised image coordinates)"));
   });
-  a.section("robust", [&](auto& r) {
-    RobustParams& rp = s.robust;
-    r.boolean("limit_guard", rp.limit_guard.enabled);
-    r.number("limit_margin_rad", rp.limit_guard.margin, between(0, 0.5, "0..0.5 rad"));
-    r.number("neck_limit_margin_rad", rp.neck_limit_margin, between(0, 0.5, "0..0.5 rad"));
-    r.number("limit_gain", rp.limit_guard.gain, above(0, 1000, "0 < gain <= 1000 1/s"));
-    r.boolean("object_memory", rp.object_memory);
-    r.boolean("hand_memory", rp.hand_memory);
-    r.boolean("acquisition", rp.acquisition);
-    r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
-    const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
-    r.vector("scan_pan", rp.scan_pan, head);
-    r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");
-    r.vector("scan_tilt", rp.scan_tilt, head);
-    r.require("scan_tilt", rp.scan_tilt[0] < rp.scan_tilt[1], "[min, max] with min < max");
-  });
+  a.section("robust", [&](auto& r) { visitRobust(r, s.robust); });
   a.list("events", s.events, [&](auto& e, Event& x) {
     e.text("type", x.type, {"hide_marker"});
     e.text("marker", x.marker, {"hand", "object"});
