@@ -93,6 +93,14 @@ int reportCommand(const std::string& report_dir, const std::string& report_again
   return 0;
 }
 
+int benchCommand(const std::string& file, const std::vector<std::string>& sets, const reemvs::BenchOptions& opt,
+                 const std::string& json) {
+  const auto b = reemvs::runBenchmark(reemvs::loadScenario(file, sets), opt);
+  std::cout << reemvs::benchTable(b);
+  if (!json.empty()) reemvs::writeFileAtomic(json, b.dump(2) + "\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,17 +138,15 @@ int main(int argc, char** argv) {
   check->add_option("--set", check_sets, "KEY=VALUE: override a scenario key, as run does (repeatable; default: none)");
 
   std::string bench_file = (reemvs::dataDir() / "scenarios" / "pregrasp.yaml").string(), bench_json;
-  double bench_duration = 10.0;
+  reemvs::BenchOptions bench_opt;  // the options write into it; its initialisers are the defaults
   auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
   bench->add_option("scenario", bench_file, "scenario YAML file (default: the shipped scenarios/pregrasp.yaml)");
-  bench->add_option("--duration", bench_duration, "simulated seconds per configuration (default: 10)")
+  bench->add_option("--duration", bench_opt.duration_s, "simulated seconds per configuration (default: 10)")
       ->check(CLI::PositiveNumber);
-  int bench_repeat = 3;
-  bench->add_option("--repeat", bench_repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
+  bench->add_option("--repeat", bench_opt.repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
       ->check(CLI::PositiveNumber);
   bench->add_option("--json", bench_json, "also write the figures as JSON to this file (default: none)");
-  bool bench_camera_effects = false;
-  bench->add_flag("--camera-effects", bench_camera_effects,
+  bench->add_flag("--camera-effects", bench_opt.camera_effects,
                   "also time each camera effect alone (noise, JPEG, lens, exposure, blur): ms per frame (default: off)");
   std::vector<std::string> bench_sets;
   bench->add_option("--set", bench_sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
@@ -193,17 +199,7 @@ int main(int argc, char** argv) {
       std::cout << check_file << ": ok (" << s.name << ")\n";
       return 0;
     }
-    if (*bench) {
-      const auto s = reemvs::loadScenario(bench_file, bench_sets);
-      reemvs::BenchOptions bo;
-      bo.duration_s = bench_duration;
-      bo.repeat = bench_repeat;
-      bo.camera_effects = bench_camera_effects;
-      const auto b = reemvs::runBenchmark(s, bo);
-      std::cout << reemvs::benchTable(b);
-      if (!bench_json.empty()) reemvs::writeFileAtomic(bench_json, b.dump(2) + "\n");
-      return 0;
-    }
+    if (*bench) return benchCommand(bench_file, bench_sets, bench_opt, bench_json);
     if (*sweep)
       return sweepCommand(sweep_file, sweep_out, sweep_jobs, sweep_sets, sweep_perception, sweep_emit, sweep_quiet,
                           sweep_raster);
