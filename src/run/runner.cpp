@@ -226,6 +226,37 @@ bool finiteRow(const TraceRow& r) {
          std::isfinite(r.belief_offset_t) && std::isfinite(r.hand_margin_px) && std::isfinite(r.object_margin_px);
 }
 
+// Whether a run ends after a recorded cycle, and how: a non-finite value in
+// the record (fault: nothing after it can be trusted), the markers not
+// acquired for the acquisition time-out (lost), or converged.
+class StopRules {
+ public:
+  explicit StopRules(const Scenario& s) : converged_(s.stop), given_up_(s.robust.acquisition_timeout_s) {}
+  bool update(const TraceRow& row, bool acquiring, RunResult& res) {
+    if (!finiteRow(row)) {
+      res.status = RunStatus::Fault;
+      res.message = "non-finite value in the recorded errors or joint state; robot stopped";
+      return true;
+    }
+    if (given_up_.update(row.t, acquiring)) {
+      res.status = RunStatus::Lost;
+      res.message = "the markers were not acquired within robust.acquisition_timeout_s";
+      return true;
+    }
+    if (converged_.update(row)) {
+      res.status = RunStatus::Converged;
+      res.time_to_converge_s = converged_.since();
+      res.sim_time_s = row.t;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  ConvergenceCheck converged_;
+  AcquisitionTimeout given_up_;
+};
+
 // A run that timed out with a marker lost in its last cycle ended lost.
 bool endedLost(const std::vector<TraceRow>& trace) {
   return !trace.empty() &&
@@ -260,9 +291,8 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   VecX q_true = world.trueJointPositions();
   MeasuredJoints q_meas = rig.encoders.read(q_true, 0.0);
   VecX qdot_cmd = VecX::Zero(n);
-  ConvergenceCheck converged(s.stop);
+  StopRules stop(s);
   double last_progress = -1;
-  AcquisitionTimeout given_up(s.robust.acquisition_timeout_s);
 
   const auto loop0 = Clock::now();
   res.setup_time_s = since(wall0);
@@ -303,25 +333,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       res.trace.push_back(rig.recorder.row(in, out, q_true, world));
       if (opt.on_row) opt.on_row(res.trace.back());
       res.stages.recording += since(tr);
-      if (!finiteRow(res.trace.back())) {
-        // A non-finite error or state: nothing after it can be trusted.
-        res.status = RunStatus::Fault;
-        res.message = "non-finite value in the recorded errors or joint state; robot stopped";
-        qdot_cmd.setZero();
-        break;
-      }
-      if (given_up.update(t, out.acquiring)) {
-        res.status = RunStatus::Lost;
-        res.message = "the markers were not acquired within robust.acquisition_timeout_s";
-        qdot_cmd.setZero();
-        break;
-      }
-      if (converged.update(res.trace.back())) {
-        res.status = RunStatus::Converged;
-        res.time_to_converge_s = converged.since();
-        res.sim_time_s = t;
-        break;
-      }
+      if (stop.update(res.trace.back(), out.acquiring, res)) break;
       if (opt.progress && (last_progress < 0 || t - last_progress >= 0.5)) {
         last_progress = t;
         opt.progress(t, s.stop.duration_s, out.e.norm(), t / std::max(since(wall0), 1e-9));
