@@ -3,8 +3,10 @@
 //              [--duration S] [--seed N] [--quiet] [--no-plots]
 //   reemvs check SCENARIO.yaml
 //   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE] [--camera-effects]
-//   reemvs sweep CAMPAIGN.yaml [--out DIR] [--jobs N] [--perception aruco|ideal] [--set KEY=VALUE ...] [--emit-jobs]
-//   reemvs report DIR [--no-plots]
+//   reemvs sweep CAMPAIGN.yaml [--out DIR] [--jobs N] [--perception aruco|ideal] [--set KEY=VALUE ...] [--seed N]
+//                [--emit-jobs]
+//   reemvs report DIR [--no-plots] [--against OTHER]
+//   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <vector>
 #include <unistd.h>
 
+#include "reemvs/campaign/ideal_calibration.hpp"
 #include "reemvs/campaign/report.hpp"
 #include "reemvs/campaign/sweep.hpp"
 #include "reemvs/core/data_dir.hpp"
@@ -47,23 +50,33 @@ int runCommand(const std::string& file, std::vector<std::string> sets, std::stri
   return reemvs::runToDirectory(model, s, out, o);
 }
 
+// reemvs sweep's arguments, bound straight from the command line; the initialisers are the defaults.
+struct SweepArgs {
+  std::string file, out, perception;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  int jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  int raster_threads = 0;
+  bool emit = false, quiet = false;
+};
+
 // reemvs sweep: the campaign's draws run (or written as jobs), a line of counts.
-int sweepCommand(const std::string& sweep_file, const std::string& sweep_out, int sweep_jobs,
-                 const std::vector<std::string>& sweep_sets, const std::string& sweep_perception, bool sweep_emit,
-                 bool sweep_quiet, int sweep_raster) {
-  reemvs::Campaign c = reemvs::loadCampaign(sweep_file);
+int sweepCommand(const SweepArgs& a) {
+  reemvs::Campaign c = reemvs::loadCampaign(a.file);
+  if (a.seed_given) c.seed = a.seed;
   reemvs::SweepOptions so;
-  so.out = sweep_out.empty() ? std::filesystem::path("campaigns") / c.name : std::filesystem::path(sweep_out);
-  so.jobs = sweep_jobs;
-  so.sets = sweep_sets;
-  if (!sweep_perception.empty()) so.sets.push_back("perception.mode=" + sweep_perception);
-  so.emit_jobs = sweep_emit;
-  so.progress = !sweep_quiet;
-  so.raster_threads = sweep_raster;
+  so.out = a.out.empty() ? std::filesystem::path("campaigns") / c.name : std::filesystem::path(a.out);
+  so.jobs = a.jobs;
+  so.sets = a.sets;
+  if (!a.perception.empty()) so.sets.push_back("perception.mode=" + a.perception);
+  so.emit_jobs = a.emit;
+  so.progress = !a.quiet;
+  so.raster_threads = a.raster_threads;
   so.executable = std::filesystem::canonical("/proc/self/exe");
   const reemvs::SweepResult r = reemvs::runSweep(c, so);
-  if (!sweep_quiet) {
-    if (sweep_emit)
+  if (!a.quiet) {
+    if (a.emit)
       std::printf("%d runs written; jobs in %s/jobs.txt and %s/slurm_array.sh\n", r.runs, so.out.c_str(), so.out.c_str());
     else
       std::printf("%d runs: %d run now (%d successes, %d crash, %d hung), %d already done; %.1f s\n"
@@ -90,6 +103,26 @@ int reportCommand(const std::string& report_dir, const std::string& report_again
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
     else std::cout << "plots in " << report_dir << "/plots\n";
   }
+  return 0;
+}
+
+// reemvs calibrate-ideal: ArUco's detection rate per marker and degree of
+// incidence on recorded states, the bands where it misses, the --set that applies them.
+int calibrateCommand(const std::vector<std::string>& dirs, double period_s, const std::string& out) {
+  const std::vector<std::filesystem::path> runs = reemvs::findRecordedRuns({dirs.begin(), dirs.end()});
+  const reemvs::IdealCalibration c = reemvs::calibrateIdeal(runs, period_s);
+  const nlohmann::json j = c.toJson();
+  std::printf("%d runs, %d states every %g s\n", c.runs, c.states, period_s);
+  for (const auto& [id, rows] : j["markers"].items()) {
+    std::printf("marker %s: ArUco's detections / states ideal perception's rules pass, by degree of incidence\n ",
+                id.c_str());
+    for (const auto& r : rows)
+      if (r["seen"] != r["total"]) std::printf(" %d:%d/%d", r["from_deg"].get<int>(), r["seen"].get<int>(), r["total"].get<int>());
+    std::printf("  (bins not listed: every state seen)\n");
+  }
+  std::printf("missed bands (rate below %.2f over at least %d states): %s\n", reemvs::IdealCalibration::kMissedBelowRate,
+              reemvs::IdealCalibration::kMinStates, j["missed_bands"].empty() ? "none" : j["set"].get<std::string>().c_str());
+  if (!out.empty()) reemvs::writeFileAtomic(out, j.dump(2) + "\n");
   return 0;
 }
 
@@ -151,25 +184,25 @@ int main(int argc, char** argv) {
   std::vector<std::string> bench_sets;
   bench->add_option("--set", bench_sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
 
-  std::string sweep_file, sweep_out, sweep_perception;
-  int sweep_jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  int sweep_raster = 0;
-  bool sweep_emit = false, sweep_quiet = false;
-  std::vector<std::string> sweep_sets;
+  SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
   sweep->footer("Rerunning the same command resumes: draws with results are not run again. Exit status: 0 done, 2 bad input.");
-  sweep->add_option("campaign", sweep_file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
-  sweep->add_option("--out", sweep_out, "campaign directory (default: campaigns/<campaign name>)");
-  sweep->add_option("--jobs,-j", sweep_jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
-  sweep->add_option("--perception", sweep_perception, "aruco | ideal: perception.mode of every draw (default: the base scenario's)")
+  sweep->add_option("campaign", sw.file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
+  sweep->add_option("--out", sw.out, "campaign directory (default: campaigns/<campaign name>)");
+  sweep->add_option("--jobs,-j", sw.jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--perception", sw.perception, "aruco | ideal: perception.mode of every draw (default: the base scenario's)")
       ->check(CLI::IsMember({"aruco", "ideal"}));
-  sweep->add_option("--set", sweep_sets, "KEY=VALUE: override a scenario key in every draw (repeatable; default: none)");
-  sweep->add_flag("--emit-jobs", sweep_emit,
+  sweep->add_option("--set", sw.sets, "KEY=VALUE: override a scenario key in every draw (repeatable; default: none)");
+  sweep->add_option("--seed", sw.seed,
+                    "integer 0..2^64-1: override the campaign's seed, for other draws of the same design, e.g. "
+                    "held-out ones (default: the file's)")
+      ->each([&](const std::string&) { sw.seed_given = true; });
+  sweep->add_flag("--emit-jobs", sw.emit,
                   "write the draws, jobs.txt (GNU parallel) and slurm_array.sh (sbatch), and run nothing (default: run)");
-  sweep->add_option("--raster-threads", sweep_raster,
+  sweep->add_option("--raster-threads", sw.raster_threads,
                     "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
       ->check(CLI::NonNegativeNumber);
-  sweep->add_flag("--quiet", sweep_quiet, "no progress (default: a line per finished run on stderr)");
+  sweep->add_flag("--quiet", sw.quiet, "no progress (default: a line per finished run on stderr)");
 
   std::string report_dir;
   bool report_no_plots = false;
@@ -181,6 +214,18 @@ int main(int argc, char** argv) {
   report->add_option("--against", report_against,
                      "OTHER: the same campaign run another way (e.g. --perception ideal): outcome agreement per draw, "
                      "written to DIR/agreement.json (default: none)");
+
+  std::vector<std::string> calibrate_dirs;
+  double calibrate_period = 0.25;
+  std::string calibrate_out;
+  auto* calibrate = app.add_subcommand("calibrate-ideal",
+                                       "measure where ArUco misses markers that ideal perception's rules pass, on recorded runs");
+  calibrate->footer("Renders the runs' states again (trace.csv, scenario.resolved.yaml); prints the rates and the "
+                    "--set perception.ideal.missed_bands=... that makes ideal perception miss them too.");
+  calibrate->add_option("dirs", calibrate_dirs, "run or campaign directories (searched for recorded runs)")->required();
+  calibrate->add_option("--period", calibrate_period, "seconds of trace between states rendered (default: 0.25)")
+      ->check(CLI::Range(1e-3, 1e3));
+  calibrate->add_option("--out", calibrate_out, "FILE: the counts, rates and bands as JSON (default: none)");
 
   try {
     app.parse(argc, argv);
@@ -201,9 +246,9 @@ int main(int argc, char** argv) {
     }
     if (*bench) return benchCommand(bench_file, bench_sets, bench_opt, bench_json);
     if (*sweep)
-      return sweepCommand(sweep_file, sweep_out, sweep_jobs, sweep_sets, sweep_perception, sweep_emit, sweep_quiet,
-                          sweep_raster);
+      return sweepCommand(sw);
     if (*report) return reportCommand(report_dir, report_against, report_no_plots);
+    if (*calibrate) return calibrateCommand(calibrate_dirs, calibrate_period, calibrate_out);
     if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots, force);
     std::cout << app.help();
     return 0;

@@ -30,9 +30,12 @@ IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet&
     : K_(K), hand_(hand), object_(object), params_(params),
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
-bool IdealPerception::wouldDetect(double side, const Pose& cMx) const {
-  return incidenceDeg(cMx) <= params_.max_incidence_deg && projectedMarkerWidth(K_, cMx, side) >= params_.min_width_px &&
-         borderMargin(projectMarkerCorners(K_, cMx, side), K_.width, K_.height) >= 0.0;
+bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx) {
+  const double incidence = incidenceDeg(cMx);
+  for (const MissedBand& b : p.missed_bands)
+    if (b.marker == id && incidence >= b.from_deg && incidence < b.to_deg) return false;
+  return incidence <= p.max_incidence_deg && projectedMarkerWidth(K, cMx, side) >= p.min_width_px &&
+         borderMargin(projectMarkerCorners(K, cMx, side), K.width, K.height) >= 0.0;
 }
 
 Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double stamp, const Occlusion& hidden) {
@@ -42,11 +45,11 @@ Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double s
   for (size_t k = 0; k < hand_.members.size() && seen < 0; ++k) {
     const HandMarker& hm = hand_.members[k];
     const bool occluded = params_.occlusion && k < hidden.hand.size() && hidden.hand[k];
-    if (!occluded && wouldDetect(hm.spec.side, cMm * hm.mMx)) seen = static_cast<int>(k);
+    if (!occluded && idealRulesPass(K_, params_, hm.spec.id, hm.spec.side, cMm * hm.mMx)) seen = static_cast<int>(k);
   }
   const HandMarker& shown = hand_.members[static_cast<size_t>(std::max(seen, 0))];
   out.hand = make(hand_.primary().id, cMm, stamp, seen >= 0, projectMarkerCorners(K_, cMm * shown.mMx, shown.spec.side));
-  const bool object_seen = !(hidden.object && params_.occlusion) && wouldDetect(object_.side, cMo);
+  const bool object_seen = !(hidden.object && params_.occlusion) && idealRulesPass(K_, params_, object_.id, object_.side, cMo);
   out.object = make(object_.id, cMo, stamp, object_seen, projectMarkerCorners(K_, cMo, object_.side));
   return out;
 }

@@ -13,13 +13,19 @@ OcclusionTest::OcclusionTest(const mjModel& m, const MarkerSpec& marker)
     if (g != plate_geom_ && m.geom_group[g] >= 0 && m.geom_group[g] < kRenderedGroups && m.geom_type[g] != mjGEOM_MESH &&
         m.geom_type[g] != mjGEOM_HFIELD)
       geoms_.push_back(g);
+  // The centre, the corners just inside (kCornerInset), and the middle of each
+  // other module of the black border.
+  const double module = side_ / kMarkerModules, ring = (kMarkerModules - 1) * module / 2, corner = kCornerInset * side_ / 2;
+  points_ = {{0.0, 0.0}, {-corner, corner}, {corner, corner}, {corner, -corner}, {-corner, -corner}};
+  for (int i = 1; i < kMarkerModules - 1; ++i) {
+    const double a = -ring + i * module;
+    points_.insert(points_.end(), {{a, ring}, {a, -ring}, {ring, a}, {-ring, a}});
+  }
 }
 
 bool OcclusionTest::hidden(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const {
-  const double h = kInset * side_ / 2;
-  const double pts[9][2] = {{0, 0}, {-h, h}, {h, h}, {h, -h}, {-h, -h}, {0, h}, {h, 0}, {0, -h}, {-h, 0}};
-  for (const auto& p : pts) {
-    const Vec3 target = wMx * Vec3(p[0], p[1], 0);
+  for (const Vec2& p : points_) {
+    const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
     const Vec3 ray = target - wPc;
     const double dist = ray.norm();
     if (dist < 1e-9) continue;
@@ -31,7 +37,8 @@ bool OcclusionTest::hidden(const mjModel& m, const mjData& d, const Vec3& wPc, c
       if ((wPc + along * dir - c).norm() > m.geom_rbound[g] && m.geom_rbound[g] > 0) continue;
       const mjtNum hit = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, wPc.data(), dir.data(),
                                      m.geom_type[g]);
-      if (hit >= 0 && hit < dist - kToleranceM) return true;  // something in front of the marker
+      const double tolerance = m.geom_bodyid[g] == m.geom_bodyid[plate_geom_] ? kToleranceM : kOtherBodyToleranceM;
+      if (hit >= 0 && hit < dist - tolerance) return true;  // something in front of the marker
     }
   }
   return false;

@@ -85,7 +85,7 @@ bool safeName(const std::string& s) {
 }
 
 // Lists a scenario may hold: a file is written by hand or a script, not a log.
-constexpr size_t kMaxEvents = 1000;
+constexpr size_t kMaxListEntries = 1000;
 // Largest scenario file read (bytes): the reference file is 6 kB.
 constexpr std::uintmax_t kMaxScenarioBytes = 1 << 20;
 
@@ -212,6 +212,12 @@ void visitSchema(A& a, Scenario& s) {
       i.boolean("occlusion", ip.occlusion);
       i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
       i.number("min_width_px", ip.min_width_px, between(0, 1000, "0..1000 px"));
+      i.list("missed_bands", ip.missed_bands, [&](auto& b, MissedBand& x) {
+        b.integer("marker", x.marker, between(0, 1023, "an ArUco id, 0..1023"));
+        b.number("from_deg", x.from_deg, between(0, 90, "0..90 deg"));
+        b.number("to_deg", x.to_deg, between(0, 90, "0..90 deg"));
+        b.require("to_deg", x.to_deg > x.from_deg, "to_deg must exceed from_deg", /*at_mapping=*/true);
+      });
     });
   });
   a.section("encoders", [&](auto& e) {
@@ -452,7 +458,7 @@ class Reader {
     YAML::Node n = raw(key);
     if (!n) return;
     if (!n.IsSequence()) fail(keyPath(key), n, "expected a list");
-    if (n.size() > kMaxEvents) fail(keyPath(key), n, "more than " + std::to_string(kMaxEvents) + " entries");
+    if (n.size() > kMaxListEntries) fail(keyPath(key), n, "more than " + std::to_string(kMaxListEntries) + " entries");
     v.clear();
     for (size_t i = 0; i < n.size(); ++i) {
       Reader e(n[i], keyPath(key) + "[" + std::to_string(i) + "]", file_);

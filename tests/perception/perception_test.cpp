@@ -338,6 +338,21 @@ TEST(IdealPerception, NoiseFollowsTheSeedAndZeroNoiseIsExact) {
   EXPECT_GT(poseError(ob.hand.cMx.cMx(), cMm).t, 0.0);
 }
 
+// A missed band hides its marker at the incidences it covers, and no other marker.
+TEST(IdealPerception, AMissedBandHidesItsMarkerInItsBandOnly) {
+  MarkerRig rig;
+  IdealPerceptionParams p;
+  p.missed_bands = {{kHandMarkerId, 56.0, 61.0}};
+  IdealPerception ideal(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), p, 5);
+  for (double tilt_deg : {40.0, 55.5, 56.0, 58.0, 60.9, 61.0, 65.0}) {
+    const Pose at = facingPose(Vec3(0.0, 0.0, 0.5), tilt_deg * M_PI / 180, 0.3, 0.0);
+    const bool in_band = incidenceDeg(at) >= 56.0 && incidenceDeg(at) < 61.0;
+    const Observations ob = ideal.observe(at, at, 0.0);
+    EXPECT_EQ(ob.hand.detected, !in_band) << tilt_deg << " deg";
+    EXPECT_TRUE(ob.object.detected) << tilt_deg << " deg";  // the object marker has no band
+  }
+}
+
 // The search region is an optimisation only: on a moving sequence it is used,
 // and it finds what a whole-image search finds.
 TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {

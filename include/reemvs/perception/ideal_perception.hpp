@@ -41,6 +41,16 @@ inline constexpr double kRigRotationStdRad = 0.0065;
 inline constexpr double kArucoMaxIncidenceDeg = 78.0;
 inline constexpr double kArucoMinWidthPx = 12.0;
 
+// A band of viewing angles in which ArUco misses one marker although the
+// rules above pass it: what a scene adds to the rig (the marker's plate
+// against what lies behind it, its shading), measured by rendering recorded
+// states again (reemvs calibrate-ideal, include/reemvs/campaign/ideal_calibration.hpp).
+struct MissedBand {
+  int marker = -1;       // ArUco id
+  double from_deg = 0.0;  // incidence in [from_deg, to_deg): missed
+  double to_deg = 0.0;
+};
+
 struct IdealPerceptionParams {
   IdealNoise noise = IdealNoise::Fixed;
   double translation_noise_std = 0.0;  // m, per axis (noise: fixed)
@@ -49,7 +59,13 @@ struct IdealPerceptionParams {
   bool occlusion = true;               // scene geometry hides markers (as in the rendered image)
   double max_incidence_deg = kArucoMaxIncidenceDeg;
   double min_width_px = kArucoMinWidthPx;
+  std::vector<MissedBand> missed_bands;  // measured for a scene; none by default
 };
+
+// Whether ArUco would find marker `id` of `side` at cMx (optical frame) by the
+// rules of `p`: in the image, within the incidence and size limits, outside
+// every missed band of that marker.  Occlusion is the caller's (OcclusionTest).
+bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx);
 
 // Which markers scene geometry hides in this image (OcclusionTest): per
 // member of the hand's marker set (empty: none hidden), and the object's.
@@ -69,8 +85,6 @@ class IdealPerception {
   Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {});
 
  private:
-  // Whether ArUco would find a marker of `side` at cMx (viewing angle, size, in the image).
-  bool wouldDetect(double side, const Pose& cMx) const;
   // The observation of a marker at cMx, `seen` or not; corners of the marker of `side` at corners_at.
   MarkerObservation make(int id, const Pose& cMx, double stamp, bool seen, const std::array<cv::Point2f, 4>& corners);
   CameraIntrinsics K_;

@@ -1,15 +1,19 @@
 #pragma once
 // Occlusion of a marker by scene geometry, for ideal perception: rays from the
-// camera centre to nine points of the marker's black square (centre, corners,
-// side midpoints, just inside the square), against every primitive geom the
-// camera renders (groups 0-2), the marker's own body's included.  Mesh geoms
-// are not tested: in this scene they are the floor's checkerboard, which
-// cannot stand between the head camera and a marker, and a ray against them
-// costs more than all the rest (with them ideal perception ran at 1.7x the
-// cost of bare physics stepping, without at about 1.0x: reemvs bench).  A marker with any of them hidden counts as not
-// detected: ArUco needs all four corners and the whole border (a hidden
-// corner, or a finger across a side, loses it).  Measured against ArUco on the
-// same rendered states in tests/perception/ideal_agreement_test.cpp.
+// camera centre to the marker's centre and to the middle of each module of
+// its black border (24 points all round), against every primitive geom the
+// camera renders (groups 0-2), the marker's own body's included.  ArUco
+// needs the whole border: its contour is the black square's, and a finger or
+// an edge across the border joins it to what lies outside (on recorded
+// states of the robustness campaign, ArUco missed the hand plate in 130
+// states where the fingers covered part of its border between the nine
+// points tested before, and found it in none with a border point hidden:
+// reemvs calibrate-ideal).  Mesh geoms are not tested: in this scene they
+// are the floor's checkerboard, which cannot stand between the head camera
+// and a marker, and a ray against them costs more than all the rest (with
+// them ideal perception ran at 1.7x the cost of bare physics stepping,
+// without at about 1.0x: reemvs bench).  Measured against ArUco on the same
+// rendered states in tests/perception/ideal_agreement_test.cpp.
 #include <mujoco/mujoco.h>
 
 #include <vector>
@@ -21,14 +25,21 @@ namespace reemvs {
 
 class OcclusionTest {
  public:
-  // A point is hidden when a geom lies on its ray nearer than this to it:
-  // more than the plates' thickness (2 mm) and the texture's offset, so that
-  // a ray that grazes the plate's own edge does not count.
+  // A point is hidden when a geom of the marker's own body lies on its ray
+  // nearer than this to it: more than the plates' thickness (2 mm) and the
+  // texture's offset, so that a ray that grazes the plate's own edge or the
+  // face it is mounted on does not count ...
   static constexpr double kToleranceM = 0.003;
-  // The nine points are on a square this share of the black square's side:
+  // ... and any other geom nearer than this: a surface a millimetre in front
+  // of the plate hides it from the camera as well as one a metre in front
+  // (the hand's plate pushed just under the can's lid: robustness campaign,
+  // draw 15, where ArUco lost the hand and ideal perception, with the
+  // body's tolerance for every geom, still saw it).
+  static constexpr double kOtherBodyToleranceM = 1e-4;
+  // The corner points are on a square this share of the black square's side:
   // ArUco still finds a marker whose corner is clipped by a few pixels (its
   // polygon fit absorbs the cut), so the rays aim just inside the corners.
-  static constexpr double kInset = 0.8;
+  static constexpr double kCornerInset = 0.8;
 
   // A ray whose first geom is the marker's plate reaches the marker.
   OcclusionTest(const mjModel& m, const MarkerSpec& marker);
@@ -39,7 +50,8 @@ class OcclusionTest {
  private:
   int plate_geom_;
   double side_;
-  std::vector<int> geoms_;  // the geoms that may occlude: rendered primitives
+  std::vector<int> geoms_;    // the geoms that may occlude: rendered primitives
+  std::vector<Vec2> points_;  // where the rays aim, in the marker's plane (m)
 };
 
 }  // namespace reemvs

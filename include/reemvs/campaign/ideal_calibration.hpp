@@ -1,0 +1,66 @@
+#pragma once
+// Ideal perception calibrated against ArUco on a scene (`reemvs calibrate-ideal`):
+// the states of recorded runs (each run's trace.csv and scenario.resolved.yaml)
+// are rendered again from the head camera, every `period_s` of the trace
+// (each distinct state once: kDistinctStateRad), and
+// for each marker that ideal perception's rules pass (in the image, within
+// the rig's incidence and size limits, not occluded) ArUco is asked whether it
+// finds it.  The rates, per marker and per degree of incidence, show where a
+// scene makes ArUco miss what the rig would find (the hand plate against the
+// palm behind it, its shading); the bins where ArUco finds the marker in
+// fewer than half the states become MissedBands, the scenario key
+// perception.ideal.missed_bands, the same "detection rate below 0.5" by
+// which the rig's limits were chosen.
+//
+// The camera is rendered as the scenario renders it, without the camera
+// effects (noise, lens, blur: camera.*): those change ArUco, not the scene,
+// and campaigns that vary them measure with ArUco itself.
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "reemvs/perception/ideal_perception.hpp"
+
+namespace reemvs {
+
+struct DetectionCount {
+  int seen = 0, total = 0;  // states ArUco found the marker in, of those the rules pass
+};
+
+struct IdealCalibration {
+  static constexpr int kBins = 90;  // 1 deg of incidence each, 0..90 deg
+  // A bin becomes part of a missed band when ArUco's detection rate in it is
+  // below this, the rate at which the rig's limits were set (ideal_perception.hpp) ...
+  static constexpr double kMissedBelowRate = 0.5;
+  // ... over at least this many states (fewer say little about a rate).
+  static constexpr int kMinStates = 10;
+
+  // A state counts once: a row whose joints have all moved less than this
+  // since the last state rendered is the same view (2 mrad moves the hand
+  // 1-2 mm, a pixel or two, at the head camera's 0.4-1 m), so a run that
+  // stands still for seconds does not outweigh the runs that move.
+  static constexpr double kDistinctStateRad = 0.002;
+
+  std::map<int, std::vector<DetectionCount>> by_marker;  // ArUco id -> kBins counts
+  int runs = 0, states = 0;
+
+  void add(int marker, double incidence_deg, bool seen);
+  // Adjacent bins with a rate below kMissedBelowRate (and kMinStates states), merged into bands.
+  std::vector<MissedBand> missedBands() const;
+  // Counts, rates and bands, with the scenario snippet that applies the bands.
+  nlohmann::json toJson() const;
+};
+
+// The recorded runs under each of `dirs`: every directory holding both
+// trace.csv and scenario.resolved.yaml (a `reemvs run` output or a campaign's
+// runs/<id>/out), sorted.  Throws InputError when none is found.
+std::vector<std::filesystem::path> findRecordedRuns(const std::vector<std::filesystem::path>& dirs);
+
+// Render the runs' states every period_s and count ArUco's detections (see
+// above), each run in its own scene (its model, compiled once per file; its
+// lighting and camera mounting: trueWorldModel).  Throws InputError (file,
+// column, line) for a malformed trace or scenario.
+IdealCalibration calibrateIdeal(const std::vector<std::filesystem::path>& runs, double period_s);
+
+}  // namespace reemvs

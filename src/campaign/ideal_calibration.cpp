@@ -1,0 +1,200 @@
+#include "reemvs/campaign/ideal_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "reemvs/core/errors.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/occlusion.hpp"
+#include "reemvs/run/runner.hpp"
+#include "reemvs/scenario/scenario.hpp"
+#include "reemvs/sim/renderer.hpp"
+#include "reemvs/sim/world.hpp"
+
+namespace reemvs {
+
+void IdealCalibration::add(int marker, double incidence_deg, bool seen) {
+  std::vector<DetectionCount>& bins = by_marker[marker];
+  bins.resize(kBins);
+  DetectionCount& b = bins[static_cast<size_t>(std::clamp(static_cast<int>(incidence_deg), 0, kBins - 1))];
+  ++b.total;
+  b.seen += seen;
+}
+
+std::vector<MissedBand> IdealCalibration::missedBands() const {
+  std::vector<MissedBand> out;
+  for (const auto& [id, bins] : by_marker) {
+    for (int i = 0; i < kBins; ++i) {
+      const DetectionCount& b = bins[static_cast<size_t>(i)];
+      if (b.total < kMinStates || b.seen >= kMissedBelowRate * b.total) continue;
+      if (!out.empty() && out.back().marker == id && out.back().to_deg == i) out.back().to_deg = i + 1;
+      else out.push_back({id, static_cast<double>(i), static_cast<double>(i + 1)});
+    }
+  }
+  return out;
+}
+
+nlohmann::json IdealCalibration::toJson() const {
+  nlohmann::json j;
+  j["runs"] = runs;
+  j["states"] = states;
+  j["bin_deg"] = 1;
+  j["missed_below_rate"] = kMissedBelowRate;
+  j["min_states"] = kMinStates;
+  for (const auto& [id, bins] : by_marker) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int i = 0; i < kBins; ++i) {
+      const DetectionCount& b = bins[static_cast<size_t>(i)];
+      if (b.total == 0) continue;
+      rows.push_back({{"from_deg", i}, {"seen", b.seen}, {"total", b.total}, {"rate", double(b.seen) / b.total}});
+    }
+    j["markers"][std::to_string(id)] = rows;
+  }
+  nlohmann::json bands = nlohmann::json::array();
+  std::ostringstream snippet;
+  snippet << "perception.ideal.missed_bands=[";
+  const std::vector<MissedBand> mb = missedBands();
+  for (size_t k = 0; k < mb.size(); ++k) {
+    bands.push_back({{"marker", mb[k].marker}, {"from_deg", mb[k].from_deg}, {"to_deg", mb[k].to_deg}});
+    snippet << (k ? ", " : "") << "{marker: " << mb[k].marker << ", from_deg: " << mb[k].from_deg
+            << ", to_deg: " << mb[k].to_deg << "}";
+  }
+  snippet << "]";
+  j["missed_bands"] = bands;
+  j["set"] = snippet.str();
+  return j;
+}
+
+std::vector<std::filesystem::path> findRecordedRuns(const std::vector<std::filesystem::path>& dirs) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> out;
+  const auto isRun = [](const fs::path& d) { return fs::exists(d / "trace.csv") && fs::exists(d / "scenario.resolved.yaml"); };
+  for (const fs::path& dir : dirs) {
+    if (!fs::is_directory(dir)) throw InputError(dir.string(), "", 0, "not a directory");
+    if (isRun(dir)) out.push_back(dir);
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_directory() && isRun(e.path())) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  if (out.empty())
+    throw InputError(dirs.empty() ? "" : dirs.front().string(), "", 0,
+                     "no recorded run (a directory with trace.csv and scenario.resolved.yaml) under it");
+  return out;
+}
+
+namespace {
+
+// The rows of trace.csv every period_s: time and the true joint positions.
+struct TraceState {
+  double t;
+  VecX q;
+};
+
+std::vector<TraceState> sampleTrace(const std::filesystem::path& file, const Robot& robot, double period_s) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", 0, "cannot read");
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
+    return v;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split(line);
+  std::vector<size_t> col;
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(file.string(), name, 1, "no such column in the header");
+    return static_cast<size_t>(it - header.begin());
+  };
+  col.push_back(column("time"));
+  for (int j = 0; j < robot.size(); ++j) col.push_back(column("q_true_" + robot.joint(j).name));
+  std::vector<TraceState> out;
+  double next = -1e300;
+  for (int n = 2; std::getline(in, line); ++n) {
+    const std::vector<std::string> v = split(line);
+    std::vector<double> x(col.size());
+    for (size_t k = 0; k < col.size(); ++k) {
+      char* end = nullptr;
+      const char* s = col[k] < v.size() ? v[col[k]].c_str() : "";
+      x[k] = std::strtod(s, &end);
+      if (end == s || *end != '\0' || !std::isfinite(x[k]))
+        throw InputError(file.string(), header[col[k]], n, "expected a finite number, got '" + std::string(s) + "'");
+    }
+    if (x[0] < next - 1e-9) continue;  // rows a period apart, whatever their rounding
+    const VecX q = Eigen::Map<const VecX>(x.data() + 1, robot.size());
+    if (!out.empty() && (q - out.back().q).cwiseAbs().maxCoeff() < IdealCalibration::kDistinctStateRad) continue;
+    next = x[0] + period_s;
+    out.push_back({x[0], q});
+  }
+  return out;
+}
+
+// One run's states, rendered and detected.
+void calibrateRun(const ModelPtr& compiled, const Scenario& s, const std::filesystem::path& trace, double period_s,
+                  IdealCalibration& out) {
+  World w(trueWorldModel(*compiled, s));
+  const mjModel& m = w.model();
+  const int cam = requireId(m, mjOBJ_CAMERA, s.camera.name);
+  const CameraIntrinsics K = intrinsicsFromModel(m, cam, s.camera.width, s.camera.height);
+  const HandMarkerSet hand = handMarkers(m, s.perception.hand_markers);
+  const MarkerSpec object = objectMarkerSpec(m);
+  const int hand_site = requireId(m, mjOBJ_SITE, hand.primary().site);
+  const int object_site = requireId(m, mjOBJ_SITE, object.site);
+  // Each marker alone (a set of one: its own detection, no gate), its occlusion test, its pose in the hand's frame.
+  struct Marker {
+    MarkerSpec spec;
+    Pose mMx;  // identity for the object (its pose is its site's)
+    bool on_hand;
+    OcclusionTest occlusion;
+    ArucoPerception aruco;
+  };
+  std::vector<Marker> markers;
+  for (const HandMarker& hm : hand.members)
+    markers.push_back({hm.spec, hm.mMx, true, OcclusionTest(m, hm.spec), ArucoPerception(K, HandMarkerSet(hm.spec), object)});
+  markers.push_back({object, Pose::Identity(), false, OcclusionTest(m, object), ArucoPerception(K, hand, object)});
+  IdealPerceptionParams rules = s.perception.ideal;
+  rules.missed_bands.clear();  // what the rig's rules pass, which the bands are to correct
+  OffscreenRenderer renderer(m);
+  for (const TraceState& st : sampleTrace(trace, w.robot(), period_s)) {
+    w.reset(st.q);
+    w.setObjectPose(s.objectPose());
+    const Pose wMc = opticalCameraPose(w.data(), cam), cMw = wMc.inverse();
+    const Pose wMm = w.siteWorldPose(hand_site), wMo = w.siteWorldPose(object_site);
+    const cv::Mat* image = nullptr;
+    for (Marker& mk : markers) {
+      const Pose wMx = mk.on_hand ? wMm * mk.mMx : wMo;
+      if (!idealRulesPass(K, rules, mk.spec.id, mk.spec.side, cMw * wMx)) continue;
+      if (rules.occlusion && mk.occlusion.hidden(m, w.data(), wMc.translation(), wMx)) continue;
+      if (!image) image = &renderer.render(m, w.data(), cam, K.width, K.height, s.camera.render);
+      mk.aruco.reset();
+      const Observations ob = mk.aruco.detect(*image, st.t);
+      out.add(mk.spec.id, incidenceDeg(cMw * wMx), mk.on_hand ? ob.hand.detected : ob.object.detected);
+    }
+    ++out.states;
+  }
+  ++out.runs;
+}
+
+}  // namespace
+
+IdealCalibration calibrateIdeal(const std::vector<std::filesystem::path>& runs, double period_s) {
+  if (!(period_s > 0)) throw std::invalid_argument("calibrateIdeal: period_s must be positive");
+  IdealCalibration out;
+  std::map<std::filesystem::path, ModelPtr> models;  // each scene compiled once
+  for (const std::filesystem::path& run : runs) {
+    const Scenario s = loadScenario(run / "scenario.resolved.yaml");
+    ModelPtr& model = models[s.modelPath()];
+    if (!model) model = loadModel(s.modelPath());
+    checkScenarioAgainstModel(s, *model);
+    calibrateRun(model, s, run / "trace.csv", period_s, out);
+  }
+  return out;
+}
+
+}  // namespace reemvs
