@@ -20,14 +20,8 @@ LensDistortion::LensDistortion(const CameraIntrinsics& K, const DistortionCoeffs
   std::vector<cv::Point2f> src;
   const cv::Matx33d Km = K.K();
   cv::undistortPoints(grid, src, Km, distortionRow(d), cv::noArray(), Km);
-  cv::Mat mapx(K.height, K.width, CV_32F), mapy(K.height, K.width, CV_32F);
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u) {
-      const cv::Point2f& s = src[static_cast<size_t>(v) * K.width + u];
-      mapx.at<float>(v, u) = s.x;
-      mapy.at<float>(v, u) = s.y;
-    }
-  cv::convertMaps(mapx, mapy, map1_, map2_, CV_16SC2);
+  source_ = cv::Mat(K.height, K.width, CV_32FC2, src.data()).clone();
+  cv::convertMaps(source_, cv::noArray(), map1_, map2_, CV_16SC2);
 }
 
 void LensDistortion::apply(const cv::Mat& ideal, cv::Mat& distorted) const {
@@ -41,7 +35,10 @@ void LensDistortion::apply(const cv::Mat& ideal, cv::Mat& distorted) const {
 Rectification::Rectification(const CameraIntrinsics& K, const DistortionCoeffs& d) : identity_(d.isZero(0.0)) {
   if (identity_) return;
   const cv::Matx33d Km = K.K();
-  cv::initUndistortRectifyMap(Km, distortionRow(d), cv::noArray(), Km, cv::Size(K.width, K.height), CV_16SC2, map1_, map2_);
+  cv::Mat x, y;
+  cv::initUndistortRectifyMap(Km, distortionRow(d), cv::noArray(), Km, cv::Size(K.width, K.height), CV_32FC1, x, y);
+  cv::merge(std::vector<cv::Mat>{x, y}, source_);
+  cv::convertMaps(source_, cv::noArray(), map1_, map2_, CV_16SC2);
 }
 
 void Rectification::apply(const cv::Mat& distorted, cv::Mat& rectified) const {
@@ -50,6 +47,31 @@ void Rectification::apply(const cv::Mat& distorted, cv::Mat& rectified) const {
     return;
   }
   cv::remap(distorted, rectified, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+}
+
+LensThenRectification::LensThenRectification(const LensDistortion& lens, const Rectification& rectification) {
+  if (lens.identity() && rectification.identity()) return;
+  cv::Mat composed;
+  if (lens.identity()) {
+    composed = rectification.sourceMap();
+  } else if (rectification.identity()) {
+    composed = lens.sourceMap();
+  } else {
+    // The lens's map read (bilinear) where the rectification's points; a
+    // point off the distorted image takes a source off the ideal one: black.
+    constexpr float kOff = -1e5f;
+    cv::remap(lens.sourceMap(), composed, rectification.sourceMap(), cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(kOff, kOff));
+  }
+  cv::convertMaps(composed, cv::noArray(), map1_, map2_, CV_16SC2);
+}
+
+void LensThenRectification::apply(const cv::Mat& ideal, cv::Mat& rectified) const {
+  if (identity()) {
+    ideal.copyTo(rectified);
+    return;
+  }
+  cv::remap(ideal, rectified, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
 Vec2 LensDistortion::distortPixel(const Vec2& p) const {

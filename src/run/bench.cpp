@@ -24,8 +24,8 @@ constexpr const char* kHeadline[] = {"rtf_aruco", "rtf_aruco_video", "rtf_ideal"
                                      "video_over_aruco", "rtf_aruco_pipelined"};
 
 double stageSum(const StageTimes& st) {
-  return st.physics + st.motors + st.render + st.readback + st.detection + st.control + st.recording + st.video +
-         st.camera_wait;
+  return st.physics + st.motors + st.render + st.readback + st.image_effects + st.detection + st.control + st.recording +
+         st.video + st.camera_wait;
 }
 
 // A run that does not stop early: convergence would shorten it and skew the comparison.
@@ -115,14 +115,17 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
   // Loop against loop: bare stepping has no setup in its timing either.
   b["ideal_over_physics"] = (ideal.loop_time_s / ideal.sim_time_s) / (physics_wall / opt.duration_s);
   if (opt.camera_effects) {
-    const auto imageMsPerFrame = [](const RunResult& r) {
-      return 1e3 * (r.stages.render + r.stages.readback) / std::max(1, r.frames);
-    };
-    const double plain = imageMsPerFrame(aruco);
+    // Each effect's own stage per frame (timed around it), and what it adds
+    // to the render and readback (the blur's further renders; about zero,
+    // give or take the machine's drift, for the others).
+    const auto perFrame = [](const RunResult& r, double stage_s) { return 1e3 * stage_s / std::max(1, r.frames); };
+    const double plain = perFrame(aruco, aruco.stages.render + aruco.stages.readback);
     for (const CameraEffect& e : cameraEffects()) {
       Scenario with = s;
       e.apply(with);
-      b["camera_effect_ms_per_frame"][e.name] = imageMsPerFrame(timedRun(model, with, opt.duration_s, PerceptionMode::Aruco, false)) - plain;
+      const RunResult r = timedRun(model, with, opt.duration_s, PerceptionMode::Aruco, false);
+      b["camera_effect_ms_per_frame"][e.name] = perFrame(r, r.stages.image_effects);
+      b["camera_effect_render_ms_per_frame"][e.name] = perFrame(r, r.stages.render + r.stages.readback) - plain;
     }
   }
   return b;
@@ -246,8 +249,13 @@ std::string benchTable(const nlohmann::json& b) {
   o << "stage time per simulated second (aruco run)\n";
   for (const auto& [k, v] : b["stage_time_s"].items()) row(k.c_str(), v.get<double>(), "s/s");
   if (b.contains("camera_effect_ms_per_frame")) {
-    o << "camera effects, each alone: image cost per frame over the plain camera's\n";
-    for (const auto& [k, v] : b["camera_effect_ms_per_frame"].items()) row(k.c_str(), v.get<double>(), "ms");
+    o << "camera effects, each alone: the effects' stage per frame, and (after the slash) what the render and readback\n"
+         "take over the plain camera's (the blur's further renders; else the machine's drift)\n";
+    for (const auto& [k, v] : b["camera_effect_ms_per_frame"].items()) {
+      std::snprintf(line, sizeof line, "  %-28s %10.3f ms / %+.3f ms\n", k.c_str(), v.get<double>(),
+                    b["camera_effect_render_ms_per_frame"][k].get<double>());
+      o << line;
+    }
   }
   return o.str();
 }

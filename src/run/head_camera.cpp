@@ -36,6 +36,7 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       lens_(K_, s.camera.distortion),
       rectification_(believedIntrinsics(K_, s.perception.calibration),
                      s.camera.distortion + s.perception.calibration.distortion_offset),
+      lens_then_rectification_(lens_, rectification_),
       aruco_(believedIntrinsics(K_, s.perception.calibration), hand_set_, object_spec_),
       ideal_(K_, hand_set_, object_spec_, s.perception.ideal, s.seed),
       sensor_(s.camera.noise, s.seed),
@@ -151,11 +152,16 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
 void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
   // A pinhole, believed a pinhole, an ideal sensor: the image as rendered.
   const double ae_target = s_.camera.auto_exposure_target_dn;
-  if (lens_.identity() && rectification_.identity() && sensor_.identity() && ae_target <= 0) return;
-  const auto t0 = Clock::now();  // image formation, transport and rectification: counted with the render
-  if (!lens_.identity() || !rectification_.identity()) {
+  if (lens_then_rectification_.identity() && sensor_.identity() && ae_target <= 0) return;
+  const auto t0 = Clock::now();
+  // JPEG, between the lens and the rectification, keeps them apart; else they are one remap, before the rest.
+  const bool apart = s_.camera.noise.jpeg_quality > 0 && !lens_then_rectification_.identity();
+  if (apart) {
     lens_.apply(*img, distorted_);
     img = &distorted_;
+  } else if (!lens_then_rectification_.identity()) {
+    lens_then_rectification_.apply(*img, rectified_);
+    img = &rectified_;
   }
   if (ae_target > 0) {
     autoExpose(*img, exposed_, ae_target);
@@ -165,11 +171,11 @@ void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
     sensor_.apply(*img, sensed_);
     img = &sensed_;
   }
-  if (!lens_.identity() || !rectification_.identity()) {
+  if (apart) {
     rectification_.apply(*img, rectified_);
     img = &rectified_;
   }
-  st.render += since(t0);
+  st.image_effects += since(t0);
 }
 
 std::optional<Observations> HeadCamera::arrived(long k, StageTimes& st) {

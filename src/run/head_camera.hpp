@@ -82,6 +82,7 @@ class HeadCamera {
   std::unique_ptr<OffscreenRenderer> renderer_;
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
+  LensThenRectification lens_then_rectification_;  // both as one remap, when no JPEG lies between them
   cv::Mat distorted_, exposed_, sensed_, rectified_;  // the image through the lens, exposure, the sensor, then rectified
   // Through the lens and back with the believed calibration; `img` is
   // replaced by what the detector sees.

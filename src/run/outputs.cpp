@@ -119,7 +119,7 @@ void TraceWriter::close() {
 nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
   const double k = 1.0 / std::max(sim_time_s, 1e-9);
   return {{"physics", st.physics * k},     {"motors", st.motors * k},       {"render", st.render * k},
-          {"readback", st.readback * k},   {"detection", st.detection * k}, {"control", st.control * k},
+          {"readback", st.readback * k},   {"image_effects", st.image_effects * k}, {"detection", st.detection * k}, {"control", st.control * k},
           {"recording", st.recording * k}, {"video", st.video * k},         {"video_external", st.video_external * k},
           {"video_encode", st.video_encode * k}, {"camera_wait", st.camera_wait * k}};
 }

@@ -1,7 +1,8 @@
 // The perception rig through the camera's effects (issue 17), each alone: pose
 // error (median, p95) of both markers over 50 poses each, and the detection
 // rate, as a function of the effect's level; the level where detection
-// starts to fail (below 99 %).
+// starts to fail (below 99 %).  Noise, JPEG, exposure, light, motion blur,
+// lens distortion.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "marker_rig.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/sensor.hpp"
 
 using namespace reemvs;
@@ -169,6 +171,49 @@ TEST(CameraEffects, MotionBlurSweep) {
     if (blur == 0.0) {
       EXPECT_GE(l.rate, kDetectionRateFloor);
       EXPECT_LE(l.t_median, kMedianTranslationShare);
+    }
+  }
+}
+
+TEST(CameraEffects, LightSweep) {
+  // The rig's light (its headlight's ambient and diffuse terms) scaled in the
+  // renderer, so that shading and saturation follow it (lighting.scale and
+  // lighting.ambient_scale do this to the scene's lights); 2 DN of read noise
+  // with shot noise, as in the exposure sweep, which scales the image instead.
+  SensorNoise noise({2.0, 25.0, 0}, 3);
+  for (double scale : {1.0, 0.3, 0.1, 0.05, 2.0, 4.0}) {
+    reemvs::testing::RigOptions o;
+    o.light_scale = scale;
+    MarkerRig rig(o);
+    const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) { noise.apply(in, out); });
+    print("light x", scale, l);
+    if (scale == 1.0) {
+      EXPECT_GE(l.rate, kDetectionRateFloor);
+      EXPECT_LE(l.t_median, kMedianTranslationShare);
+    }
+  }
+}
+
+TEST(CameraEffects, DistortionSweep) {
+  // A barrel lens of growing strength (the lens tests' coefficients times
+  // `level`: k1 = -0.25 at 1), rectified with the exact calibration and with
+  // k1 believed 0.01 off (realistic_camera.yaml's calibration error), as the
+  // head camera does (one remap).  Poses over the middle 60 % of the image.
+  MarkerRig rig;
+  DistortionCoeffs unit;
+  unit << -0.25, 0.08, 0.001, -0.0005, 0.0;
+  for (double k1_error : {0.0, 0.01}) {
+    for (double level : {0.0, 0.5, 1.0, 2.0, 3.0}) {
+      const LensDistortion lens(rig.intrinsics(), level * unit);
+      DistortionCoeffs believed = level * unit;
+      believed[0] += k1_error;
+      const LensThenRectification camera(lens, Rectification(rig.intrinsics(), believed));
+      const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) { camera.apply(in, out); });
+      print(k1_error > 0 ? "lens, k1 off" : "lens, exact", level, l);
+      if (k1_error == 0.0 && level <= 1.0) {
+        EXPECT_GE(l.rate, kDetectionRateFloor) << level;
+        EXPECT_LE(l.t_median, kMedianTranslationShare) << level;
+      }
     }
   }
 }

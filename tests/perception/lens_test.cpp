@@ -118,3 +118,50 @@ TEST(Lens, ArucoOnTheImageRectifiedWithTheExactCalibrationIsAsAccurate) {
   std::printf("median translation error / distance: pinhole %.5f, through the lens %.5f\n", e_pin[12], e_lens[12]);
   EXPECT_LE(e_lens[12], kLensAccuracyFactor * e_pin[12] + 1e-4);
 }
+
+// The lens and the rectification as one remap: a spot lands where the two
+// remaps put it, and where the believed pinhole model says (with a calibration
+// error, away from the true position); with the exact calibration the
+// composition is the pinhole image, the spot back where it started.
+TEST(Lens, OneRemapPutsAPointWhereTheTwoDo) {
+  MarkerRig rig;
+  const CameraIntrinsics& K = rig.intrinsics();
+  const LensDistortion lens(K, barrel());
+  DistortionCoeffs believed = barrel();
+  believed[0] += 0.02;  // k1 off by 0.02
+  for (const DistortionCoeffs& d : {barrel(), believed}) {
+    const Rectification rectify(K, d);
+    const LensThenRectification both(lens, rectify);
+    ASSERT_FALSE(both.identity());
+    for (const Vec2& p : {Vec2(100, 80), Vec2(550, 90), Vec2(320, 240), Vec2(80, 420), Vec2(600, 430)}) {
+      cv::Mat ideal = cv::Mat::zeros(K.height, K.width, CV_8UC3);
+      cv::circle(ideal, {int(std::lround(p.x() * 16)), int(std::lround(p.y() * 16))}, 3 * 16, cv::Scalar::all(255),
+                 cv::FILLED, cv::LINE_AA, 4);
+      cv::GaussianBlur(ideal, ideal, {0, 0}, 1.5);
+      cv::Mat bent, two, one;
+      lens.apply(ideal, bent);
+      rectify.apply(bent, two);
+      both.apply(ideal, one);
+      const auto centroid = [](const cv::Mat& img) {
+        cv::Mat grey;
+        cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+        const cv::Moments m = cv::moments(grey);
+        return Vec2(m.m10 / m.m00, m.m01 / m.m00);
+      };
+      // Where the robot's model puts the lens's image of p back: undistorted with the believed coefficients.
+      const Vec2 bentp = lens.distortPixel(p);
+      std::vector<cv::Point2d> in{{bentp.x(), bentp.y()}}, out;
+      cv::undistortPoints(in, out, K.K(), distortionRow(d), cv::noArray(), K.K());
+      const Vec2 expected(out[0].x, out[0].y);
+      EXPECT_LT((centroid(one) - centroid(two)).norm(), kRemapCentroidPx) << p.transpose();
+      EXPECT_LT((centroid(one) - expected).norm(), kRemapCentroidPx) << p.transpose();
+      if (d == barrel()) {
+        EXPECT_LT((centroid(one) - p).norm(), kRemapCentroidPx) << p.transpose();
+      } else if ((p - Vec2(K.cx, K.cy)).norm() > 250) {
+        EXPECT_GT((centroid(one) - p).norm(), 1.0) << p.transpose();  // the calibration error shows in the corners
+      }
+    }
+  }
+  EXPECT_TRUE(LensThenRectification(LensDistortion(K, DistortionCoeffs::Zero()), Rectification(K, DistortionCoeffs::Zero()))
+                  .identity());
+}

@@ -9,6 +9,11 @@ namespace reemvs::testing {
 
 namespace {
 constexpr double kPlateHalf = 0.08 / kBlackSquareShare / 2.0;  // same plates as the scene: 0.08 m marker
+std::string rgb(double v) {
+  std::ostringstream o;
+  o << v << ' ' << v << ' ' << v;
+  return o.str();
+}
 }
 
 MarkerRig::MarkerRig(const RigOptions& opt) {
@@ -17,7 +22,8 @@ MarkerRig::MarkerRig(const RigOptions& opt) {
   x << "<mujoco model='marker_rig'>\n"
     << "<compiler angle='radian' texturedir='" << tex << "'/>\n"
     << "<visual><global offwidth='" << kWidth << "' offheight='" << kHeight << "'/><quality offsamples='0'/>"
-    << "<headlight ambient='0.4 0.4 0.4' diffuse='0.6 0.6 0.6' specular='0 0 0'/></visual>\n"
+    << "<headlight ambient='" << rgb(0.4 * opt.light_scale) << "' diffuse='" << rgb(0.6 * opt.light_scale)
+    << "' specular='0 0 0'/></visual>\n"
     << "<asset><texture name='t582' type='2d' file='aruco_582.png'/><material name='m582' texture='t582'/>"
     << "<texture name='t26' type='2d' file='aruco_26.png'/><material name='m26' texture='t26'/>"
     << "<material name='glow' rgba='1 1 1 1' emission='1' specular='0'/></asset>\n"

@@ -20,6 +20,7 @@ namespace reemvs::testing {
 struct RigOptions {
   std::string texture_dir;         // where aruco_<id>.png are (models/markers by default)
   std::string hand_plate_euler = "0 0 0";  // plate geom orientation in its marker frame (mistakes show here)
+  double light_scale = 1.0;                // the headlight's ambient and diffuse terms times this
 };
 
 class MarkerRig {

@@ -11,7 +11,9 @@
 // (gain 0: no shot noise).  Seeded: g comes from a table of 2^21 standard
 // normals drawn once from the scenario's seed (stream kStreamImageNoise), read
 // from a seeded offset each frame, so that a frame costs one multiply-add per
-// byte (a Gaussian per byte would cost ~20 times that).  Consecutive frames
+// byte (a Gaussian per byte would cost ~20 times that), in 16-bit fixed point
+// (g to 1/4096, sigma to 1/1024 DN or coarser as it grows: beside the 1 DN
+// of the result's rounding, nothing) over the rows in parallel.  Consecutive frames
 // therefore share the table's values at other offsets: each frame's noise is
 // Gaussian and independent of the image, and frames are as independent as
 // shifted windows of one white-noise table are.
@@ -43,9 +45,10 @@ class SensorNoise {
   SensorNoiseParams p_;
   bool identity_;
   bool noisy_;
-  std::array<float, 256> sigma_{};  // sigma(v), DN
-  std::vector<float> row_sigma_;    // sigma of each byte of the row being processed
-  std::vector<float> table_;        // standard normals
+  static constexpr int kNormalFractionBits = 12;
+  std::array<std::int16_t, 256> sigma_q_{};  // sigma(v), DN, fixed point
+  int shift_ = 0;                            // fraction bits of sigma_q g
+  std::vector<std::int16_t> table_;          // standard normals, kNormalFractionBits fixed point
   Rng rng_;
   std::vector<unsigned char> jpeg_;
 };

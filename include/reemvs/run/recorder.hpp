@@ -30,6 +30,9 @@ struct TraceRow {
 
 struct StageTimes {
   double physics = 0, motors = 0, render = 0, readback = 0, detection = 0, control = 0, recording = 0, video = 0;
+  // The camera effects between the render and the detector (lens, exposure,
+  // noise, JPEG, rectification; camera.*): zero for the ideal camera.
+  double image_effects = 0;
   // On the video's worker thread, concurrent with the loop, not part of the
   // loop's sum: the external view (render, trail) and the H.264 encoder.
   double video_external = 0, video_encode = 0;
