@@ -8,10 +8,16 @@
 //   reemvs report DIR [--no-plots] [--against OTHER]
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
+//
+// Each subcommand: a struct of its arguments (the initialisers are the
+// defaults), a declare function that binds the command line straight into
+// it, and the command that runs on it.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 #include <unistd.h>
 
@@ -30,27 +36,99 @@
 
 namespace {
 
-int runCommand(const std::string& file, std::vector<std::string> sets, std::string out, bool video,
-               const std::string& perception, const std::string& duration, const std::string& seed, bool quiet,
-               bool no_plots, bool force) {
+struct RunArgs {
+  std::string file, out, perception, duration, seed;
+  std::vector<std::string> sets;
+  bool video = false, quiet = false, no_plots = false, force = false;
+};
+
+int runCommand(RunArgs a) {
   // --perception, --duration and --seed are overrides like --set, validated as the file is.
-  if (!perception.empty()) sets.push_back("perception.mode=" + perception);
-  if (!duration.empty()) sets.push_back("stop.duration_s=" + duration);
-  if (!seed.empty()) sets.push_back("seed=" + seed);
-  const reemvs::Scenario s = reemvs::loadScenario(file, sets);
-  if (out.empty()) out = "runs/" + s.name;
+  if (!a.perception.empty()) a.sets.push_back("perception.mode=" + a.perception);
+  if (!a.duration.empty()) a.sets.push_back("stop.duration_s=" + a.duration);
+  if (!a.seed.empty()) a.sets.push_back("seed=" + a.seed);
+  const reemvs::Scenario s = reemvs::loadScenario(a.file, a.sets);
+  if (a.out.empty()) a.out = "runs/" + s.name;
   // Compiled and checked once, before anything is written.
   const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
-  reemvs::checkScenarioAgainstModel(s, *model, video);
+  reemvs::checkScenarioAgainstModel(s, *model, a.video);
   reemvs::RunDirectoryOptions o;
-  o.force = force;
-  o.video = video;
-  o.quiet = quiet;
-  o.plots = !no_plots;
-  return reemvs::runToDirectory(model, s, out, o);
+  o.force = a.force;
+  o.video = a.video;
+  o.quiet = a.quiet;
+  o.plots = !a.no_plots;
+  return reemvs::runToDirectory(model, s, a.out, o);
 }
 
-// reemvs sweep's arguments, bound straight from the command line; the initialisers are the defaults.
+CLI::App* declareRun(CLI::App& app, RunArgs& a) {
+  auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
+  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written).");
+  run->add_option("scenario", a.file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();
+  run->add_option("--set", a.sets,
+                  "KEY=VALUE: override a scenario key with a YAML value, in order, e.g. --set hand.projector=classical "
+                  "(repeatable; default: none)");
+  run->add_option("--out", a.out, "output directory (default: runs/<scenario name>)");
+  run->add_flag("--video", a.video, "also write video.mp4: head camera beside an external view (default: off)");
+  run->add_option("--perception", a.perception, "aruco | ideal: override perception.mode (default: the scenario's)")
+      ->check(CLI::IsMember({"aruco", "ideal"}));
+  run->add_option("--duration", a.duration,
+                  "simulated seconds: override stop.duration_s, 0 < T <= 1e5 (default: the scenario's, 40 s)");
+  run->add_option("--seed", a.seed, "integer 0..2^64-1: override the scenario's seed (default: the scenario's, 1)");
+  run->add_flag("--force", a.force,
+                "write into a non-empty --out that holds no earlier run, clearing it (default: refused; an earlier "
+                "run's directory is always cleared first)");
+  run->add_flag("--quiet", a.quiet, "print nothing (default: a progress bar on a terminal, lines otherwise)");
+  run->add_flag("--no-plots", a.no_plots, "skip plots/ (tools/plot_run.py; default: plots written)");
+  return run;
+}
+
+struct CheckArgs {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+int checkCommand(const CheckArgs& a) {
+  const auto s = reemvs::loadScenario(a.file, a.sets);
+  reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));
+  std::cout << a.file << ": ok (" << s.name << ")\n";
+  return 0;
+}
+
+CLI::App* declareCheck(CLI::App& app, CheckArgs& a) {
+  auto* check = app.add_subcommand("check", "validate a scenario (with its overrides) against its model, and exit");
+  check->footer("Exit status: 0 valid, 2 bad input (file:line: key 'a.b': what).");
+  check->add_option("scenario", a.file, "scenario YAML file")->required();
+  check->add_option("--set", a.sets, "KEY=VALUE: override a scenario key, as run does (repeatable; default: none)");
+  return check;
+}
+
+struct BenchArgs {
+  std::string file = (reemvs::dataDir() / "scenarios" / "pregrasp.yaml").string(), json;
+  std::vector<std::string> sets;
+  reemvs::BenchOptions opt;
+};
+
+int benchCommand(const BenchArgs& a) {
+  const auto b = reemvs::runBenchmark(reemvs::loadScenario(a.file, a.sets), a.opt);
+  std::cout << reemvs::benchTable(b);
+  if (!a.json.empty()) reemvs::writeFileAtomic(a.json, b.dump(2) + "\n");
+  return 0;
+}
+
+CLI::App* declareBench(CLI::App& app, BenchArgs& a) {
+  auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
+  bench->add_option("scenario", a.file, "scenario YAML file (default: the shipped scenarios/pregrasp.yaml)");
+  bench->add_option("--duration", a.opt.duration_s, "simulated seconds per configuration (default: 10)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--repeat", a.opt.repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--json", a.json, "also write the figures as JSON to this file (default: none)");
+  bench->add_flag("--camera-effects", a.opt.camera_effects,
+                  "also time each camera effect alone (noise, JPEG, lens, exposure, blur): ms per frame (default: off)");
+  bench->add_option("--set", a.sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
+  return bench;
+}
+
 struct SweepArgs {
   std::string file, out, perception;
   std::vector<std::string> sets;
@@ -86,33 +164,77 @@ int sweepCommand(const SweepArgs& a) {
   return 0;
 }
 
+CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
+  auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
+  sweep->footer("Rerunning the same command resumes: draws with results are not run again. Exit status: 0 done, 2 bad input.");
+  sweep->add_option("campaign", a.file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
+  sweep->add_option("--out", a.out, "campaign directory (default: campaigns/<campaign name>)");
+  sweep->add_option("--jobs,-j", a.jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--perception", a.perception, "aruco | ideal: perception.mode of every draw (default: the base scenario's)")
+      ->check(CLI::IsMember({"aruco", "ideal"}));
+  sweep->add_option("--set", a.sets, "KEY=VALUE: override a scenario key in every draw (repeatable; default: none)");
+  sweep->add_option("--seed", a.seed,
+                    "integer 0..2^64-1: override the campaign's seed, for other draws of the same design, e.g. "
+                    "held-out ones (default: the file's)")
+      ->each([&a](const std::string&) { a.seed_given = true; });
+  sweep->add_flag("--emit-jobs", a.emit,
+                  "write the draws, jobs.txt (GNU parallel) and slurm_array.sh (sbatch), and run nothing (default: run)");
+  sweep->add_option("--raster-threads", a.raster_threads,
+                    "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--quiet", a.quiet, "no progress (default: a line per finished run on stderr)");
+  return sweep;
+}
+
+struct ReportArgs {
+  std::string dir, against;
+  bool no_plots = false;
+};
+
 // reemvs report: summary files, the table, the comparison and the plots.
-int reportCommand(const std::string& report_dir, const std::string& report_against, bool report_no_plots) {
-  const reemvs::CampaignReport rep = reemvs::reportCampaign(report_dir);
-  reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.json", rep.summary.dump(2) + "\n");
-  reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "summary.csv", rep.csv);
+int reportCommand(const ReportArgs& a) {
+  const reemvs::CampaignReport rep = reemvs::reportCampaign(a.dir);
+  reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "summary.json", rep.summary.dump(2) + "\n");
+  reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "summary.csv", rep.csv);
   std::cout << rep.table;
-  if (!report_against.empty()) {
-    const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(report_dir, report_against);
-    reemvs::writeFileAtomic(std::filesystem::path(report_dir) / "agreement.json", cmp.json.dump(2) + "\n");
-    std::cout << "against " << report_against << ": " << cmp.table;
+  if (!a.against.empty()) {
+    const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(a.dir, a.against);
+    reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "agreement.json", cmp.json.dump(2) + "\n");
+    std::cout << "against " << a.against << ": " << cmp.table;
   }
-  if (!report_no_plots) {
-    const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() + "' '" +
-                            report_dir + "' > /dev/null 2>&1";
+  if (!a.no_plots) {
+    const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() +
+                            "' '" + a.dir + "' > /dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
-    else std::cout << "plots in " << report_dir << "/plots\n";
+    else std::cout << "plots in " << a.dir << "/plots\n";
   }
   return 0;
 }
 
+CLI::App* declareReport(CLI::App& app, ReportArgs& a) {
+  auto* report = app.add_subcommand("report", "aggregate a campaign directory's finished runs");
+  report->footer("Writes DIR/summary.json, DIR/summary.csv and DIR/plots/; prints the table.");
+  report->add_option("dir", a.dir, "campaign directory (the --out of reemvs sweep)")->required();
+  report->add_flag("--no-plots", a.no_plots, "skip DIR/plots/ (tools/plot_campaign.py; default: plots written)");
+  report->add_option("--against", a.against,
+                     "OTHER: the same campaign run another way (e.g. --perception ideal): outcome agreement per draw, "
+                     "written to DIR/agreement.json (default: none)");
+  return report;
+}
+
+struct CalibrateArgs {
+  std::vector<std::string> dirs;
+  double period_s = 0.25;
+  std::string out;
+};
+
 // reemvs calibrate-ideal: ArUco's detection rate per marker and degree of
 // incidence on recorded states, the bands where it misses, the --set that applies them.
-int calibrateCommand(const std::vector<std::string>& dirs, double period_s, const std::string& out) {
-  const std::vector<std::filesystem::path> runs = reemvs::findRecordedRuns({dirs.begin(), dirs.end()});
-  const reemvs::IdealCalibration c = reemvs::calibrateIdeal(runs, period_s);
+int calibrateCommand(const CalibrateArgs& a) {
+  const std::vector<std::filesystem::path> runs = reemvs::findRecordedRuns({a.dirs.begin(), a.dirs.end()});
+  const reemvs::IdealCalibration c = reemvs::calibrateIdeal(runs, a.period_s);
   const nlohmann::json j = c.toJson();
-  std::printf("%d runs, %d states every %g s\n", c.runs, c.states, period_s);
+  std::printf("%d runs, %d states every %g s\n", c.runs, c.states, a.period_s);
   for (const auto& [id, rows] : j["markers"].items()) {
     std::printf("marker %s: ArUco's detections / states ideal perception's rules pass, by degree of incidence\n ",
                 id.c_str());
@@ -122,16 +244,20 @@ int calibrateCommand(const std::vector<std::string>& dirs, double period_s, cons
   }
   std::printf("missed bands (rate below %.2f over at least %d states): %s\n", reemvs::IdealCalibration::kMissedBelowRate,
               reemvs::IdealCalibration::kMinStates, j["missed_bands"].empty() ? "none" : j["set"].get<std::string>().c_str());
-  if (!out.empty()) reemvs::writeFileAtomic(out, j.dump(2) + "\n");
+  if (!a.out.empty()) reemvs::writeFileAtomic(a.out, j.dump(2) + "\n");
   return 0;
 }
 
-int benchCommand(const std::string& file, const std::vector<std::string>& sets, const reemvs::BenchOptions& opt,
-                 const std::string& json) {
-  const auto b = reemvs::runBenchmark(reemvs::loadScenario(file, sets), opt);
-  std::cout << reemvs::benchTable(b);
-  if (!json.empty()) reemvs::writeFileAtomic(json, b.dump(2) + "\n");
-  return 0;
+CLI::App* declareCalibrate(CLI::App& app, CalibrateArgs& a) {
+  auto* calibrate = app.add_subcommand("calibrate-ideal",
+                                       "measure where ArUco misses markers that ideal perception's rules pass, on recorded runs");
+  calibrate->footer("Renders the runs' states again (trace.csv, scenario.resolved.yaml); prints the rates and the "
+                    "--set perception.ideal.missed_bands=... that makes ideal perception miss them too.");
+  calibrate->add_option("dirs", a.dirs, "run or campaign directories (searched for recorded runs)")->required();
+  calibrate->add_option("--period", a.period_s, "seconds of trace between states rendered (default: 0.25)")
+      ->check(CLI::Range(1e-3, 1e3));
+  calibrate->add_option("--out", a.out, "FILE: the counts, rates and bands as JSON (default: none)");
+  return calibrate;
 }
 
 }  // namespace
@@ -140,93 +266,21 @@ int main(int argc, char** argv) {
   CLI::App app{"reemvs: closed-loop visual servoing of a simulated REEM upper body"};
   app.set_version_flag("--version", std::string("reemvs ") + reemvs::kVersion);
   app.require_subcommand(0, 1);
-
-  std::string file, out, perception, duration, seed;
-  bool video = false, quiet = false, no_plots = false, force = false;
-  auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
-  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written).");
-  run->add_option("scenario", file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();
-  std::vector<std::string> sets;
-  run->add_option("--set", sets,
-                  "KEY=VALUE: override a scenario key with a YAML value, in order, e.g. --set hand.projector=classical "
-                  "(repeatable; default: none)");
-  run->add_option("--out", out, "output directory (default: runs/<scenario name>)");
-  run->add_flag("--video", video, "also write video.mp4: head camera beside an external view (default: off)");
-  run->add_option("--perception", perception, "aruco | ideal: override perception.mode (default: the scenario's)")
-      ->check(CLI::IsMember({"aruco", "ideal"}));
-  run->add_option("--duration", duration,
-                  "simulated seconds: override stop.duration_s, 0 < T <= 1e5 (default: the scenario's, 40 s)");
-  run->add_option("--seed", seed, "integer 0..2^64-1: override the scenario's seed (default: the scenario's, 1)");
-  run->add_flag("--force", force,
-                "write into a non-empty --out that holds no earlier run, clearing it (default: refused; an earlier "
-                "run's directory is always cleared first)");
-  run->add_flag("--quiet", quiet, "print nothing (default: a progress bar on a terminal, lines otherwise)");
-  run->add_flag("--no-plots", no_plots, "skip plots/ (tools/plot_run.py; default: plots written)");
-
-  std::string check_file;
-  std::vector<std::string> check_sets;
-  auto* check = app.add_subcommand("check", "validate a scenario (with its overrides) against its model, and exit");
-  check->footer("Exit status: 0 valid, 2 bad input (file:line: key 'a.b': what).");
-  check->add_option("scenario", check_file, "scenario YAML file")->required();
-  check->add_option("--set", check_sets, "KEY=VALUE: override a scenario key, as run does (repeatable; default: none)");
-
-  std::string bench_file = (reemvs::dataDir() / "scenarios" / "pregrasp.yaml").string(), bench_json;
-  reemvs::BenchOptions bench_opt;  // the options write into it; its initialisers are the defaults
-  auto* bench = app.add_subcommand("bench", "measure the pipeline's stages and real-time factors");
-  bench->add_option("scenario", bench_file, "scenario YAML file (default: the shipped scenarios/pregrasp.yaml)");
-  bench->add_option("--duration", bench_opt.duration_s, "simulated seconds per configuration (default: 10)")
-      ->check(CLI::PositiveNumber);
-  bench->add_option("--repeat", bench_opt.repeat, "rounds of the configurations, interleaved; medians are reported (default: 3)")
-      ->check(CLI::PositiveNumber);
-  bench->add_option("--json", bench_json, "also write the figures as JSON to this file (default: none)");
-  bench->add_flag("--camera-effects", bench_opt.camera_effects,
-                  "also time each camera effect alone (noise, JPEG, lens, exposure, blur): ms per frame (default: off)");
-  std::vector<std::string> bench_sets;
-  bench->add_option("--set", bench_sets, "KEY=VALUE: override a scenario key (repeatable; default: none)");
-
-  SweepArgs sw;
-  auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
-  sweep->footer("Rerunning the same command resumes: draws with results are not run again. Exit status: 0 done, 2 bad input.");
-  sweep->add_option("campaign", sw.file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
-  sweep->add_option("--out", sw.out, "campaign directory (default: campaigns/<campaign name>)");
-  sweep->add_option("--jobs,-j", sw.jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
-  sweep->add_option("--perception", sw.perception, "aruco | ideal: perception.mode of every draw (default: the base scenario's)")
-      ->check(CLI::IsMember({"aruco", "ideal"}));
-  sweep->add_option("--set", sw.sets, "KEY=VALUE: override a scenario key in every draw (repeatable; default: none)");
-  sweep->add_option("--seed", sw.seed,
-                    "integer 0..2^64-1: override the campaign's seed, for other draws of the same design, e.g. "
-                    "held-out ones (default: the file's)")
-      ->each([&](const std::string&) { sw.seed_given = true; });
-  sweep->add_flag("--emit-jobs", sw.emit,
-                  "write the draws, jobs.txt (GNU parallel) and slurm_array.sh (sbatch), and run nothing (default: run)");
-  sweep->add_option("--raster-threads", sw.raster_threads,
-                    "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
-      ->check(CLI::NonNegativeNumber);
-  sweep->add_flag("--quiet", sw.quiet, "no progress (default: a line per finished run on stderr)");
-
-  std::string report_dir;
-  bool report_no_plots = false;
-  auto* report = app.add_subcommand("report", "aggregate a campaign directory's finished runs");
-  report->footer("Writes DIR/summary.json, DIR/summary.csv and DIR/plots/; prints the table.");
-  report->add_option("dir", report_dir, "campaign directory (the --out of reemvs sweep)")->required();
-  report->add_flag("--no-plots", report_no_plots, "skip DIR/plots/ (tools/plot_campaign.py; default: plots written)");
-  std::string report_against;
-  report->add_option("--against", report_against,
-                     "OTHER: the same campaign run another way (e.g. --perception ideal): outcome agreement per draw, "
-                     "written to DIR/agreement.json (default: none)");
-
-  std::vector<std::string> calibrate_dirs;
-  double calibrate_period = 0.25;
-  std::string calibrate_out;
-  auto* calibrate = app.add_subcommand("calibrate-ideal",
-                                       "measure where ArUco misses markers that ideal perception's rules pass, on recorded runs");
-  calibrate->footer("Renders the runs' states again (trace.csv, scenario.resolved.yaml); prints the rates and the "
-                    "--set perception.ideal.missed_bands=... that makes ideal perception miss them too.");
-  calibrate->add_option("dirs", calibrate_dirs, "run or campaign directories (searched for recorded runs)")->required();
-  calibrate->add_option("--period", calibrate_period, "seconds of trace between states rendered (default: 0.25)")
-      ->check(CLI::Range(1e-3, 1e3));
-  calibrate->add_option("--out", calibrate_out, "FILE: the counts, rates and bands as JSON (default: none)");
-
+  RunArgs run;
+  CheckArgs check;
+  BenchArgs bench;
+  SweepArgs sweep;
+  ReportArgs report;
+  CalibrateArgs calibrate;
+  // Each subcommand and what it does; the one parsed runs.
+  const std::pair<CLI::App*, std::function<int()>> commands[] = {
+      {declareRun(app, run), [&] { return runCommand(run); }},
+      {declareCheck(app, check), [&] { return checkCommand(check); }},
+      {declareBench(app, bench), [&] { return benchCommand(bench); }},
+      {declareSweep(app, sweep), [&] { return sweepCommand(sweep); }},
+      {declareReport(app, report), [&] { return reportCommand(report); }},
+      {declareCalibrate(app, calibrate), [&] { return calibrateCommand(calibrate); }},
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -238,18 +292,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*check) {
-      const auto s = reemvs::loadScenario(check_file, check_sets);
-      reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));
-      std::cout << check_file << ": ok (" << s.name << ")\n";
-      return 0;
-    }
-    if (*bench) return benchCommand(bench_file, bench_sets, bench_opt, bench_json);
-    if (*sweep)
-      return sweepCommand(sw);
-    if (*report) return reportCommand(report_dir, report_against, report_no_plots);
-    if (*calibrate) return calibrateCommand(calibrate_dirs, calibrate_period, calibrate_out);
-    if (*run) return runCommand(file, sets, out, video, perception, duration, seed, quiet, no_plots, force);
+    for (const auto& [sub, execute] : commands)
+      if (*sub) return execute();
     std::cout << app.help();
     return 0;
   } catch (const reemvs::InputError& e) {
