@@ -151,6 +151,36 @@ void visitCamera(A& c, CameraConfig& cam) {
   c.number("auto_exposure_target_dn", cam.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));
 }
 
+// What the robot perceives with: the detector or ideal perception, the hand's
+// markers, the tracker's hold, the believed calibration, ideal perception's rules.
+template <class A>
+void visitPerception(A& p, PerceptionConfig& pc) {
+  p.choice("mode", pc.mode);
+  p.choice("hand_markers", pc.hand_markers);
+  p.number("hold_time_s", pc.hold_time_s, between(0, 3600, "0..3600 s"));
+  p.section("calibration", [&](auto& k) {
+    k.number("focal_scale", pc.calibration.focal_scale, between(0.5, 2, "0.5..2"));
+    k.vector("principal_offset_px", pc.calibration.principal_offset_px, between(-100, 100, "|x| <= 100 px"));
+    k.vector("distortion_offset", pc.calibration.distortion_offset, between(-2, 2, "|k_i| <= 2"));
+  });
+  p.section("ideal", [&](auto& i) {
+    IdealPerceptionParams& ip = pc.ideal;
+    i.choice("noise", ip.noise);
+    i.number("translation_noise_std", ip.translation_noise_std, between(0, 1, "0..1 m"));
+    i.number("rotation_noise_std", ip.rotation_noise_std, between(0, 1, "0..1 rad"));
+    i.number("dropout_probability", ip.dropout_probability, kProbability);
+    i.boolean("occlusion", ip.occlusion);
+    i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
+    i.number("min_width_px", ip.min_width_px, between(0, 1000, "0..1000 px"));
+    i.list("missed_bands", ip.missed_bands, [&](auto& b, MissedBand& x) {
+      b.integer("marker", x.marker, between(0, 1023, "an ArUco id, 0..1023"));
+      b.number("from_deg", x.from_deg, between(0, 90, "0..90 deg"));
+      b.number("to_deg", x.to_deg, between(0, 90, "0..90 deg"));
+      b.require("to_deg", x.to_deg > x.from_deg, "to_deg must exceed from_deg", /*at_mapping=*/true);
+    });
+  });
+}
+
 // Beyond the paper (control/acquisition.hpp).
 template <class A>
 void visitRobust(A& r, RobustParams& rp) {
@@ -194,32 +224,7 @@ void visitSchema(A& a, Scenario& s) {
     l.vector("colour", s.lighting.colour, between(0, 10, "0..10 per channel"));
     l.number("ambient_scale", s.lighting.ambient_scale, between(0, 10, "0..10"));
   });
-  a.section("perception", [&](auto& p) {
-    p.choice("mode", s.perception.mode);
-    p.choice("hand_markers", s.perception.hand_markers);
-    p.number("hold_time_s", s.perception.hold_time_s, between(0, 3600, "0..3600 s"));
-    p.section("calibration", [&](auto& k) {
-      k.number("focal_scale", s.perception.calibration.focal_scale, between(0.5, 2, "0.5..2"));
-      k.vector("principal_offset_px", s.perception.calibration.principal_offset_px, between(-100, 100, "|x| <= 100 px"));
-      k.vector("distortion_offset", s.perception.calibration.distortion_offset, between(-2, 2, "|k_i| <= 2"));
-    });
-    p.section("ideal", [&](auto& i) {
-      IdealPerceptionParams& ip = s.perception.ideal;
-      i.choice("noise", ip.noise);
-      i.number("translation_noise_std", ip.translation_noise_std, between(0, 1, "0..1 m"));
-      i.number("rotation_noise_std", ip.rotation_noise_std, between(0, 1, "0..1 rad"));
-      i.number("dropout_probability", ip.dropout_probability, kProbability);
-      i.boolean("occlusion", ip.occlusion);
-      i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
-      i.number("min_width_px", ip.min_width_px, between(0, 1000, "0..1000 px"));
-      i.list("missed_bands", ip.missed_bands, [&](auto& b, MissedBand& x) {
-        b.integer("marker", x.marker, between(0, 1023, "an ArUco id, 0..1023"));
-        b.number("from_deg", x.from_deg, between(0, 90, "0..90 deg"));
-        b.number("to_deg", x.to_deg, between(0, 90, "0..90 deg"));
-        b.require("to_deg", x.to_deg > x.from_deg, "to_deg must exceed from_deg", /*at_mapping=*/true);
-      });
-    });
-  });
+  a.section("perception", [&](auto& p) { visitPerception(p, s.perception); });
   a.section("encoders", [&](auto& e) {
     e.jointMap("bias", s.encoders.bias,
                Range{[](double v) { return std::abs(v) <= kMaxEncoderBias; }, "|bias| <= 0.5 rad"}, false);
