@@ -1,14 +1,16 @@
 #pragma once
 // Occlusion of a marker by scene geometry, for ideal perception: rays from the
-// camera centre to the marker's centre and to the middle of each module of
-// its black border (24 points all round), against every primitive geom the
-// camera renders (groups 0-2), the marker's own body's included.  ArUco
-// needs the whole border: its contour is the black square's, and a finger or
-// an edge across the border joins it to what lies outside (on recorded
-// states of the robustness campaign, ArUco missed the hand plate in 130
-// states where the fingers covered part of its border between the nine
-// points tested before, and found it in none with a border point hidden:
-// reemvs calibrate-ideal).  Mesh geoms are not tested: in this scene they
+// camera centre to 25 points of the marker's black square (its centre, its
+// corners just inside, and the middle of each other module of its black
+// border), against every primitive geom the camera renders (groups 0-2), the
+// marker's own body's included.  ArUco needs the whole border: its contour is
+// the black square's, and a finger or an edge across the border joins it to
+// what lies outside.  On the states of the robustness campaign's ideal runs
+// (seed 16, rendered again), the border points hide the hand plate in 129
+// states more than the nine points tested before (centre, corners and side
+// midpoints at 0.8 of the half-side); ArUco missed the plate in every one of
+// them, and found it in none of the states they hide.  Mesh geoms are not
+// tested: in this scene they
 // are the floor's checkerboard, which cannot stand between the head camera
 // and a marker, and a ray against them costs more than all the rest (with
 // them ideal perception ran at 1.7x the cost of bare physics stepping,
