@@ -89,7 +89,7 @@ class HeadCamera {
   void throughTheLens(const cv::Mat*& img, StageTimes& st);
   ArucoPerception aruco_;
   IdealPerception ideal_;
-  SensorNoise sensor_;  // the sensor's noise and the transport's JPEG, between the lens and the rectification
+  SensorNoise sensor_;  // the sensor's noise and the transport's JPEG (with JPEG, between the lens and the rectification)
   std::vector<OcclusionTest> hand_occlusion_;  // one per member of the hand's set
   OcclusionTest object_occlusion_;
   // Frames waiting for their latency: due step, capture time, observations

@@ -3,6 +3,9 @@
 // Gaussian read noise and signal-dependent shot noise on the image the lens
 // formed, then, optionally, JPEG compression at a quality (as a ROS
 // compressed image transport would), before the robot rectifies and detects.
+// Without JPEG the head camera rectifies first (the lens and the
+// rectification as one remap, lens.hpp) and the noise falls on the image
+// the detector reads.
 //
 //   v' = v + sigma(v) g,   sigma(v)^2 = read_std^2 + v / gain,   g ~ N(0, 1)
 //
