@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
@@ -146,35 +147,46 @@ void calibrateRun(const ModelPtr& compiled, const Scenario& s, const std::filesy
   const MarkerSpec object = objectMarkerSpec(m);
   const int hand_site = requireId(m, mjOBJ_SITE, hand.primary().site);
   const int object_site = requireId(m, mjOBJ_SITE, object.site);
-  // Each marker alone (a set of one: its own detection, no gate), its occlusion test, its pose in the hand's frame.
+  // Each marker, its occlusion test, its pose in the hand's frame, and the
+  // detector that decides it: one per hand member, that member alone (a set
+  // of one: its own detection, no gate), the object decided by the primary's
+  // (every detector finds the object alike).
   struct Marker {
     MarkerSpec spec;
     Pose mMx;  // identity for the object (its pose is its site's)
     bool on_hand;
     OcclusionTest occlusion;
-    ArucoPerception aruco;
+    size_t detector;
   };
   std::vector<Marker> markers;
-  for (const HandMarker& hm : hand.members)
-    markers.push_back({hm.spec, hm.mMx, true, OcclusionTest(m, hm.spec), ArucoPerception(K, HandMarkerSet(hm.spec), object)});
-  markers.push_back({object, Pose::Identity(), false, OcclusionTest(m, object), ArucoPerception(K, hand, object)});
+  std::vector<ArucoPerception> detectors;
+  for (const HandMarker& hm : hand.members) {
+    markers.push_back({hm.spec, hm.mMx, true, OcclusionTest(m, hm.spec), detectors.size()});
+    detectors.emplace_back(K, HandMarkerSet(hm.spec), object);
+  }
+  markers.push_back({object, Pose::Identity(), false, OcclusionTest(m, object), 0});
   IdealPerceptionParams rules = s.perception.ideal;
   rules.missed_bands.clear();  // what the rig's rules pass, which the bands are to correct
   OffscreenRenderer renderer(m);
+  std::vector<std::optional<Observations>> found(detectors.size());
   for (const TraceState& st : sampleTrace(trace, w.robot(), period_s)) {
     w.reset(st.q);
     w.setObjectPose(s.objectPose());
     const Pose wMc = opticalCameraPose(w.data(), cam), cMw = wMc.inverse();
     const Pose wMm = w.siteWorldPose(hand_site), wMo = w.siteWorldPose(object_site);
     const cv::Mat* image = nullptr;
-    for (Marker& mk : markers) {
+    std::fill(found.begin(), found.end(), std::nullopt);
+    for (const Marker& mk : markers) {
       const Pose wMx = mk.on_hand ? wMm * mk.mMx : wMo;
       if (!idealRulesPass(K, rules, mk.spec.id, mk.spec.side, cMw * wMx)) continue;
       if (rules.occlusion && mk.occlusion.hidden(m, w.data(), wMc.translation(), wMx)) continue;
       if (!image) image = &renderer.render(m, w.data(), cam, K.width, K.height, s.camera.render);
-      mk.aruco.reset();
-      const Observations ob = mk.aruco.detect(*image, st.t);
-      out.add(mk.spec.id, incidenceDeg(cMw * wMx), mk.on_hand ? ob.hand.detected : ob.object.detected);
+      std::optional<Observations>& ob = found[mk.detector];
+      if (!ob) {  // each detector once per image, from scratch (states are not consecutive frames)
+        detectors[mk.detector].reset();
+        ob = detectors[mk.detector].detect(*image, st.t);
+      }
+      out.add(mk.spec.id, incidenceDeg(cMw * wMx), mk.on_hand ? ob->hand.detected : ob->object.detected);
     }
     ++out.states;
   }
