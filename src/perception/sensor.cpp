@@ -9,7 +9,6 @@ namespace reemvs {
 
 SensorNoise::SensorNoise(const SensorNoiseParams& p, std::uint64_t seed)
     : p_(p),
-      identity_(p.read_std_dn <= 0 && p.gain_e_per_dn <= 0 && p.jpeg_quality <= 0),
       noisy_(p.read_std_dn > 0 || p.gain_e_per_dn > 0),
       rng_(seed, kStreamImageNoise) {
   if (p.read_std_dn < 0 || p.gain_e_per_dn < 0 || p.jpeg_quality < 0 || p.jpeg_quality > 100)

@@ -42,14 +42,8 @@ RunResult timedRun(const ModelPtr& model, Scenario s, double duration, Perceptio
   return r;
 }
 
-// The compiled model at the scenario's timestep (copied once per benchmark).
-ModelPtr physicsModel(const ModelPtr& compiled, const Scenario& s) {
-  std::shared_ptr<mjModel> model(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
-  model->opt.timestep = s.timestep_s;
-  return model;
-}
-
-// Bare physics: that model stepped from the scenario's start, nothing else; wall seconds.
+// Bare physics: the true world's model (trueWorldModel, as the loop steps it) from the scenario's start, nothing
+// else; wall seconds.
 double barePhysicsWall(const ModelPtr& model, const Scenario& s, double duration) {
   World w(model);
   w.reset(s.initialQ());
@@ -178,7 +172,7 @@ nlohmann::json runBenchmark(const Scenario& s, const BenchOptions& opt) {
   // Compiled and checked once: every run of the benchmark reuses it.
   const ModelPtr model = loadModel(s.modelPath());
   checkScenarioAgainstModel(s, *model);
-  const ModelPtr physics = physicsModel(model, s);
+  const ModelPtr physics = trueWorldModel(*model, s);  // the world the loop steps, copied once
   std::vector<nlohmann::json> rounds;
   for (int i = 0; i < opt.repeat; ++i) rounds.push_back(benchRound(model, s, opt, physics));
   nlohmann::json b = medianOf(rounds);

@@ -40,14 +40,13 @@ class SensorNoise {
   static constexpr std::size_t kTableSize = std::size_t{1} << 21;
   SensorNoise(const SensorNoiseParams& p, std::uint64_t seed);
   // No noise and no JPEG: the image passes untouched.
-  bool identity() const { return identity_; }
+  bool identity() const { return !noisy_ && p_.jpeg_quality <= 0; }
   // in: 8-bit image (any channels, continuous or not); out: same size and type.
   void apply(const cv::Mat& in, cv::Mat& out);
 
  private:
   SensorNoiseParams p_;
-  bool identity_;
-  bool noisy_;
+  bool noisy_;  // read or shot noise
   static constexpr int kNormalFractionBits = 12;
   std::array<std::int16_t, 256> sigma_q_{};  // sigma(v), DN, fixed point
   int shift_ = 0;                            // fraction bits of sigma_q g
