@@ -56,8 +56,10 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) 
   } catch (const std::exception& e) {
     throw s.errorAt("model", e.what());
   }
-  // A plate showing another marker's texture would be reported lost for the whole run.
-  for (const MarkerSpec& spec : specs)
+  // A plate showing another marker's texture would be reported lost for the
+  // whole run: the primary plate's and the object's, whose ids are the 2013
+  // system's (the set's other members took their ids from their textures).
+  for (const MarkerSpec& spec : {specs.front(), specs.back()})
     if (const int shown = textureMarkerId(m, spec.plate_geom); shown != spec.id)
       throw s.errorAt("model", "plate '" + spec.plate_geom + "' shows " +
                                    (shown < 0 ? std::string("no marker") : "marker " + std::to_string(shown)) +
