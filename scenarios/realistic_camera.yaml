@@ -5,6 +5,11 @@
 #    moderate gain for indoor light: about 25 electrons per 8-bit DN (full
 #    well ~25,000 e- over 255 DN at 0 dB, less 12 dB of gain), read noise ~1
 #    DN; at mid-grey that is 2.3 DN of shot noise;
+#  - colour filter: a single-chip colour camera (REEM's Stingray F033C is
+#    one) samples one colour per pixel through a Bayer filter; the noise falls
+#    on those samples and the driver demosaics (bilinear, ROS image_proc's
+#    default) before JPEG; the tile's order (rggb here) is not known for
+#    REEM's camera and does not change the statistics;
 #  - transport: JPEG at quality 80 (ROS compressed_image_transport's default);
 #  - lens: barrel distortion of a short S-mount lens for a 56 deg field
 #    (k1 -0.25, k2 0.08, small tangential terms);
@@ -21,6 +26,7 @@ camera:
     read_std_dn: 1.0
     gain_e_per_dn: 25
     jpeg_quality: 80
+  bayer: rggb
   mount_offset_m: [0.002, -0.001, 0.002]
   mount_offset_deg: [0.3, -0.2, 0.1]
 perception:

@@ -32,6 +32,10 @@ void LensDistortion::apply(const cv::Mat& ideal, cv::Mat& distorted) const {
   cv::remap(ideal, distorted, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
+MosaicRemap LensDistortion::mosaicRemap(BayerPattern p) const {
+  return identity_ ? MosaicRemap{} : MosaicRemap(map1_, map2_, map1_.size(), p);
+}
+
 Rectification::Rectification(const CameraIntrinsics& K, const DistortionCoeffs& d) : identity_(d.isZero(0.0)) {
   if (identity_) return;
   const cv::Matx33d Km = K.K();
@@ -72,6 +76,10 @@ void LensThenRectification::apply(const cv::Mat& ideal, cv::Mat& rectified) cons
     return;
   }
   cv::remap(ideal, rectified, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+}
+
+MosaicRemap LensThenRectification::mosaicRemap(BayerPattern p) const {
+  return identity() ? MosaicRemap{} : MosaicRemap(map1_, map2_, map1_.size(), p);
 }
 
 Vec2 LensDistortion::distortPixel(const Vec2& p) const {

@@ -32,6 +32,20 @@ SensorNoise::SensorNoise(const SensorNoiseParams& p, std::uint64_t seed)
 }
 
 void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
+  addNoise(in, out);
+  if (p_.jpeg_quality > 0) compress(out, out);
+}
+
+void SensorNoise::compress(const cv::Mat& in, cv::Mat& out) {
+  if (p_.jpeg_quality <= 0) {
+    in.copyTo(out);
+    return;
+  }
+  cv::imencode(".jpg", in, jpeg_, {cv::IMWRITE_JPEG_QUALITY, p_.jpeg_quality});
+  cv::imdecode(jpeg_, cv::IMREAD_UNCHANGED, &out);
+}
+
+void SensorNoise::addNoise(const cv::Mat& in, cv::Mat& out) {
   if (in.depth() != CV_8U) throw std::invalid_argument("SensorNoise: 8-bit images only");
   if (!noisy_) {
     in.copyTo(out);
@@ -65,10 +79,6 @@ void SensorNoise::apply(const cv::Mat& in, cv::Mat& out) {
         }
       }
     });
-  }
-  if (p_.jpeg_quality > 0) {
-    cv::imencode(".jpg", out, jpeg_, {cv::IMWRITE_JPEG_QUALITY, p_.jpeg_quality});
-    cv::imdecode(jpeg_, cv::IMREAD_UNCHANGED, &out);
   }
 }
 

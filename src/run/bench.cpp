@@ -161,6 +161,13 @@ const std::vector<CameraEffect>& cameraEffects() {
          s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
          s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25;
        }},
+      {"bayer", [](Scenario& s) { s.camera.bayer = BayerPattern::RGGB; }},
+      {"bayer_lens_and_noise",
+       [](Scenario& s) {
+         s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
+         s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25;
+         s.camera.bayer = BayerPattern::RGGB;
+       }},
       {"auto_exposure", [](Scenario& s) { s.camera.auto_exposure_target_dn = 110; }},
       {"blur_30ms_4_renders", [](Scenario& s) { s.camera.exposure_s = 0.03, s.camera.blur_subframes = 4; }},
   };

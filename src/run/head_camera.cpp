@@ -41,6 +41,8 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       ideal_(K_, hand_set_, object_spec_, s.perception.ideal, s.seed),
       sensor_(s.camera.noise, s.seed),
       object_occlusion_(m, object_spec_) {
+  if (s.camera.bayer != BayerPattern::None)
+    sampling_ = separateLens() ? lens_.mosaicRemap(s.camera.bayer) : lens_then_rectification_.mosaicRemap(s.camera.bayer);
   for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = s.perception.mode == PerceptionMode::Aruco;
   if (aruco && s.camera.exposure_s > 0 && s.camera.blur_subframes >= 2) {
@@ -149,14 +151,26 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
   return &last_;
 }
 
-void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
-  // A pinhole, believed a pinhole, an ideal sensor: the image as rendered.
-  const double ae_target = s_.camera.auto_exposure_target_dn;
-  if (lens_then_rectification_.identity() && sensor_.identity() && ae_target <= 0) return;
-  const auto t0 = Clock::now();
+bool HeadCamera::separateLens() const {
   // JPEG, between the lens and the rectification, keeps them apart; else they are one remap, before the rest.
-  const bool apart = s_.camera.noise.jpeg_quality > 0 && !lens_then_rectification_.identity();
-  if (apart) {
+  return s_.camera.noise.jpeg_quality > 0 && !lens_then_rectification_.identity();
+}
+
+void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
+  const double ae_target = s_.camera.auto_exposure_target_dn;
+  const BayerPattern bayer = s_.camera.bayer;
+  // A pinhole, believed a pinhole, an ideal 3-chip sensor: the image as rendered.
+  if (bayer == BayerPattern::None && lens_then_rectification_.identity() && sensor_.identity() && ae_target <= 0)
+    return;
+  const auto t0 = Clock::now();
+  const bool apart = separateLens();
+  if (bayer != BayerPattern::None) {
+    if (sampling_.empty())
+      mosaic(*img, raw_, bayer);
+    else
+      sampling_.apply(*img, raw_);
+    img = &raw_;
+  } else if (apart) {
     lens_.apply(*img, distorted_);
     img = &distorted_;
   } else if (!lens_then_rectification_.identity()) {
@@ -167,9 +181,17 @@ void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
     autoExpose(*img, exposed_, ae_target);
     img = &exposed_;
   }
-  if (!sensor_.identity()) {
-    sensor_.apply(*img, sensed_);
+  if (sensor_.noisy()) {
+    sensor_.addNoise(*img, sensed_);
     img = &sensed_;
+  }
+  if (bayer != BayerPattern::None) {
+    demosaic(*img, colour_, bayer);
+    img = &colour_;
+  }
+  if (s_.camera.noise.jpeg_quality > 0) {
+    sensor_.compress(*img, compressed_);
+    img = &compressed_;
   }
   if (apart) {
     rectification_.apply(*img, rectified_);

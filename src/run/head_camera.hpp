@@ -83,10 +83,17 @@ class HeadCamera {
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
   LensThenRectification lens_then_rectification_;  // both as one remap, when no JPEG lies between them
-  cv::Mat distorted_, exposed_, sensed_, rectified_;  // the image through the lens, exposure, the sensor, then rectified
+  // With a Bayer sensor (camera.bayer), its samples taken straight through
+  // the lens (then the rectification, unless JPEG lies between them); empty
+  // for a pinhole: the render's own pixels are sampled.
+  MosaicRemap sampling_;
+  // The image through the lens, as samples, exposed, with the sensor's noise,
+  // demosaiced, compressed, then rectified.
+  cv::Mat distorted_, raw_, exposed_, sensed_, colour_, compressed_, rectified_;
   // Through the lens and back with the believed calibration; `img` is
   // replaced by what the detector sees.
   void throughTheLens(const cv::Mat*& img, StageTimes& st);
+  bool separateLens() const;  // JPEG between the lens and the rectification: two remaps
   ArucoPerception aruco_;
   IdealPerception ideal_;
   SensorNoise sensor_;  // the sensor's noise and the transport's JPEG (with JPEG, between the lens and the rectification)

@@ -146,6 +146,7 @@ void visitCamera(A& c, CameraConfig& cam) {
     n.number("gain_e_per_dn", cam.noise.gain_e_per_dn, between(0, 1e6, "0 (no shot noise) or up to 1e6 e-/DN"));
     n.integer("jpeg_quality", cam.noise.jpeg_quality, between(0, 100, "0 (raw) or 1..100"));
   });
+  c.choice("bayer", cam.bayer);
   c.vector("mount_offset_m", cam.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
   c.vector("mount_offset_deg", cam.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
   c.number("auto_exposure_target_dn", cam.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));

@@ -1,8 +1,8 @@
 // The perception rig through the camera's effects (issue 17), each alone: pose
 // error (median, p95) of both markers over 50 poses each, and the detection
 // rate, as a function of the effect's level; the level where detection
-// starts to fail (below 99 %).  Noise, JPEG, exposure, light, motion blur,
-// lens distortion.
+// starts to fail (below 99 %).  Noise (on three samples per pixel and on a
+// Bayer mosaic), JPEG, exposure, light, motion blur, lens distortion.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include "marker_rig.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/bayer.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/sensor.hpp"
 
@@ -94,6 +95,35 @@ TEST(CameraEffects, ReadNoiseSweep) {
     if (fails_at < 0 && l.rate < kDetectionRateFloor) fails_at = read;
   }
   std::printf("detection below 99 %% from read noise %.0f DN\n", fails_at);
+  EXPECT_GT(fails_at, 2.0) << "the sweep should reach the level where detection fails";
+}
+
+TEST(CameraEffects, BayerReadNoiseSweep) {
+  // A Bayer sensor (rggb; camera.bayer): one sample per pixel, the noise on
+  // it (read noise as above, with 25 e-/DN of shot noise), demosaiced
+  // (bilinear).  The p95 is not held to kP95TranslationShare: the mosaic
+  // samples each colour at a quarter or a half of the pixels, and the
+  // demosaiced edges of the small, far markers cost the p95 (measured 1.28 %
+  // at 0 DN against 0.69 % with three samples per pixel; medians 0.065 %
+  // against 0.014 %): the resolution a single-chip camera really has.
+  MarkerRig rig;
+  double fails_at = -1;
+  for (double read : {0.0, 2.0, 8.0, 16.0, 32.0}) {
+    SensorNoise noise({read, 25.0, 0}, 3);
+    cv::Mat raw, noisy;
+    const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) {
+      mosaic(in, raw, BayerPattern::RGGB);
+      noise.apply(raw, noisy);
+      demosaic(noisy, out, BayerPattern::RGGB);
+    });
+    print("Bayer, read DN", read, l);
+    if (read <= 2.0) {
+      EXPECT_LE(l.t_median, kMedianTranslationShare) << read;
+      EXPECT_GE(l.rate, kDetectionRateFloor) << read;
+    }
+    if (fails_at < 0 && l.rate < kDetectionRateFloor) fails_at = read;
+  }
+  std::printf("Bayer: detection below 99 %% from read noise %.0f DN\n", fails_at);
   EXPECT_GT(fails_at, 2.0) << "the sweep should reach the level where detection fails";
 }
 

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "reemvs/core/pose.hpp"
+#include "reemvs/perception/bayer.hpp"
 #include "reemvs/sim/camera.hpp"
 
 namespace reemvs {
@@ -32,6 +33,8 @@ class LensDistortion {
   Vec2 distortPixel(const Vec2& p) const;
   // For each distorted pixel, its source in the ideal image (CV_32FC2; empty when identity).
   const cv::Mat& sourceMap() const { return source_; }
+  // The same remap straight onto a Bayer mosaic (bayer.hpp; empty when identity).
+  MosaicRemap mosaicRemap(BayerPattern p) const;
 
  private:
   CameraIntrinsics K_;
@@ -67,6 +70,8 @@ class LensThenRectification {
   LensThenRectification(const LensDistortion& lens, const Rectification& rectification);
   bool identity() const { return map1_.empty(); }
   void apply(const cv::Mat& ideal, cv::Mat& rectified) const;
+  // The same remap straight onto a Bayer mosaic (bayer.hpp; empty when identity).
+  MosaicRemap mosaicRemap(BayerPattern p) const;
 
  private:
   cv::Mat map1_, map2_;  // fixed-point

@@ -41,8 +41,13 @@ class SensorNoise {
   SensorNoise(const SensorNoiseParams& p, std::uint64_t seed);
   // No noise and no JPEG: the image passes untouched.
   bool identity() const { return !noisy_ && p_.jpeg_quality <= 0; }
-  // in: 8-bit image (any channels, continuous or not); out: same size and type.
+  bool noisy() const { return noisy_; }
+  // in: 8-bit image (any channels, continuous or not, a Bayer mosaic
+  // included: bayer.hpp); out: same size and type.  The noise, then JPEG.
   void apply(const cv::Mat& in, cv::Mat& out);
+  // The two apart (a Bayer camera demosaics between them): read and shot noise only; JPEG only.
+  void addNoise(const cv::Mat& in, cv::Mat& out);
+  void compress(const cv::Mat& in, cv::Mat& out);
 
  private:
   SensorNoiseParams p_;

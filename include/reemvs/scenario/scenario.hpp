@@ -41,6 +41,9 @@ struct CameraConfig {
   RenderFlags render{};
   DistortionCoeffs distortion = DistortionCoeffs::Zero();  // the lens (k1, k2, p1, p2, k3); zero: a pinhole
   SensorNoiseParams noise{};  // read and shot noise, JPEG transport; zero: an ideal sensor
+  // The sensor's colour filter: one sample per pixel through this Bayer tile,
+  // the noise on the samples, then demosaiced; none: three samples per pixel.
+  BayerPattern bayer = BayerPattern::None;
   // The true camera's mounting against the kinematic model's, in the optical
   // frame (x right, y down, z forward): the robot believes the model's.
   Vec3 mount_offset_m = Vec3::Zero();
