@@ -354,8 +354,8 @@ TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
 }
 
 // --- a camera that behaves like a real one (issue 17) --------------------------
-// realistic_camera: sensor noise, JPEG 80, a barrel lens, calibration errors
-// and a mounting offset; measured 26.2 s, 1.8 mm / 0.24 deg.
+// realistic_camera: sensor noise on a Bayer mosaic, JPEG 80, a barrel lens,
+// calibration errors and a mounting offset; measured 26.3 s, 1.9 mm / 0.26 deg.
 TEST(Regression, RealisticCameraConverges) {
   const RunRecord x = run("realistic_camera");
   EXPECT_TRUE(converged(x)) << x.r.message << " " << num(x, "final_true_error_t_m") << " m "
