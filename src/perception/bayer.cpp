@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "reemvs/perception/sensor.hpp"
+
 namespace reemvs {
 
 namespace {
@@ -94,7 +96,7 @@ MosaicRemap::MosaicRemap(const cv::Mat& map1, const cv::Mat& map2, cv::Size sour
   }
 }
 
-void MosaicRemap::apply(const cv::Mat& bgr, cv::Mat& raw) const {
+void MosaicRemap::apply(const cv::Mat& bgr, cv::Mat& raw, const NoiseFrame* noise) const {
   if (bgr.type() != CV_8UC3 || bgr.size() != source_ || !bgr.isContinuous())
     throw std::invalid_argument("MosaicRemap: a continuous 8-bit BGR image of the map's source size");
   raw.create(size_, CV_8UC1);
@@ -106,10 +108,12 @@ void MosaicRemap::apply(const cv::Mat& bgr, cv::Mat& raw) const {
       std::uint8_t* out = raw.ptr<std::uint8_t>(r);
       const std::int32_t* off = offset_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
       const std::uint16_t* fr = frac_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(w);
-      for (int c = 0; c < w; ++c) {
+      const auto sample = [&](int c) {
         const std::uint8_t* a = src + off[c];
-        out[c] = bilinear(a[0], a[3], a[step], a[step + 3], fr[c] & 31, fr[c] >> 5);
-      }
+        return bilinear(a[0], a[3], a[step], a[step + 3], fr[c] & 31, fr[c] >> 5);
+      };
+      for (int c = 0; c < w; ++c) out[c] = sample(c);
+      if (noise) noise->addToRow(out, out, w, r);  // while the row is in the cache
     }
   });
   // Next to the border, a tap outside the source reads black.
@@ -123,7 +127,8 @@ void MosaicRemap::apply(const cv::Mat& bgr, cv::Mat& raw) const {
       return x >= 0 && y >= 0 && x < source_.width && y < source_.height ? bgr.ptr<std::uint8_t>(y)[3 * x + ch] : 0;
     };
     const int x0 = xy[0], y0 = xy[1];
-    raw.ptr<std::uint8_t>(r)[c] = bilinear(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1), f & 31, f >> 5);
+    const std::uint8_t v = bilinear(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1), f & 31, f >> 5);
+    raw.ptr<std::uint8_t>(r)[c] = noise ? noise->add(v, noise->row(r)[c]) : v;
   }
 }
 

@@ -45,41 +45,45 @@ void SensorNoise::compress(const cv::Mat& in, cv::Mat& out) {
   cv::imdecode(jpeg_, cv::IMREAD_UNCHANGED, &out);
 }
 
+NoiseFrame SensorNoise::frame(int rows, int row_bytes) {
+  if (!noisy_) throw std::logic_error("SensorNoise::frame: no noise to draw");
+  const std::size_t rb = static_cast<std::size_t>(row_bytes);
+  const std::size_t bytes = rb * static_cast<std::size_t>(rows);
+  // This frame's window of the table: one contiguous run when it fits; row
+  // r starts r rows into it (wrapping only for an image larger than the table).
+  const std::size_t start = bytes < kTableSize ? static_cast<std::size_t>(rng_.next() % (kTableSize - bytes)) : 0;
+  return {table_.data(), start, rb, kTableSize - rb + 1, sigma_q_.data(), shift_};
+}
+
+void NoiseFrame::addToRow(const std::uint8_t* in, std::uint8_t* out, int n, int r) const {
+  const std::int16_t* g = row(r);
+  const std::int32_t half = std::int32_t{1} << (shift - 1);
+  // In blocks, two passes each, so that the second vectorises: sigma(v)
+  // looked up, then v + sigma g rounded and clipped, in integers (add()'s rule).
+  constexpr int kBlock = 1024;
+  std::int16_t sig[kBlock];
+  for (int b = 0; b < n; b += kBlock) {
+    const int m = std::min(kBlock, n - b);
+    for (int i = 0; i < m; ++i) sig[i] = sigma[in[b + i]];
+    for (int i = 0; i < m; ++i) {
+      const std::int32_t noisy = in[b + i] + ((std::int32_t{sig[i]} * g[b + i] + half) >> shift);
+      out[b + i] = static_cast<std::uint8_t>(std::min(std::max(noisy, 0), 255));
+    }
+  }
+}
+
 void SensorNoise::addNoise(const cv::Mat& in, cv::Mat& out) {
   if (in.depth() != CV_8U) throw std::invalid_argument("SensorNoise: 8-bit images only");
   if (!noisy_) {
     in.copyTo(out);
-  } else {
-    out.create(in.size(), in.type());
-    const int row_bytes = in.cols * in.channels();
-    const std::size_t rb = static_cast<std::size_t>(row_bytes);
-    const std::size_t bytes = rb * static_cast<std::size_t>(in.rows);
-    // This frame's window of the table: one contiguous run when it fits; row
-    // r starts r rows into it (wrapping only for an image larger than the table).
-    const std::size_t start = bytes < kTableSize ? static_cast<std::size_t>(rng_.next() % (kTableSize - bytes)) : 0;
-    const std::size_t wrap = kTableSize - rb + 1;
-    const int shift = shift_;
-    const std::int32_t half = std::int32_t{1} << (shift - 1);
-    cv::parallel_for_(cv::Range(0, in.rows), [&](const cv::Range& rows) {
-      constexpr int kBlock = 1024;
-      std::int16_t sig[kBlock];
-      for (int r = rows.start; r < rows.end; ++r) {
-        const unsigned char* src = in.ptr<unsigned char>(r);
-        unsigned char* dst = out.ptr<unsigned char>(r);
-        const std::int16_t* g = table_.data() + (start + static_cast<std::size_t>(r) * rb) % wrap;
-        // In blocks, two passes each, so that the second vectorises: sigma(v)
-        // looked up, then v + sigma g rounded and clipped, in integers.
-        for (int b = 0; b < row_bytes; b += kBlock) {
-          const int n = std::min(kBlock, row_bytes - b);
-          for (int i = 0; i < n; ++i) sig[i] = sigma_q_[src[b + i]];
-          for (int i = 0; i < n; ++i) {
-            const std::int32_t noisy = src[b + i] + ((std::int32_t{sig[i]} * g[b + i] + half) >> shift);
-            dst[b + i] = static_cast<unsigned char>(std::min(std::max(noisy, 0), 255));
-          }
-        }
-      }
-    });
+    return;
   }
+  out.create(in.size(), in.type());
+  const int row_bytes = in.cols * in.channels();
+  const NoiseFrame f = frame(in.rows, row_bytes);
+  cv::parallel_for_(cv::Range(0, in.rows), [&](const cv::Range& rows) {
+    for (int r = rows.start; r < rows.end; ++r) f.addToRow(in.ptr<std::uint8_t>(r), out.ptr<std::uint8_t>(r), row_bytes, r);
+  });
 }
 
 double autoExpose(const cv::Mat& in, cv::Mat& out, double target_dn) {

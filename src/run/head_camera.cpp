@@ -164,7 +164,13 @@ void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
     return;
   const auto t0 = Clock::now();
   const bool apart = separateLens();
-  if (bayer != BayerPattern::None) {
+  // A Bayer sensor through a lens, fixed exposure: the samples and their noise in one pass.
+  const bool noise_on_sampling = bayer != BayerPattern::None && !sampling_.empty() && ae_target <= 0 && sensor_.noisy();
+  if (noise_on_sampling) {
+    const NoiseFrame noise = sensor_.frame(img->rows, img->cols);  // the mosaic: the render's size, one byte a pixel
+    sampling_.apply(*img, sensed_, &noise);
+    img = &sensed_;
+  } else if (bayer != BayerPattern::None) {
     if (sampling_.empty())
       mosaic(*img, raw_, bayer);
     else
@@ -181,7 +187,7 @@ void HeadCamera::throughTheLens(const cv::Mat*& img, StageTimes& st) {
     autoExpose(*img, exposed_, ae_target);
     img = &exposed_;
   }
-  if (sensor_.noisy()) {
+  if (sensor_.noisy() && !noise_on_sampling) {
     sensor_.addNoise(*img, sensed_);
     img = &sensed_;
   }

@@ -2,7 +2,8 @@
 // its tile says, demosaicing gives a flat colour back, and the remap straight
 // onto the mosaic equals cv::remap followed by the mosaic, to the bit, for a
 // lens, a lens rectified with a wrong calibration, and a map that leaves the
-// source.
+// source; with the noise added as the samples are made, it equals the noise
+// added to the mosaic.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -11,6 +12,7 @@
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/bayer.hpp"
 #include "reemvs/perception/lens.hpp"
+#include "reemvs/perception/sensor.hpp"
 
 using namespace reemvs;
 
@@ -104,6 +106,25 @@ TEST(Bayer, RemapOntoTheMosaicEqualsRemapThenMosaic) {
     for (int c = 0; c < K.width; ++c) shift.at<cv::Vec2f>(r, c) = cv::Vec2f(c - 3.4f, r + 2.7f);
   cv::convertMaps(shift, cv::noArray(), m1, m2, CV_16SC2);
   expectRemapOntoMosaicExact(m1, m2, img);
+}
+
+TEST(Bayer, NoiseAddedAsTheSamplesAreMadeEqualsNoiseOnTheMosaic) {
+  // The head camera's one pass (samples and noise together) against the
+  // remap onto the mosaic, then SensorNoise on it: the same image, frame after
+  // frame, from two sensors of the same seed.
+  const CameraIntrinsics K = headCamera();
+  const cv::Mat img = texture(K.width, K.height);
+  const MosaicRemap sampling = LensDistortion(K, barrel()).mosaicRemap(BayerPattern::GRBG);
+  SensorNoise together({2.0, 25.0, 0}, 7), apart({2.0, 25.0, 0}, 7);
+  for (int frame = 0; frame < 3; ++frame) {
+    cv::Mat one_pass, raw, two_passes;
+    const NoiseFrame noise = together.frame(K.height, K.width);
+    sampling.apply(img, one_pass, &noise);
+    sampling.apply(img, raw);
+    apart.addNoise(raw, two_passes);
+    EXPECT_EQ(cv::countNonZero(one_pass != two_passes), 0) << frame;
+    EXPECT_GT(cv::norm(one_pass, raw, cv::NORM_L1), 0.5 * K.width * K.height) << "the noise should be there";
+  }
 }
 
 TEST(Bayer, PinholeLensHasNoMosaicRemapAndBadInputIsRefused) {

@@ -9,7 +9,8 @@
 //
 // With the lens and the rectification as one remap (lens.hpp), MosaicRemap
 // interpolates straight onto the mosaic: one channel per pixel instead of
-// three, equal to the bit to cv::remap followed by mosaic().
+// three, equal to the bit to cv::remap followed by mosaic(), and adds the
+// sensor's noise to each sample as it makes it.
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -17,6 +18,8 @@
 #include "reemvs/core/enum_names.hpp"
 
 namespace reemvs {
+
+struct NoiseFrame;  // sensor.hpp
 
 // The 2 x 2 tile, its top row then its bottom row, from the image's top-left pixel.
 enum class BayerPattern { None, RGGB, BGGR, GRBG, GBRG };
@@ -46,8 +49,10 @@ class MosaicRemap {
   // map1, map2: cv::convertMaps(..., CV_16SC2) of a map into a source image of `source` size.
   MosaicRemap(const cv::Mat& map1, const cv::Mat& map2, cv::Size source, BayerPattern p);
   bool empty() const { return offset_.empty(); }
-  // bgr: 8-bit, 3 channels, of the source's size; raw: 8-bit, 1 channel, the map's size.
-  void apply(const cv::Mat& bgr, cv::Mat& raw) const;
+  // bgr: 8-bit, 3 channels, of the source's size; raw: 8-bit, 1 channel, the
+  // map's size.  With `noise`, each sample gets the sensor's noise as it is
+  // made (SensorNoise::addNoise on the mosaic gives the same image, one pass fewer).
+  void apply(const cv::Mat& bgr, cv::Mat& raw, const NoiseFrame* noise = nullptr) const;
 
  private:
   cv::Size source_, size_;

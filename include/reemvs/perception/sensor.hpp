@@ -35,6 +35,23 @@ struct SensorNoiseParams {
   int jpeg_quality = 0;        // 1..100: JPEG at this quality; 0: raw
 };
 
+// One frame's noise as SensorNoise::addNoise draws it, for a pass that makes
+// the frame's samples itself (MosaicRemap, bayer.hpp): the noise of sample
+// (row, byte b of the row) is add(v, row(r)[b]).
+struct NoiseFrame {
+  const std::int16_t* table;  // the standard normals
+  std::size_t start, row_bytes, wrap;
+  const std::int16_t* sigma;  // sigma(v), fixed point
+  int shift;                  // fraction bits of sigma g
+  const std::int16_t* row(int r) const { return table + (start + static_cast<std::size_t>(r) * row_bytes) % wrap; }
+  std::uint8_t add(int v, std::int16_t g) const {
+    const std::int32_t noisy = v + ((std::int32_t{sigma[v]} * g + (std::int32_t{1} << (shift - 1))) >> shift);
+    return static_cast<std::uint8_t>(noisy < 0 ? 0 : noisy > 255 ? 255 : noisy);
+  }
+  // add() over the first n bytes of row r (in may be out), vectorised.
+  void addToRow(const std::uint8_t* in, std::uint8_t* out, int n, int r) const;
+};
+
 class SensorNoise {
  public:
   static constexpr std::size_t kTableSize = std::size_t{1} << 21;
@@ -48,6 +65,9 @@ class SensorNoise {
   // The two apart (a Bayer camera demosaics between them): read and shot noise only; JPEG only.
   void addNoise(const cv::Mat& in, cv::Mat& out);
   void compress(const cv::Mat& in, cv::Mat& out);
+  // The next frame's noise for an image of rows x row_bytes (what addNoise
+  // would draw for it: the same values, the same seeded stream); noisy() only.
+  NoiseFrame frame(int rows, int row_bytes);
 
  private:
   SensorNoiseParams p_;
