@@ -88,8 +88,10 @@ perception:
     max_incidence_deg: 78          # 0 < deg <= 90; seen further from its normal: missing (ArUco's limit on the rig)
     min_width_px: 12               # 0..1000 px; foreshortened width below this: missing (ArUco's limit on the rig)
     missed_bands: []               # where ArUco misses a marker in this scene although the rules above pass it:
-                                   # [{marker: ID, from_deg: A, to_deg: B}] (incidence in [A, B)), as measured by
-                                   # reemvs calibrate-ideal on recorded runs; at most 1000
+                                   # [{marker: ID, from_deg: A, to_deg: B, angle: incidence}] (the view's angle in
+                                   # [A, B)); angle: incidence (default), along_x or along_y (the slant within the
+                                   # marker's x-z or y-z plane), as measured by reemvs calibrate-ideal on recorded
+                                   # runs; at most 1000
 
 encoders:
   bias: {}                         # rad by joint name, |bias| <= 0.5, e.g. {arm_right_1: 0.05}

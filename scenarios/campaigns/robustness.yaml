@@ -10,15 +10,18 @@ seed: 16
 draws: 60
 run_timeout_s: 600
 # Ideal perception calibrated against ArUco on this scene (used with
-# --perception ideal; ArUco runs ignore it): the hand plate is missed at 56-60
-# deg of incidence, where ArUco found it in fewer than half of 7,990 recorded
-# states of other draws of this campaign (seed 1621, both perceptions):
+# --perception ideal; ArUco runs ignore it): the hand plate is missed while
+# its view slants 41-45 deg within the plate's y-z plane (angle: along_y),
+# where ArUco found it in fewer than half of 7,990 recorded states of other
+# draws of this campaign (seed 1621, both perceptions); the slant along y
+# agrees with ArUco on 98.1 % of those states, the incidence (a band at 56-60
+# deg) on 97.0 %:
 #   reemvs sweep scenarios/campaigns/robustness.yaml --seed 1621 --out CAL_A -j 2
 #   reemvs sweep scenarios/campaigns/robustness.yaml --seed 1621 --out CAL_I -j 2 --perception ideal \
 #       --set "perception.ideal.missed_bands=[]"
 #   reemvs calibrate-ideal CAL_A CAL_I
 set:
-  perception.ideal.missed_bands: [{marker: 582, from_deg: 56, to_deg: 60}]
+  perception.ideal.missed_bands: [{marker: 582, from_deg: 41, to_deg: 45, angle: along_y}]
 factors:
   can_on_table:                    # the lid centre on the 0.85 m counter (z kept from pregrasp)
     x: {uniform: [0.33, 0.43]}

@@ -229,17 +229,22 @@ struct CalibrateArgs {
 };
 
 // reemvs calibrate-ideal: ArUco's detection rate per marker and degree of
-// incidence on recorded states, the bands where it misses, the --set that applies them.
+// the view's angle on recorded states, the bands where it misses, the --set that applies them.
 int calibrateCommand(const CalibrateArgs& a) {
   const std::vector<std::filesystem::path> runs = reemvs::findRecordedRuns({a.dirs.begin(), a.dirs.end()});
   const reemvs::IdealCalibration c = reemvs::calibrateIdeal(runs, a.period_s);
   const nlohmann::json j = c.toJson();
   std::printf("%d runs, %d states every %g s\n", c.runs, c.states, a.period_s);
-  for (const auto& [id, rows] : j["markers"].items()) {
-    std::printf("marker %s: ArUco's detections / states ideal perception's rules pass, by degree of incidence\n ",
+  for (const auto& [id, angles] : j["markers"].items()) {
+    std::printf("marker %s: ArUco's detections / states ideal perception's rules pass, by degree of the view's angle\n",
                 id.c_str());
-    for (const auto& r : rows)
-      if (r["seen"] != r["total"]) std::printf(" %d:%d/%d", r["from_deg"].get<int>(), r["seen"].get<int>(), r["total"].get<int>());
+    for (const auto& [angle, counts] : angles.items()) {
+      std::printf("  %-9s (the bands agree with ArUco on %.1f %% of states):", angle.c_str(),
+                  100 * counts["agreement"].get<double>());
+      for (const auto& r : counts["bins"])
+        if (r["seen"] != r["total"]) std::printf(" %d:%d/%d", r["from_deg"].get<int>(), r["seen"].get<int>(), r["total"].get<int>());
+      std::printf("\n");
+    }
     std::printf("  (bins not listed: every state seen)\n");
   }
   std::printf("missed bands (rate below %.2f over at least %d states): %s\n", reemvs::IdealCalibration::kMissedBelowRate,

@@ -17,23 +17,52 @@
 
 namespace reemvs {
 
-void IdealCalibration::add(int marker, double incidence_deg, bool seen) {
-  std::vector<DetectionCount>& bins = by_marker[marker];
-  bins.resize(kBins);
-  DetectionCount& b = bins[static_cast<size_t>(std::clamp(static_cast<int>(incidence_deg), 0, kBins - 1))];
-  ++b.total;
-  b.seen += seen;
+void IdealCalibration::add(int marker, const Pose& cMx, bool seen) {
+  Counts& counts = by_marker[marker];
+  for (size_t k = 0; k < std::size(kAngles); ++k) {
+    std::vector<DetectionCount>& bins = counts[k];
+    bins.resize(kBins);
+    const int bin = std::clamp(static_cast<int>(viewAngleDeg(cMx, kAngles[k])), 0, kBins - 1);
+    DetectionCount& b = bins[static_cast<size_t>(bin)];
+    ++b.total;
+    b.seen += seen;
+  }
+}
+
+namespace {
+size_t angleIndex(ViewAngle a) {
+  return static_cast<size_t>(std::find(std::begin(IdealCalibration::kAngles), std::end(IdealCalibration::kAngles), a) -
+                             std::begin(IdealCalibration::kAngles));
+}
+bool missedBin(const DetectionCount& b) {
+  return b.total >= IdealCalibration::kMinStates && b.seen < IdealCalibration::kMissedBelowRate * b.total;
+}
+}  // namespace
+
+std::vector<MissedBand> IdealCalibration::bandsOf(int marker, ViewAngle a) const {
+  std::vector<MissedBand> out;
+  const std::vector<DetectionCount>& bins = by_marker.at(marker)[angleIndex(a)];
+  for (int i = 0; i < kBins; ++i) {
+    if (!missedBin(bins[static_cast<size_t>(i)])) continue;
+    if (!out.empty() && out.back().to_deg == i) out.back().to_deg = i + 1;
+    else out.push_back({marker, static_cast<double>(i), static_cast<double>(i + 1), a});
+  }
+  return out;
+}
+
+int IdealCalibration::agreement(int marker, ViewAngle a) const {
+  int n = 0;
+  for (const DetectionCount& b : by_marker.at(marker)[angleIndex(a)]) n += missedBin(b) ? b.total - b.seen : b.seen;
+  return n;
 }
 
 std::vector<MissedBand> IdealCalibration::missedBands() const {
   std::vector<MissedBand> out;
-  for (const auto& [id, bins] : by_marker) {
-    for (int i = 0; i < kBins; ++i) {
-      const DetectionCount& b = bins[static_cast<size_t>(i)];
-      if (b.total < kMinStates || b.seen >= kMissedBelowRate * b.total) continue;
-      if (!out.empty() && out.back().marker == id && out.back().to_deg == i) out.back().to_deg = i + 1;
-      else out.push_back({id, static_cast<double>(i), static_cast<double>(i + 1)});
-    }
+  for (const auto& entry : by_marker) {
+    ViewAngle best = kAngles[0];
+    for (const ViewAngle a : kAngles)
+      if (agreement(entry.first, a) > agreement(entry.first, best)) best = a;
+    for (const MissedBand& b : bandsOf(entry.first, best)) out.push_back(b);
   }
   return out;
 }
@@ -45,23 +74,28 @@ nlohmann::json IdealCalibration::toJson() const {
   j["bin_deg"] = 1;
   j["missed_below_rate"] = kMissedBelowRate;
   j["min_states"] = kMinStates;
-  for (const auto& [id, bins] : by_marker) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int i = 0; i < kBins; ++i) {
-      const DetectionCount& b = bins[static_cast<size_t>(i)];
-      if (b.total == 0) continue;
-      rows.push_back({{"from_deg", i}, {"seen", b.seen}, {"total", b.total}, {"rate", double(b.seen) / b.total}});
+  const std::vector<MissedBand> mb = missedBands();
+  for (const auto& [id, counts] : by_marker) {
+    nlohmann::json& marker = j["markers"][std::to_string(id)];
+    int total = 0;
+    for (const DetectionCount& b : counts[0]) total += b.total;
+    for (size_t k = 0; k < std::size(kAngles); ++k) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (int i = 0; i < kBins; ++i) {
+        const DetectionCount& b = counts[k][static_cast<size_t>(i)];
+        if (b.total == 0) continue;
+        rows.push_back({{"from_deg", i}, {"seen", b.seen}, {"total", b.total}, {"rate", double(b.seen) / b.total}});
+      }
+      marker[nameOf(kAngles[k])] = {{"bins", rows}, {"agreement", total ? double(agreement(id, kAngles[k])) / total : 1.0}};
     }
-    j["markers"][std::to_string(id)] = rows;
   }
   nlohmann::json bands = nlohmann::json::array();
   std::ostringstream snippet;
   snippet << "perception.ideal.missed_bands=[";
-  const std::vector<MissedBand> mb = missedBands();
   for (size_t k = 0; k < mb.size(); ++k) {
-    bands.push_back({{"marker", mb[k].marker}, {"from_deg", mb[k].from_deg}, {"to_deg", mb[k].to_deg}});
+    bands.push_back({{"marker", mb[k].marker}, {"from_deg", mb[k].from_deg}, {"to_deg", mb[k].to_deg}, {"angle", nameOf(mb[k].angle)}});
     snippet << (k ? ", " : "") << "{marker: " << mb[k].marker << ", from_deg: " << mb[k].from_deg
-            << ", to_deg: " << mb[k].to_deg << "}";
+            << ", to_deg: " << mb[k].to_deg << ", angle: " << nameOf(mb[k].angle) << "}";
   }
   snippet << "]";
   j["missed_bands"] = bands;
@@ -186,7 +220,7 @@ void calibrateRun(const ModelPtr& compiled, const Scenario& s, const std::filesy
         detectors[mk.detector].reset();
         ob = detectors[mk.detector].detect(*image, st.t);
       }
-      out.add(mk.spec.id, incidenceDeg(cMw * wMx), mk.on_hand ? ob->hand.detected : ob->object.detected);
+      out.add(mk.spec.id, cMw * wMx, mk.on_hand ? ob->hand.detected : ob->object.detected);
     }
     ++out.states;
   }

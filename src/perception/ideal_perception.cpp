@@ -31,9 +31,12 @@ IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet&
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
 bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx) {
+  for (const MissedBand& b : p.missed_bands) {
+    if (b.marker != id) continue;
+    const double a = viewAngleDeg(cMx, b.angle);
+    if (a >= b.from_deg && a < b.to_deg) return false;
+  }
   const double incidence = incidenceDeg(cMx);
-  for (const MissedBand& b : p.missed_bands)
-    if (b.marker == id && incidence >= b.from_deg && incidence < b.to_deg) return false;
   return incidence <= p.max_incidence_deg && projectedMarkerWidth(K, cMx, side) >= p.min_width_px &&
          borderMargin(projectMarkerCorners(K, cMx, side), K.width, K.height) >= 0.0;
 }

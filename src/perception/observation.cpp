@@ -11,6 +11,12 @@ double incidenceDeg(const Pose& cMx) {
   return std::acos(std::clamp(cMx.linear().col(2).dot(to_camera), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
+double viewAngleDeg(const Pose& cMx, ViewAngle a) {
+  if (a == ViewAngle::Incidence) return incidenceDeg(cMx);
+  const Vec3 v = cMx.linear().transpose() * -cMx.translation().normalized();  // to the camera, marker frame
+  return std::atan2(std::abs(a == ViewAngle::AlongX ? v.x() : v.y()), v.z()) * 180.0 / M_PI;
+}
+
 double borderMargin(const std::array<cv::Point2f, 4>& c, int width, int height) {
   double m = std::numeric_limits<double>::infinity();
   for (const auto& p : c) {

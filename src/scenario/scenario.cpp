@@ -178,6 +178,7 @@ void visitPerception(A& p, PerceptionConfig& pc) {
       b.number("from_deg", x.from_deg, between(0, 90, "0..90 deg"));
       b.number("to_deg", x.to_deg, between(0, 90, "0..90 deg"));
       b.require("to_deg", x.to_deg > x.from_deg, "to_deg must exceed from_deg", /*at_mapping=*/true);
+      b.choice("angle", x.angle);
     });
   });
 }

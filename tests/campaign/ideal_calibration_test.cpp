@@ -83,7 +83,7 @@ TEST(IdealCalibration, CountsArucosDetectionsOfTheRecordedStates) {
   EXPECT_EQ(c.states, 4);
   for (int id : {kObjectMarkerId, kHandMarkerId}) {
     int seen = 0, total = 0;
-    for (const DetectionCount& b : c.by_marker.at(id)) seen += b.seen, total += b.total;
+    for (const DetectionCount& b : c.by_marker.at(id)[0]) seen += b.seen, total += b.total;
     EXPECT_EQ(total, 4) << id;
     EXPECT_EQ(seen, 4) << id;
   }

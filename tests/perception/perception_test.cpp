@@ -353,6 +353,31 @@ TEST(IdealPerception, AMissedBandHidesItsMarkerInItsBandOnly) {
   }
 }
 
+// The view's angle along each marker axis: a tilt about the marker's x axis
+// slants the view within its y-z plane only, a tilt about y within x-z, a
+// diagonal tilt both alike, each by less than the incidence.
+TEST(ViewAngle, MeasuresTheSlantAlongEachAxis) {
+  constexpr double kDeg = M_PI / 180, kTolDeg = 1e-9;
+  const Pose about_x = facingPose(Vec3(0.0, 0.0, 0.5), 30 * kDeg, 0.0, 0.0);
+  EXPECT_NEAR(viewAngleDeg(about_x, ViewAngle::Incidence), 30.0, kTolDeg);
+  EXPECT_NEAR(viewAngleDeg(about_x, ViewAngle::AlongY), 30.0, kTolDeg);
+  EXPECT_NEAR(viewAngleDeg(about_x, ViewAngle::AlongX), 0.0, kTolDeg);
+  const Pose about_y = facingPose(Vec3(0.0, 0.0, 0.5), 30 * kDeg, M_PI / 2, 0.0);
+  EXPECT_NEAR(viewAngleDeg(about_y, ViewAngle::AlongX), 30.0, kTolDeg);
+  EXPECT_NEAR(viewAngleDeg(about_y, ViewAngle::AlongY), 0.0, kTolDeg);
+  const Pose diagonal = facingPose(Vec3(0.0, 0.0, 0.5), 40 * kDeg, M_PI / 4, 0.0);
+  const double along = std::atan(std::tan(40 * kDeg) / std::sqrt(2.0)) / kDeg;
+  EXPECT_NEAR(viewAngleDeg(diagonal, ViewAngle::Incidence), 40.0, kTolDeg);
+  EXPECT_NEAR(viewAngleDeg(diagonal, ViewAngle::AlongX), along, kTolDeg);
+  EXPECT_NEAR(viewAngleDeg(diagonal, ViewAngle::AlongY), along, kTolDeg);
+  // A band along y hides the tilt about x, not the same tilt about y.
+  MarkerRig rig;
+  IdealPerceptionParams p;
+  p.missed_bands = {{kHandMarkerId, 25.0, 35.0, ViewAngle::AlongY}};
+  EXPECT_FALSE(idealRulesPass(rig.intrinsics(), p, kHandMarkerId, rig.handSpec().side, about_x));
+  EXPECT_TRUE(idealRulesPass(rig.intrinsics(), p, kHandMarkerId, rig.handSpec().side, about_y));
+}
+
 // The search region is an optimisation only: on a moving sequence it is used,
 // and it finds what a whole-image search finds.
 TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {

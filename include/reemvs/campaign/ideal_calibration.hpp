@@ -5,21 +5,30 @@
 // (each distinct state once: kDistinctStateRad), and
 // for each marker that ideal perception's rules pass (in the image, within
 // the rig's incidence and size limits, not occluded) ArUco is asked whether it
-// finds it.  The rates, per marker and per degree of incidence, show where a
-// scene makes ArUco miss what the rig would find (the hand plate against the
-// palm behind it, its shading); the bins where ArUco finds the marker in
-// fewer than half the states become MissedBands, the scenario key
+// finds it.  The rates, per marker and per degree of the view's angle, show
+// where a scene makes ArUco miss what the rig would find (the hand plate
+// against the palm behind it, its shading); the bins where ArUco finds the
+// marker in fewer than half the states become MissedBands, the scenario key
 // perception.ideal.missed_bands, the same "detection rate below 0.5" by
-// which the rig's limits were chosen.
+// which the rig's limits were chosen.  The angle is counted three ways
+// (ViewAngle: the incidence, and its parts along the marker's x and y axes);
+// each marker's bands are those of the way whose bands agree with ArUco on
+// the most states (ties: the incidence).  Measured on the robustness
+// campaign's states: the hand plate's loss follows its slant along its y axis
+// (found below 39 deg, lost from 40.5 deg whatever the slant along x), not
+// the incidence (lost anywhere from 54 to 61 deg).
 //
 // The camera is rendered as the scenario renders it, without the camera
 // effects (noise, lens, blur: camera.*): those change ArUco, not the scene,
 // and campaigns that vary them measure with ArUco itself.
+#include <array>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <iterator>
 #include <vector>
 
+#include "reemvs/core/pose.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 
 namespace reemvs {
@@ -42,11 +51,19 @@ struct IdealCalibration {
   // stands still for seconds does not outweigh the runs that move.
   static constexpr double kDistinctStateRad = 0.002;
 
-  std::map<int, std::vector<DetectionCount>> by_marker;  // ArUco id -> kBins counts
+  static constexpr ViewAngle kAngles[] = {ViewAngle::Incidence, ViewAngle::AlongX, ViewAngle::AlongY};
+  using Counts = std::array<std::vector<DetectionCount>, std::size(kAngles)>;  // kBins counts per angle
+  std::map<int, Counts> by_marker;  // ArUco id -> counts
   int runs = 0, states = 0;
 
-  void add(int marker, double incidence_deg, bool seen);
-  // Adjacent bins with a rate below kMissedBelowRate (and kMinStates states), merged into bands.
+  // A state the rules pass, marker `marker` at cMx (optical frame), found or not.
+  void add(int marker, const Pose& cMx, bool seen);
+  // Adjacent bins of one angle with a rate below kMissedBelowRate (and
+  // kMinStates states), merged into bands.
+  std::vector<MissedBand> bandsOf(int marker, ViewAngle a) const;
+  // The states those bands and ArUco agree on (in a band and missed, or out of every band and found).
+  int agreement(int marker, ViewAngle a) const;
+  // Each marker's bands by the angle that agrees most.
   std::vector<MissedBand> missedBands() const;
   // Counts, rates and bands, with the scenario snippet that applies the bands.
   nlohmann::json toJson() const;

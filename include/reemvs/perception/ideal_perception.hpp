@@ -47,8 +47,9 @@ inline constexpr double kArucoMinWidthPx = 12.0;
 // states again (reemvs calibrate-ideal, include/reemvs/campaign/ideal_calibration.hpp).
 struct MissedBand {
   int marker = -1;       // ArUco id
-  double from_deg = 0.0;  // incidence in [from_deg, to_deg): missed
+  double from_deg = 0.0;  // the view's angle in [from_deg, to_deg): missed
   double to_deg = 0.0;
+  ViewAngle angle = ViewAngle::Incidence;  // how the angle is measured (observation.hpp)
 };
 
 struct IdealPerceptionParams {

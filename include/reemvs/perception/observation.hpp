@@ -76,6 +76,17 @@ struct Observations {
 // its centre: 0 face-on, 90 edge-on.
 double incidenceDeg(const Pose& cMx);
 
+// A view's angle as a missed band measures it (ideal_perception.hpp): the
+// incidence, or the line of sight's angle from the normal within the
+// marker's x-z plane (along_x: atan2(|v_x|, v_z), v the direction to the
+// camera in the marker's frame) or its y-z plane (along_y), the slant that
+// foreshortens the marker along that one axis.
+enum class ViewAngle { Incidence, AlongX, AlongY };
+inline constexpr EnumName<ViewAngle> kViewAngleNames[] = {
+    {ViewAngle::Incidence, "incidence"}, {ViewAngle::AlongX, "along_x"}, {ViewAngle::AlongY, "along_y"}};
+constexpr const auto& enumNames(ViewAngle) { return kViewAngleNames; }
+double viewAngleDeg(const Pose& cMx, ViewAngle a);
+
 // Smallest distance (px) of the corners to the image border; negative if outside.
 double borderMargin(const std::array<cv::Point2f, 4>& corners, int width, int height);
 
