@@ -348,6 +348,97 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
 
 Campaign loadCampaign(const std::filesystem::path& file) { return parseCampaign(readText(file), file); }
 
+namespace {
+
+// A key factor's value: the grid's for this cell, or drawn; its override and,
+// a number where the value reads as one, its recorded value.
+void drawKey(const Factor& f, const std::string* grid_value, Rng& rng, Draw& d) {
+  std::string v;
+  if (grid_value) {
+    v = *grid_value;
+  } else if (f.dist.kind == Distribution::Kind::Choice) {
+    v = f.dist.values[std::min(f.dist.values.size() - 1, static_cast<size_t>(rng.uniform() * f.dist.values.size()))];
+  } else {
+    v = numberText(sampleNumber(f.dist, rng));
+  }
+  d.overrides.push_back(f.name + "=" + v);
+  const YAML::Node y = YAML::Load(v);
+  if (y.IsScalar()) {
+    try {
+      d.values[f.name] = y.as<double>();
+    } catch (const YAML::Exception&) {
+      d.values[f.name] = y.Scalar();
+    }
+  } else {
+    d.values[f.name] = v;
+  }
+}
+
+void drawCanOnTable(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
+  Vec3 p = base.object_position;
+  double yaw = base.object_yaw_deg;
+  for (const auto& [part, dist] : f.parts) {
+    const double v = sampleNumber(dist, rng);
+    (part == "x" ? p.x() : part == "y" ? p.y() : yaw) = v;
+    d.values[f.name + "." + part] = v;
+  }
+  d.overrides.push_back("object.position=[" + numberText(p.x()) + ", " + numberText(p.y()) + ", " + numberText(p.z()) + "]");
+  d.overrides.push_back("object.yaw_deg=" + numberText(yaw));
+}
+
+void drawGoalTurn(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
+  // The goal turned about the object marker's z (the can's axis): oMm*' = Rz(theta) oMm*.
+  const double deg = sampleNumber(f.dist, rng);
+  const Mat3 Rz = Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()).toRotationMatrix();
+  const Pose g = base.goal();
+  const Vec3 t = Rz * g.translation();
+  const Eigen::Quaterniond q(Rz * g.linear());
+  d.overrides.push_back("goal.translation=[" + numberText(t.x()) + ", " + numberText(t.y()) + ", " + numberText(t.z()) + "]");
+  d.overrides.push_back("goal.quaternion_xyzw=[" + numberText(q.x()) + ", " + numberText(q.y()) + ", " +
+                        numberText(q.z()) + ", " + numberText(q.w()) + "]");
+  d.values[f.name] = deg;
+}
+
+// A joint map as a flow mapping, e.g. {arm_right_1: 0.1, arm_right_2: -0.05}.
+std::string flowMap(const std::vector<std::pair<std::string, double>>& entries) {
+  std::string map = "{";
+  for (const auto& [j, v] : entries) map += (map.size() > 1 ? ", " : "") + j + ": " + numberText(v);
+  return map + "}";
+}
+
+void drawStartPerturbation(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
+  std::map<std::string, double> q = f.around == "base"                       ? base.initial_q
+                                    : f.around == "initial_grasp_pose_step1" ? initialGraspPoseStep1()
+                                                                             : initialGraspPoseStep2();
+  for (const std::string& j : f.joints) {
+    const double delta = sampleNumber(f.dist, rng);
+    q[j] += delta;
+    d.values["start." + j] = delta;
+  }
+  d.overrides.push_back("initial_q=" + flowMap({q.begin(), q.end()}));
+}
+
+void drawEncoderBias(const Factor& f, Rng& rng, Draw& d) {
+  // `count` joints of the list, chosen without replacement, each with a drawn bias.
+  std::vector<std::string> pool = f.joints;
+  const size_t k = f.count > 0 ? static_cast<size_t>(f.count) : pool.size();
+  for (size_t a = 0; a < k; ++a) {
+    const size_t b = a + std::min(pool.size() - a - 1, static_cast<size_t>(rng.uniform() * (pool.size() - a)));
+    std::swap(pool[a], pool[b]);
+  }
+  std::map<std::string, double> bias;
+  for (size_t a = 0; a < k; ++a) bias[pool[a]] = sampleNumber(f.dist, rng);
+  std::vector<std::pair<std::string, double>> set;  // in the factor's order
+  for (const std::string& j : f.joints) {
+    const auto it = bias.find(j);
+    d.values["bias." + j] = it == bias.end() ? 0.0 : it->second;
+    if (it != bias.end()) set.emplace_back(j, it->second);
+  }
+  d.overrides.push_back("encoders.bias=" + flowMap(set));
+}
+
+}  // namespace
+
 std::vector<Draw> makeDraws(const Campaign& c) {
   // The grid: every combination of the grid factors' values, in factor order.
   std::vector<const Factor*> grids;
@@ -372,89 +463,18 @@ std::vector<Draw> makeDraws(const Campaign& c) {
       grid_value[*g] = (*g)->dist.values[cell % (*g)->dist.values.size()];
       cell /= (*g)->dist.values.size();
     }
+    // Every factor in the file's order, each from the draw's one stream.
     for (const Factor& f : c.factors) {
       switch (f.kind) {
         case Factor::Kind::Key: {
-          std::string v;
-          if (f.dist.kind == Distribution::Kind::Grid) {
-            v = grid_value[&f];
-          } else if (f.dist.kind == Distribution::Kind::Choice) {
-            v = f.dist.values[std::min(f.dist.values.size() - 1, static_cast<size_t>(rng.uniform() * f.dist.values.size()))];
-          } else {
-            v = numberText(sampleNumber(f.dist, rng));
-          }
-          d.overrides.push_back(f.name + "=" + v);
-          const YAML::Node y = YAML::Load(v);
-          if (y.IsScalar()) {
-            try {
-              d.values[f.name] = y.as<double>();
-            } catch (const YAML::Exception&) {
-              d.values[f.name] = y.Scalar();
-            }
-          } else {
-            d.values[f.name] = v;
-          }
+          const auto g = grid_value.find(&f);
+          drawKey(f, g == grid_value.end() ? nullptr : &g->second, rng, d);
           break;
         }
-        case Factor::Kind::CanOnTable: {
-          Vec3 p = base.object_position;
-          double yaw = base.object_yaw_deg;
-          for (const auto& [part, dist] : f.parts) {
-            const double v = sampleNumber(dist, rng);
-            (part == "x" ? p.x() : part == "y" ? p.y() : yaw) = v;
-            d.values[f.name + "." + part] = v;
-          }
-          d.overrides.push_back("object.position=[" + numberText(p.x()) + ", " + numberText(p.y()) + ", " + numberText(p.z()) + "]");
-          d.overrides.push_back("object.yaw_deg=" + numberText(yaw));
-          break;
-        }
-        case Factor::Kind::GoalTurn: {
-          // The goal turned about the object marker's z (the can's axis): oMm*' = Rz(theta) oMm*.
-          const double deg = sampleNumber(f.dist, rng);
-          const Mat3 Rz = Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()).toRotationMatrix();
-          const Pose g = base.goal();
-          const Vec3 t = Rz * g.translation();
-          const Eigen::Quaterniond q(Rz * g.linear());
-          d.overrides.push_back("goal.translation=[" + numberText(t.x()) + ", " + numberText(t.y()) + ", " + numberText(t.z()) + "]");
-          d.overrides.push_back("goal.quaternion_xyzw=[" + numberText(q.x()) + ", " + numberText(q.y()) + ", " +
-                                numberText(q.z()) + ", " + numberText(q.w()) + "]");
-          d.values[f.name] = deg;
-          break;
-        }
-        case Factor::Kind::StartPerturbation: {
-          const std::map<std::string, double> around = f.around == "base"                       ? base.initial_q
-                                                       : f.around == "initial_grasp_pose_step1" ? initialGraspPoseStep1()
-                                                                                                : initialGraspPoseStep2();
-          std::map<std::string, double> q = around;
-          for (const std::string& j : f.joints) {
-            const double delta = sampleNumber(f.dist, rng);
-            q[j] += delta;
-            d.values["start." + j] = delta;
-          }
-          std::string map = "{";
-          for (const auto& [j, v] : q) map += (map.size() > 1 ? ", " : "") + j + ": " + numberText(v);
-          d.overrides.push_back("initial_q=" + map + "}");
-          break;
-        }
-        case Factor::Kind::EncoderBias: {
-          // `count` joints of the list, chosen without replacement, each with a drawn bias.
-          std::vector<std::string> pool = f.joints;
-          const size_t k = f.count > 0 ? static_cast<size_t>(f.count) : pool.size();
-          for (size_t a = 0; a < k; ++a) {
-            const size_t b = a + std::min(pool.size() - a - 1, static_cast<size_t>(rng.uniform() * (pool.size() - a)));
-            std::swap(pool[a], pool[b]);
-          }
-          std::map<std::string, double> bias;
-          for (size_t a = 0; a < k; ++a) bias[pool[a]] = sampleNumber(f.dist, rng);
-          std::string map = "{";
-          for (const std::string& j : f.joints) {
-            const auto it = bias.find(j);
-            d.values["bias." + j] = it == bias.end() ? 0.0 : it->second;
-            if (it != bias.end()) map += (map.size() > 1 ? ", " : "") + j + ": " + numberText(it->second);
-          }
-          d.overrides.push_back("encoders.bias=" + map + "}");
-          break;
-        }
+        case Factor::Kind::CanOnTable: drawCanOnTable(f, base, rng, d); break;
+        case Factor::Kind::GoalTurn: drawGoalTurn(f, base, rng, d); break;
+        case Factor::Kind::StartPerturbation: drawStartPerturbation(f, base, rng, d); break;
+        case Factor::Kind::EncoderBias: drawEncoderBias(f, rng, d); break;
       }
     }
     out.push_back(std::move(d));
