@@ -166,6 +166,53 @@ static nlohmann::ordered_json perFactorBins(const nlohmann::json& c, const std::
   return per;
 }
 
+// The summary as the table `reemvs report` prints, from its JSON alone.
+static std::string summaryTable(const nlohmann::ordered_json& s) {
+  const int finished = s["finished"].get<int>(), successes = s["successes"].get<int>(), missing = s["missing"].get<int>();
+  std::ostringstream t;
+  char line[256];
+  std::snprintf(line, sizeof line, "campaign %s: %d of %zu runs finished", s["campaign"].get<std::string>().c_str(), finished,
+                s["runs"].get<size_t>());
+  t << line;
+  if (missing) t << " (" << missing << " missing: not run yet, or still running)";
+  t << "\n";
+  std::snprintf(line, sizeof line, "success %d / %d = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes, finished,
+                finished ? 100.0 * successes / finished : 0.0, 100 * s["success_rate_wilson95"][0].get<double>(),
+                100 * s["success_rate_wilson95"][1].get<double>());
+  t << line << "  success: " << s["success_definition"].get<std::string>() << "\n";
+  t << "by outcome:";
+  for (const auto& n : kOutcomeNames)
+    if (const int k = s["by_outcome"][n.name].get<int>()) t << "  " << n.name << " " << k;
+  t << "\n";
+  const nlohmann::ordered_json &ttc = s["time_to_converge_s"], &et = s["final_true_error_t_m"], &er = s["final_true_error_r_rad"];
+  if (ttc["n"].get<size_t>() > 0) {
+    std::snprintf(line, sizeof line, "time to converge: median %.2f s, p95 %.2f s (%zu converged runs)\n",
+                  ttc["median"].get<double>(), ttc["p95"].get<double>(), ttc["n"].get<size_t>());
+    t << line;
+  }
+  if (!et["median"].is_null()) {
+    std::snprintf(line, sizeof line, "true final error: median %.2f mm / %.3f deg, p95 %.2f mm / %.3f deg\n",
+                  1e3 * et["median"].get<double>(), er["median"].get<double>() * 180 / M_PI, 1e3 * et["p95"].get<double>(),
+                  er["p95"].get<double>() * 180 / M_PI);
+    t << line;
+  }
+  t << "success rate per factor bin (successes / finished runs):\n";
+  for (const auto& [k, bins] : s["per_factor"].items()) {
+    t << "  " << k << ":";
+    for (const auto& b : bins) {
+      if (b.contains("value"))
+        std::snprintf(line, sizeof line, "  %s %d/%d", b["value"].get<std::string>().c_str(), b["successes"].get<int>(),
+                      b["runs"].get<int>());
+      else
+        std::snprintf(line, sizeof line, "  [%.4g, %.4g] %d/%d", b["lo"].get<double>(), b["hi"].get<double>(),
+                      b["successes"].get<int>(), b["runs"].get<int>());
+      t << line;
+    }
+    t << "\n";
+  }
+  return t.str();
+}
+
 CampaignReport reportCampaign(const std::filesystem::path& dir) {
   const nlohmann::json c = readJson(dir / "campaign.json");
   if (!c.is_object() || !c.contains("runs"))
@@ -232,48 +279,8 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   s["run_wall_time_s"] = {{"sum", wall}, {"setup_sum", setup}, {"setup_share", wall > 0 ? setup / wall : 0.0}};
 
   s["per_factor"] = perFactorBins(c, records, columns);
-  const nlohmann::ordered_json& per = s["per_factor"];
 
-  std::ostringstream t;
-  char line[256];
-  std::snprintf(line, sizeof line, "campaign %s: %d of %zu runs finished", c["name"].get<std::string>().c_str(), finished,
-                c["runs"].size());
-  t << line;
-  if (counts[Outcome::Missing]) t << " (" << counts[Outcome::Missing] << " missing: not run yet, or still running)";
-  t << "\n";
-  std::snprintf(line, sizeof line, "success %d / %d = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes, finished,
-                finished ? 100.0 * successes / finished : 0.0, 100 * lo, 100 * hi);
-  t << line << "  success: " << successDefinition(crit) << "\n";
-  t << "by outcome:";
-  for (const auto& n : kOutcomeNames)
-    if (counts[n.value]) t << "  " << n.name << " " << counts[n.value];
-  t << "\n";
-  if (!ttc.empty()) {
-    std::snprintf(line, sizeof line, "time to converge: median %.2f s, p95 %.2f s (%zu converged runs)\n",
-                  quantile(ttc, 0.5), quantile(ttc, 0.95), ttc.size());
-    t << line;
-  }
-  if (!err_t.empty()) {
-    std::snprintf(line, sizeof line, "true final error: median %.2f mm / %.3f deg, p95 %.2f mm / %.3f deg\n",
-                  1e3 * quantile(err_t, 0.5), quantile(err_r, 0.5) * 180 / M_PI, 1e3 * quantile(err_t, 0.95),
-                  quantile(err_r, 0.95) * 180 / M_PI);
-    t << line;
-  }
-  t << "success rate per factor bin (successes / finished runs):\n";
-  for (const auto& [k, bins] : per.items()) {
-    t << "  " << k << ":";
-    for (const auto& b : bins) {
-      if (b.contains("value"))
-        std::snprintf(line, sizeof line, "  %s %d/%d", b["value"].get<std::string>().c_str(), b["successes"].get<int>(),
-                      b["runs"].get<int>());
-      else
-        std::snprintf(line, sizeof line, "  [%.4g, %.4g] %d/%d", b["lo"].get<double>(), b["hi"].get<double>(),
-                      b["successes"].get<int>(), b["runs"].get<int>());
-      t << line;
-    }
-    t << "\n";
-  }
-  return {s, csv.str(), t.str()};
+  return {s, csv.str(), summaryTable(s)};
 }
 
 CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::filesystem::path& b) {
