@@ -137,13 +137,14 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
     const Pose wMm = world.siteWorldPose(hand_site_), wMo = world.siteWorldPose(object_site_);
     // Ideal perception's cost (the occlusion rays, mostly) counts as detection.
     const auto t1 = Clock::now();
-    Occlusion hidden;
+    hidden_.hand.assign(s_.perception.ideal.occlusion ? hand_occlusion_.size() : 0, false);  // no allocation after the first frame
+    hidden_.object = false;
     if (s_.perception.ideal.occlusion) {
       for (size_t i = 0; i < hand_occlusion_.size(); ++i)
-        hidden.hand.push_back(hand_occlusion_[i].hidden(m_, world.data(), wMc.translation(), wMm * hand_set_.members[i].mMx));
-      hidden.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
+        hidden_.hand[i] = hand_occlusion_[i].hidden(m_, world.data(), wMc.translation(), wMm * hand_set_.members[i].mMx);
+      hidden_.object = object_occlusion_.hidden(m_, world.data(), wMc.translation(), wMo);
     }
-    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden);
+    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden_);
     st.detection += since(t1);
   }
   maskHidden(last_.observations, stamp);

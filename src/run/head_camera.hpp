@@ -99,6 +99,7 @@ class HeadCamera {
   SensorNoise sensor_;  // the sensor's noise and the transport's JPEG (with JPEG, between the lens and the rectification)
   std::vector<OcclusionTest> hand_occlusion_;  // one per member of the hand's set
   OcclusionTest object_occlusion_;
+  Occlusion hidden_;  // this frame's occlusion decisions (ideal perception)
   // Frames waiting for their latency: due step, capture time, observations
   // (made at capture, or when due from the camera thread's image).
   struct Pending {
