@@ -92,6 +92,10 @@ perception:
                                    # [A, B)); angle: incidence (default), along_x or along_y (the slant within the
                                    # marker's x-z or y-z plane), as measured by reemvs calibrate-ideal on recorded
                                    # runs; at most 1000
+    aruco_bands: []                # the same kind of bands, where ArUco decides: a marker in one (that the other
+                                   # rules pass, nothing hides) is decided by ArUco on a frame rendered for it, and
+                                   # the missed bands do not apply there; calibrate-ideal prints them (ArUco's rate
+                                   # below 0.95); at most 1000
 
 encoders:
   bias: {}                         # rad by joint name, |bias| <= 0.5, e.g. {arm_right_1: 0.05}

@@ -20,8 +20,14 @@ run_timeout_s: 600
 #   reemvs sweep scenarios/campaigns/robustness.yaml --seed 1621 --out CAL_I -j 2 --perception ideal \
 #       --set "perception.ideal.missed_bands=[]"
 #   reemvs calibrate-ideal CAL_A CAL_I
+# Where ArUco's rate there lies below 0.95 (the missed band's edges, and a
+# few bins of low slant where it misses one state in twelve to twenty),
+# ArUco decides on a frame rendered for it (aruco_bands: the campaign's
+# ideal runs then take 2.3 times pure ideal perception's time, and 0.4 times
+# ArUco's). For the rules alone: --set "perception.ideal.aruco_bands=[]".
 set:
   perception.ideal.missed_bands: [{marker: 582, from_deg: 41, to_deg: 45, angle: along_y}]
+  perception.ideal.aruco_bands: [{marker: 582, from_deg: 8, to_deg: 10, angle: along_y}, {marker: 582, from_deg: 13, to_deg: 15, angle: along_y}, {marker: 582, from_deg: 16, to_deg: 19, angle: along_y}, {marker: 582, from_deg: 39, to_deg: 45, angle: along_y}]
 factors:
   can_on_table:                    # the lid centre on the 0.85 m counter (z kept from pregrasp)
     x: {uniform: [0.33, 0.43]}

@@ -249,6 +249,8 @@ int calibrateCommand(const CalibrateArgs& a) {
   }
   std::printf("missed bands (rate below %.2f over at least %d states): %s\n", reemvs::IdealCalibration::kMissedBelowRate,
               reemvs::IdealCalibration::kMinStates, j["missed_bands"].empty() ? "none" : j["set"].get<std::string>().c_str());
+  std::printf("bands where ArUco decides (rate below %.2f): %s\n", reemvs::IdealCalibration::kArucoDecidesBelowRate,
+              j["aruco_bands"].empty() ? "none" : j["set_aruco_bands"].get<std::string>().c_str());
   if (!a.out.empty()) reemvs::writeFileAtomic(a.out, j.dump(2) + "\n");
   return 0;
 }

@@ -34,16 +34,15 @@ size_t angleIndex(ViewAngle a) {
   return static_cast<size_t>(std::find(std::begin(IdealCalibration::kAngles), std::end(IdealCalibration::kAngles), a) -
                              std::begin(IdealCalibration::kAngles));
 }
-bool missedBin(const DetectionCount& b) {
-  return b.total >= IdealCalibration::kMinStates && b.seen < IdealCalibration::kMissedBelowRate * b.total;
-}
+bool below(const DetectionCount& b, double rate) { return b.total >= IdealCalibration::kMinStates && b.seen < rate * b.total; }
+bool missedBin(const DetectionCount& b) { return below(b, IdealCalibration::kMissedBelowRate); }
 }  // namespace
 
-std::vector<MissedBand> IdealCalibration::bandsOf(int marker, ViewAngle a) const {
+std::vector<MissedBand> IdealCalibration::bandsOf(int marker, ViewAngle a, double below_rate) const {
   std::vector<MissedBand> out;
   const std::vector<DetectionCount>& bins = by_marker.at(marker)[angleIndex(a)];
   for (int i = 0; i < kBins; ++i) {
-    if (!missedBin(bins[static_cast<size_t>(i)])) continue;
+    if (!below(bins[static_cast<size_t>(i)], below_rate)) continue;
     if (!out.empty() && out.back().to_deg == i) out.back().to_deg = i + 1;
     else out.push_back({marker, static_cast<double>(i), static_cast<double>(i + 1), a});
   }
@@ -56,14 +55,44 @@ int IdealCalibration::agreement(int marker, ViewAngle a) const {
   return n;
 }
 
+namespace {
+// The angle whose missed bands agree with ArUco on the most of a marker's states (ties: the first).
+ViewAngle bestAngle(const IdealCalibration& c, int marker) {
+  ViewAngle best = IdealCalibration::kAngles[0];
+  for (const ViewAngle a : IdealCalibration::kAngles)
+    if (c.agreement(marker, a) > c.agreement(marker, best)) best = a;
+  return best;
+}
+
+std::string setSnippet(const char* key, const std::vector<MissedBand>& bands) {
+  std::ostringstream snippet;
+  snippet << "perception.ideal." << key << "=[";
+  for (size_t k = 0; k < bands.size(); ++k)
+    snippet << (k ? ", " : "") << "{marker: " << bands[k].marker << ", from_deg: " << bands[k].from_deg
+            << ", to_deg: " << bands[k].to_deg << ", angle: " << nameOf(bands[k].angle) << "}";
+  snippet << "]";
+  return snippet.str();
+}
+
+nlohmann::json bandsJson(const std::vector<MissedBand>& bands) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const MissedBand& b : bands)
+    out.push_back({{"marker", b.marker}, {"from_deg", b.from_deg}, {"to_deg", b.to_deg}, {"angle", nameOf(b.angle)}});
+  return out;
+}
+}  // namespace
+
 std::vector<MissedBand> IdealCalibration::missedBands() const {
   std::vector<MissedBand> out;
-  for (const auto& entry : by_marker) {
-    ViewAngle best = kAngles[0];
-    for (const ViewAngle a : kAngles)
-      if (agreement(entry.first, a) > agreement(entry.first, best)) best = a;
-    for (const MissedBand& b : bandsOf(entry.first, best)) out.push_back(b);
-  }
+  for (const auto& entry : by_marker)
+    for (const MissedBand& b : bandsOf(entry.first, bestAngle(*this, entry.first))) out.push_back(b);
+  return out;
+}
+
+std::vector<MissedBand> IdealCalibration::arucoBands() const {
+  std::vector<MissedBand> out;
+  for (const auto& entry : by_marker)
+    for (const MissedBand& b : bandsOf(entry.first, bestAngle(*this, entry.first), kArucoDecidesBelowRate)) out.push_back(b);
   return out;
 }
 
@@ -89,17 +118,12 @@ nlohmann::json IdealCalibration::toJson() const {
       marker[nameOf(kAngles[k])] = {{"bins", rows}, {"agreement", total ? double(agreement(id, kAngles[k])) / total : 1.0}};
     }
   }
-  nlohmann::json bands = nlohmann::json::array();
-  std::ostringstream snippet;
-  snippet << "perception.ideal.missed_bands=[";
-  for (size_t k = 0; k < mb.size(); ++k) {
-    bands.push_back({{"marker", mb[k].marker}, {"from_deg", mb[k].from_deg}, {"to_deg", mb[k].to_deg}, {"angle", nameOf(mb[k].angle)}});
-    snippet << (k ? ", " : "") << "{marker: " << mb[k].marker << ", from_deg: " << mb[k].from_deg
-            << ", to_deg: " << mb[k].to_deg << ", angle: " << nameOf(mb[k].angle) << "}";
-  }
-  snippet << "]";
-  j["missed_bands"] = bands;
-  j["set"] = snippet.str();
+  j["missed_bands"] = bandsJson(mb);
+  j["set"] = setSnippet("missed_bands", mb);
+  j["aruco_decides_below_rate"] = kArucoDecidesBelowRate;
+  const std::vector<MissedBand> ab = arucoBands();
+  j["aruco_bands"] = bandsJson(ab);
+  j["set_aruco_bands"] = setSnippet("aruco_bands", ab);
   return j;
 }
 

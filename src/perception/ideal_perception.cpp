@@ -30,12 +30,17 @@ IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet&
     : K_(K), hand_(hand), object_(object), params_(params),
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
 
-bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx) {
-  for (const MissedBand& b : p.missed_bands) {
+bool inBand(const std::vector<MissedBand>& bands, int id, const Pose& cMx) {
+  for (const MissedBand& b : bands) {
     if (b.marker != id) continue;
     const double a = viewAngleDeg(cMx, b.angle);
-    if (a >= b.from_deg && a < b.to_deg) return false;
+    if (a >= b.from_deg && a < b.to_deg) return true;
   }
+  return false;
+}
+
+bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx) {
+  if (inBand(p.missed_bands, id, cMx)) return false;
   const double incidence = incidenceDeg(cMx);
   return incidence <= p.max_incidence_deg && projectedMarkerWidth(K, cMx, side) >= p.min_width_px &&
          borderMargin(projectMarkerCorners(K, cMx, side), K.width, K.height) >= 0.0;

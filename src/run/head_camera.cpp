@@ -59,7 +59,12 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
                                              in_flight + 1);
   } else if (aruco || need_images) {
     renderer_ = std::make_unique<OffscreenRenderer>(m);
+    render_every_frame_ = true;
+  } else if (!s.perception.ideal.aruco_bands.empty()) {
+    renderer_ = std::make_unique<OffscreenRenderer>(m);  // for the frames in a band only
   }
+  rules_without_bands_ = s.perception.ideal;
+  rules_without_bands_.missed_bands.clear();
 }
 
 void HeadCamera::maskHidden(Observations& ob, double stamp) const {
@@ -88,7 +93,7 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     return exposeSubframe(k, world, st);
   }
   last_ = Capture{};
-  if (renderer_) {
+  if (render_every_frame_) {
     last_.image = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
     st.render += renderer_->lastDrawSeconds();
     st.readback += renderer_->lastReadbackSeconds();
@@ -146,10 +151,38 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
     }
     last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden_);
     st.detection += since(t1);
+    if (!s_.perception.ideal.aruco_bands.empty()) arucoInBands(world, cMw * wMm, cMw * wMo, stamp, st);
   }
   maskHidden(last_.observations, stamp);
   pending_.push_back({k + latency_steps_, stamp, last_.observations});
   return &last_;
+}
+
+void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, double stamp, StageTimes& st) {
+  // A marker in one of ArUco's bands that the other rules pass and nothing hides.
+  const auto arucos = [&](int id, double side, const Pose& cMx, bool hidden) {
+    return !hidden && inBand(s_.perception.ideal.aruco_bands, id, cMx) && idealRulesPass(K_, rules_without_bands_, id, side, cMx);
+  };
+  bool hand = false;
+  for (size_t i = 0; i < hand_set_.members.size(); ++i) {
+    const HandMarker& hm = hand_set_.members[i];
+    hand = hand || arucos(hm.spec.id, hm.spec.side, cMm * hm.mMx, i < hidden_.hand.size() && hidden_.hand[i]);
+  }
+  const bool object = arucos(object_spec_.id, object_spec_.side, cMo, hidden_.object);
+  if (!hand && !object) return;
+  const cv::Mat* img = last_.image;
+  if (!img) {
+    img = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
+    st.render += renderer_->lastDrawSeconds();
+    st.readback += renderer_->lastReadbackSeconds();
+    throughTheLens(img, st);
+  }
+  const auto t0 = Clock::now();
+  aruco_.reset();  // frames in a band are not consecutive: no search region from an earlier one
+  const Observations found = aruco_.detect(*img, stamp);
+  st.detection += since(t0);
+  if (hand) last_.observations.hand = found.hand;
+  if (object) last_.observations.object = found.object;
 }
 
 bool HeadCamera::separateLens() const {

@@ -80,6 +80,7 @@ class HeadCamera {
   long frame_every_, latency_steps_;
   std::unique_ptr<CameraWorker> worker_;
   std::unique_ptr<OffscreenRenderer> renderer_;
+  bool render_every_frame_ = false;  // ArUco or a video; else renderer_ (if any) serves arucoInBands only
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
   LensThenRectification lens_then_rectification_;  // both as one remap, when no JPEG lies between them
@@ -100,6 +101,10 @@ class HeadCamera {
   std::vector<OcclusionTest> hand_occlusion_;  // one per member of the hand's set
   OcclusionTest object_occlusion_;
   Occlusion hidden_;  // this frame's occlusion decisions (ideal perception)
+  IdealPerceptionParams rules_without_bands_;  // ideal perception's rules, its missed bands left out
+  // perception.ideal.aruco_bands: the markers in one, decided by ArUco on this
+  // frame's image (rendered now if the frame has none).
+  void arucoInBands(World& world, const Pose& cMm, const Pose& cMo, double stamp, StageTimes& st);
   // Frames waiting for their latency: due step, capture time, observations
   // (made at capture, or when due from the camera thread's image).
   struct Pending {

@@ -173,13 +173,15 @@ void visitPerception(A& p, PerceptionConfig& pc) {
     i.boolean("occlusion", ip.occlusion);
     i.number("max_incidence_deg", ip.max_incidence_deg, Range{[](double v) { return v > 0 && v <= 90; }, "0 < deg <= 90"});
     i.number("min_width_px", ip.min_width_px, between(0, 1000, "0..1000 px"));
-    i.list("missed_bands", ip.missed_bands, [&](auto& b, MissedBand& x) {
+    const auto band = [&](auto& b, MissedBand& x) {
       b.integer("marker", x.marker, between(0, 1023, "an ArUco id, 0..1023"));
       b.number("from_deg", x.from_deg, between(0, 90, "0..90 deg"));
       b.number("to_deg", x.to_deg, between(0, 90, "0..90 deg"));
       b.require("to_deg", x.to_deg > x.from_deg, "to_deg must exceed from_deg", /*at_mapping=*/true);
       b.choice("angle", x.angle);
-    });
+    };
+    i.list("missed_bands", ip.missed_bands, band);
+    i.list("aruco_bands", ip.aruco_bands, band);
   });
 }
 

@@ -107,6 +107,11 @@ TEST(IdealCalibration, AStateArucoMissesBecomesAMissedBand) {
   EXPECT_LE(bands[0].from_deg, 60.3);
   EXPECT_GT(bands[0].to_deg, 60.3);
   EXPECT_EQ(c.toJson()["missed_bands"].size(), 1u);
+  // Where ArUco decides holds the missed band (its rate is below that threshold too).
+  const std::vector<MissedBand> decides = c.arucoBands();
+  ASSERT_EQ(decides.size(), 1u);
+  EXPECT_LE(decides[0].from_deg, bands[0].from_deg);
+  EXPECT_GE(decides[0].to_deg, bands[0].to_deg);
   // Ideal perception's rules pass the plate there, and miss it with the band.
   const ModelPtr m = loadModel(s.modelPath());
   World w(m);

@@ -262,3 +262,28 @@ TEST(RunScenario, EveryCameraEffectIsDeterministicForASeed) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);  // another seed, other sensor noise
 }
+
+// perception.ideal.aruco_bands: a marker in one is decided by ArUco on a frame
+// rendered for it (the estimate then carries ArUco's error); out of every band
+// ideal perception renders nothing and its exact estimate stays exact.
+TEST(RunScenario, IdealPerceptionLetsArucoDecideInItsBandsOnly) {
+  const auto runWith = [](const std::string& band) {
+    const Scenario s = parseScenario("name: x\nperception:\n  mode: ideal\n  ideal:\n    aruco_bands: [" + band +
+                                         "]\nstop:\n  duration_s: 1.0\n",
+                                     fs::path(kSourceDir) / "scenarios" / "x.yaml");
+    return runScenario(s);
+  };
+  // The hand plate in the band at every view (0-90 deg of incidence), and in one it never reaches.
+  const RunResult aruco = runWith("{marker: 582, from_deg: 0, to_deg: 90}");
+  const RunResult ideal = runWith("{marker: 582, from_deg: 89, to_deg: 90}");
+  ASSERT_FALSE(aruco.trace.empty());
+  ASSERT_FALSE(ideal.trace.empty());
+  EXPECT_GT(aruco.stages.render, 0.0);
+  EXPECT_EQ(ideal.stages.render, 0.0);
+  // The controller's translation error against the truth's: equal with exact
+  // ideal perception, apart by ArUco's pose error (0.1-1 mm at 0.6 m) with ArUco's hand.
+  const auto gap = [](const RunResult& r) { return std::abs(r.trace.back().e.head<3>().norm() - r.trace.back().true_err_t); };
+  EXPECT_LT(gap(ideal), 1e-9);
+  EXPECT_GT(gap(aruco), 1e-6);
+  EXPECT_LT(gap(aruco), 5e-3);
+}

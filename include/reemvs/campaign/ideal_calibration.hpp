@@ -44,6 +44,10 @@ struct IdealCalibration {
   static constexpr double kMissedBelowRate = 0.5;
   // ... over at least this many states (fewer say little about a rate).
   static constexpr int kMinStates = 10;
+  // Where ArUco decides (perception.ideal.aruco_bands): the bins, of the same
+  // angle, where it misses more than one state in twenty that the rules pass,
+  // the edges of a missed band included (its rate there lies between the two).
+  static constexpr double kArucoDecidesBelowRate = 0.95;
 
   // A state counts once: a row whose joints have all moved less than this
   // since the last state rendered is the same view (2 mrad moves the hand
@@ -60,11 +64,13 @@ struct IdealCalibration {
   void add(int marker, const Pose& cMx, bool seen);
   // Adjacent bins of one angle with a rate below kMissedBelowRate (and
   // kMinStates states), merged into bands.
-  std::vector<MissedBand> bandsOf(int marker, ViewAngle a) const;
+  std::vector<MissedBand> bandsOf(int marker, ViewAngle a, double below_rate = kMissedBelowRate) const;
   // The states those bands and ArUco agree on (in a band and missed, or out of every band and found).
   int agreement(int marker, ViewAngle a) const;
   // Each marker's bands by the angle that agrees most.
   std::vector<MissedBand> missedBands() const;
+  // Each marker's bins below kArucoDecidesBelowRate, by that same angle.
+  std::vector<MissedBand> arucoBands() const;
   // Counts, rates and bands, with the scenario snippet that applies the bands.
   nlohmann::json toJson() const;
 };

@@ -61,12 +61,19 @@ struct IdealPerceptionParams {
   double max_incidence_deg = kArucoMaxIncidenceDeg;
   double min_width_px = kArucoMinWidthPx;
   std::vector<MissedBand> missed_bands;  // measured for a scene; none by default
+  // Bands (the same kind) where ArUco decides: for a marker in one that the
+  // other rules pass and nothing hides, the head camera renders the frame and
+  // runs ArUco, where its result comes and goes from frame to frame (ArUco's
+  // cost in these bands only; the missed bands do not apply there).  None by default.
+  std::vector<MissedBand> aruco_bands;
 };
 
 // Whether ArUco would find marker `id` of `side` at cMx (optical frame) by the
 // rules of `p`: in the image, within the incidence and size limits, outside
 // every missed band of that marker.  Occlusion is the caller's (OcclusionTest).
 bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx);
+// Whether marker `id` at cMx lies in one of `bands`.
+bool inBand(const std::vector<MissedBand>& bands, int id, const Pose& cMx);
 
 // Which markers scene geometry hides in this image (OcclusionTest): per
 // member of the hand's marker set (empty: none hidden), and the object's.
