@@ -18,7 +18,7 @@ run_timeout_s: 600
 # deg) on 97.0 %:
 #   reemvs sweep scenarios/campaigns/robustness.yaml --seed 1621 --out CAL_A -j 2
 #   reemvs sweep scenarios/campaigns/robustness.yaml --seed 1621 --out CAL_I -j 2 --perception ideal \
-#       --set "perception.ideal.missed_bands=[]"
+#       --set "perception.ideal.missed_bands=[]" --set "perception.ideal.aruco_bands=[]"
 #   reemvs calibrate-ideal CAL_A CAL_I
 # Where ArUco's rate there lies below 0.95 (the missed band's edges, and a
 # few bins of low slant where it misses one state in twelve to twenty),
