@@ -76,6 +76,13 @@ void HeadCamera::maskHidden(Observations& ob, double stamp) const {
   }
 }
 
+const cv::Mat& HeadCamera::renderNow(World& world, StageTimes& st) {
+  const cv::Mat& img = renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
+  st.render += renderer_->lastDrawSeconds();
+  st.readback += renderer_->lastReadbackSeconds();
+  return img;
+}
+
 const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, StageTimes& st) {
   if (due(k)) ++frames_;
   if (worker_) {
@@ -94,18 +101,14 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
   }
   last_ = Capture{};
   if (render_every_frame_) {
-    last_.image = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
-    st.render += renderer_->lastDrawSeconds();
-    st.readback += renderer_->lastReadbackSeconds();
+    last_.image = &renderNow(world, st);
     throughTheLens(last_.image, st);
   }
   return observe(k, t, world, st);
 }
 
 const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, StageTimes& st) {
-  const cv::Mat& img = renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
-  st.render += renderer_->lastDrawSeconds();
-  st.readback += renderer_->lastReadbackSeconds();
+  const cv::Mat& img = renderNow(world, st);
   const auto t0 = Clock::now();
   if (subframe_ == 0) {
     accumulated_.create(img.size(), CV_32FC3);  // allocated once, for the first frame
@@ -172,9 +175,7 @@ void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, do
   if (!hand && !object) return;
   const cv::Mat* img = last_.image;
   if (!img) {
-    img = &renderer_->render(m_, world.data(), cam_, s_.camera.width, s_.camera.height, s_.camera.render);
-    st.render += renderer_->lastDrawSeconds();
-    st.readback += renderer_->lastReadbackSeconds();
+    img = &renderNow(world, st);
     throughTheLens(img, st);
   }
   const auto t0 = Clock::now();

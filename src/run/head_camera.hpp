@@ -81,6 +81,8 @@ class HeadCamera {
   std::unique_ptr<CameraWorker> worker_;
   std::unique_ptr<OffscreenRenderer> renderer_;
   bool render_every_frame_ = false;  // ArUco or a video; else renderer_ (if any) serves arucoInBands only
+  // The world's image from the head camera now, its render and readback timed into st.
+  const cv::Mat& renderNow(World& world, StageTimes& st);
   LensDistortion lens_;          // the true lens
   Rectification rectification_;  // the robot's, from its calibration
   LensThenRectification lens_then_rectification_;  // both as one remap, when no JPEG lies between them
