@@ -57,18 +57,15 @@ NoiseFrame SensorNoise::frame(int rows, int row_bytes) {
 
 void NoiseFrame::addToRow(const std::uint8_t* in, std::uint8_t* out, int n, int r) const {
   const std::int16_t* g = row(r);
-  const std::int32_t half = std::int32_t{1} << (shift - 1);
+  const int sh = shift;  // a local: the byte stores below may alias any member, this one included
   // In blocks, two passes each, so that the second vectorises: sigma(v)
-  // looked up, then v + sigma g rounded and clipped, in integers (add()'s rule).
+  // looked up, then noisy().
   constexpr int kBlock = 1024;
   std::int16_t sig[kBlock];
   for (int b = 0; b < n; b += kBlock) {
     const int m = std::min(kBlock, n - b);
     for (int i = 0; i < m; ++i) sig[i] = sigma[in[b + i]];
-    for (int i = 0; i < m; ++i) {
-      const std::int32_t noisy = in[b + i] + ((std::int32_t{sig[i]} * g[b + i] + half) >> shift);
-      out[b + i] = static_cast<std::uint8_t>(std::min(std::max(noisy, 0), 255));
-    }
+    for (int i = 0; i < m; ++i) out[b + i] = noisy(in[b + i], sig[i], g[b + i], sh);
   }
 }
 

@@ -20,6 +20,7 @@
 // therefore share the table's values at other offsets: each frame's noise is
 // Gaussian and independent of the image, and frames are as independent as
 // shifted windows of one white-noise table are.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -44,10 +45,12 @@ struct NoiseFrame {
   const std::int16_t* sigma;  // sigma(v), fixed point
   int shift;                  // fraction bits of sigma g
   const std::int16_t* row(int r) const { return table + (start + static_cast<std::size_t>(r) * row_bytes) % wrap; }
-  std::uint8_t add(int v, std::int16_t g) const {
-    const std::int32_t noisy = v + ((std::int32_t{sigma[v]} * g + (std::int32_t{1} << (shift - 1))) >> shift);
-    return static_cast<std::uint8_t>(noisy < 0 ? 0 : noisy > 255 ? 255 : noisy);
+  // v + sigma g, rounded and clipped, in integers: the one rule of the noise.
+  static std::uint8_t noisy(int v, std::int32_t sigma_v, std::int16_t g, int shift) {
+    const std::int32_t n = v + ((sigma_v * g + (std::int32_t{1} << (shift - 1))) >> shift);
+    return static_cast<std::uint8_t>(std::min(std::max(n, std::int32_t{0}), std::int32_t{255}));
   }
+  std::uint8_t add(int v, std::int16_t g) const { return noisy(v, sigma[v], g, shift); }
   // add() over the first n bytes of row r (in may be out), vectorised.
   void addToRow(const std::uint8_t* in, std::uint8_t* out, int n, int r) const;
 };
