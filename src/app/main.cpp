@@ -7,7 +7,8 @@
 //                [--emit-jobs]
 //   reemvs report DIR [--no-plots] [--against OTHER]
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
-// Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input.
+// Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input,
+// 3 outputs incomplete (the run directory stays marked INCOMPLETE), 130 / 143 interrupted.
 //
 // Each subcommand: a struct of its arguments (the initialisers are the
 // defaults), a declare function that binds the command line straight into
@@ -26,6 +27,7 @@
 #include "reemvs/campaign/sweep.hpp"
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/spawn.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -62,7 +64,9 @@ int runCommand(RunArgs a) {
 
 CLI::App* declareRun(CLI::App& app, RunArgs& a) {
   auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
-  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written).");
+  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written), 3 outputs "
+              "incomplete (a file could not be written: the directory stays marked INCOMPLETE), 130 / 143 interrupted "
+              "by SIGINT / SIGTERM (the outputs of the time it ran are complete).");
   run->add_option("scenario", a.file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();
   run->add_option("--set", a.sets,
                   "KEY=VALUE: override a scenario key with a YAML value, in order, e.g. --set hand.projector=classical "
@@ -136,7 +140,7 @@ struct SweepArgs {
   bool seed_given = false;
   int jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   int raster_threads = 0;
-  bool emit = false, quiet = false;
+  bool emit = false, quiet = false, force = false;
 };
 
 // reemvs sweep: the campaign's draws run (or written as jobs), a line of counts.
@@ -151,22 +155,27 @@ int sweepCommand(const SweepArgs& a) {
   so.emit_jobs = a.emit;
   so.progress = !a.quiet;
   so.raster_threads = a.raster_threads;
+  so.force = a.force;
   so.executable = std::filesystem::canonical("/proc/self/exe");
   const reemvs::SweepResult r = reemvs::runSweep(c, so);
   if (!a.quiet) {
     if (a.emit)
       std::printf("%d runs written; jobs in %s/jobs.txt and %s/slurm_array.sh\n", r.runs, so.out.c_str(), so.out.c_str());
     else
-      std::printf("%d runs: %d run now (%d successes, %d crash, %d hung), %d already done; %.1f s\n"
+      std::printf("%d runs: %d run now (%d successes, %d crash, %d hung, %d unfinished), %d already done; %.1f s\n"
                   "report: reemvs report %s\n",
-                  r.runs, r.ran, r.successes, r.crashed, r.hung, r.skipped, r.wall_s, so.out.c_str());
+                  r.runs, r.ran, r.successes, r.crashed, r.hung, r.unfinished, r.skipped, r.wall_s, so.out.c_str());
+    if (r.interrupted_by)
+      std::printf("stopped by signal %d: run the same command again to resume\n", r.interrupted_by);
   }
-  return 0;
+  return r.interrupted_by ? 128 + r.interrupted_by : 0;
 }
 
 CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
   auto* sweep = app.add_subcommand("sweep", "run a campaign's draws (or write them as jobs for GNU parallel / Slurm)");
-  sweep->footer("Rerunning the same command resumes: draws with results are not run again. Exit status: 0 done, 2 bad input.");
+  sweep->footer("Rerunning the same command resumes: draws with results are not run again; interrupted or incomplete "
+                "runs are. Exit status: 0 done, 2 bad input (or --out in use by another sweep), 130 / 143 stopped by "
+                "SIGINT / SIGTERM (the workers stopped with it).");
   sweep->add_option("campaign", a.file, "campaign YAML file (keys: scenarios/campaigns/README.md)")->required();
   sweep->add_option("--out", a.out, "campaign directory (default: campaigns/<campaign name>)");
   sweep->add_option("--jobs,-j", a.jobs, "worker processes (default: the number of cores)")->check(CLI::PositiveNumber);
@@ -183,6 +192,9 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
                     "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet", a.quiet, "no progress (default: a line per finished run on stderr)");
+  sweep->add_flag("--force", a.force,
+                  "write into a non-empty --out that is not a campaign directory reemvs wrote; even then only the "
+                  "files a sweep writes are cleared (default: refused)");
   return sweep;
 }
 
@@ -203,9 +215,8 @@ int reportCommand(const ReportArgs& a) {
     std::cout << "against " << a.against << ": " << cmp.table;
   }
   if (!a.no_plots) {
-    const std::string cmd = std::string("/usr/bin/python3 '") + (reemvs::dataDir() / "tools" / "plot_campaign.py").string() +
-                            "' '" + a.dir + "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
+    if (reemvs::runProgram({reemvs::kPython, (reemvs::dataDir() / "tools" / "plot_campaign.py").string(), a.dir}) != 0)
+      std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
     else std::cout << "plots in " << a.dir << "/plots\n";
   }
   return 0;

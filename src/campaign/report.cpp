@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/run/outputs.hpp"
 
 namespace reemvs {
 
@@ -17,7 +18,14 @@ constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
 // Numeric factors are reported in this many equal-width bins over their drawn range.
 constexpr int kFactorBins = 4;
 
+// A JSON file the project wrote is far smaller; beyond this it is not one.
+constexpr std::uintmax_t kMaxJsonBytes = 64 << 20;
+
+// A regular file's JSON, or null (no such file, not a regular file, too
+// large, not JSON): never blocks on a FIFO or a device.
 nlohmann::json readJson(const std::filesystem::path& p) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec) || std::filesystem::file_size(p, ec) > kMaxJsonBytes) return nullptr;
   std::ifstream f(p);
   if (!f) return nullptr;
   try {
@@ -65,7 +73,7 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   const std::string status = m.value("status", "");
   if (status == "timeout") return Outcome::Timeout;
   if (status == "lost") return Outcome::Lost;
-  if (status == "interrupted") return Outcome::Crash;  // stopped by a signal before its end
+  if (status == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
   if (status != "converged") return Outcome::Fault;
   if (!(number(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
   if (!(number(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;
@@ -84,27 +92,66 @@ std::string successDefinition(const SuccessCriteria& c) {
   return buf;
 }
 
+namespace {
+// Why `out` does not hold a complete run ("" when it does); metrics set when it does.
+std::string whyIncomplete(const std::filesystem::path& out, nlohmann::json& metrics) {
+  namespace fs = std::filesystem;
+  const nlohmann::json manifest = readManifest(out, kRunKind);
+  if (manifest.is_null()) return std::string("no ") + kManifestFile + " written by reemvs";
+  if (fs::exists(out / "INCOMPLETE")) return "marked INCOMPLETE (the run did not finish writing its outputs)";
+  if (manifest.value("complete", false) != true || !manifest.contains("files") || !manifest["files"].is_object())
+    return std::string(kManifestFile) + " is not complete";
+  const auto& files = manifest["files"];
+  for (const char* required : {"scenario.resolved.yaml", "trace.csv", "metrics.json"})
+    if (!files.contains(required)) return std::string(kManifestFile) + " does not list " + required;
+  for (const auto& [rel, size] : files.items()) {
+    std::error_code ec;
+    const fs::path f = out / rel;
+    if (!fs::is_regular_file(f, ec)) return rel + " is missing";
+    const auto actual = fs::file_size(f, ec);
+    if (ec || !size.is_number_unsigned() || actual != size.get<std::uintmax_t>())
+      return rel + " is " + std::to_string(actual) + " bytes, " + kManifestFile + " says " + size.dump();
+  }
+  metrics = readJson(out / "metrics.json");
+  if (!metrics.is_object() || !metrics.contains("status") || !metrics["status"].is_string()) {
+    metrics = nullptr;
+    return "metrics.json is not a metrics object";
+  }
+  return "";
+}
+}  // namespace
+
 RunRecord readRun(const std::filesystem::path& dir, const std::string& id, const SuccessCriteria& c) {
   RunRecord r;
   r.id = id;
   const auto run = dir / "runs" / id;
-  const nlohmann::json outcome = readJson(run / "outcome.json");
-  if (outcome.is_object()) {
-    const auto o = enumFromName<Outcome>(outcome.value("status", ""));
-    if (o) {
-      r.outcome = *o;
-      r.detail = outcome.value("detail", "");
+  try {
+    const auto out = run / "out";
+    const bool has_out = std::filesystem::exists(std::filesystem::symlink_status(out));
+    nlohmann::json m;
+    const std::string why = has_out ? whyIncomplete(out, m) : "not run";
+    if (why.empty()) {
+      r.metrics = m;
+      r.outcome = classify(m, c);
       return r;
     }
-  }
-  const bool incomplete = std::filesystem::exists(run / "out" / "INCOMPLETE");
-  const nlohmann::json m = readJson(run / "out" / "metrics.json");
-  if (m.is_object() && !incomplete) {
-    r.metrics = m;
-    r.outcome = classify(m, c);
-  } else if (incomplete || std::filesystem::exists(run / "out")) {
-    r.outcome = Outcome::Crash;  // started, never completed its outputs
-    r.detail = "outputs incomplete";
+    const nlohmann::json outcome = readJson(run / "outcome.json");
+    if (outcome.is_object()) {
+      const auto o = enumFromName<Outcome>(outcome.value("status", ""));
+      if (o == Outcome::Crash || o == Outcome::Hung) {
+        r.outcome = *o;
+        r.detail = outcome.value("detail", "");
+        return r;
+      }
+    }
+    if (has_out) {
+      r.outcome = Outcome::Incomplete;
+      r.detail = why;
+    }
+  } catch (const std::exception& e) {
+    r.outcome = Outcome::Incomplete;
+    r.metrics = nullptr;
+    r.detail = std::string("unreadable: ") + e.what();
   }
   return r;
 }
@@ -126,7 +173,7 @@ static nlohmann::ordered_json perFactorBins(const nlohmann::json& c, const std::
   for (const auto& k : columns) {
     std::vector<std::pair<nlohmann::json, bool>> vals;
     for (size_t i = 0; i < records.size(); ++i)
-      if (records[i].outcome != Outcome::Missing && c["runs"][i]["values"].contains(k))
+      if (isResult(records[i].outcome) && c["runs"][i]["values"].contains(k))
         vals.emplace_back(c["runs"][i]["values"][k], records[i].outcome == Outcome::Success);
     nlohmann::ordered_json bins = nlohmann::ordered_json::array();
     const bool numeric = !vals.empty() && std::all_of(vals.begin(), vals.end(), [](const auto& v) { return v.first.is_number(); });
@@ -176,6 +223,12 @@ static std::string summaryTable(const nlohmann::ordered_json& s) {
   t << line;
   if (missing) t << " (" << missing << " missing: not run yet, or still running)";
   t << "\n";
+  if (!s["unfinished"].empty()) {
+    t << s["unfinished"].size() << " runs unfinished (run again by `reemvs sweep` on this directory):\n";
+    for (const auto& u : s["unfinished"])
+      t << "  " << u["id"].get<std::string>() << " " << u["outcome"].get<std::string>() << ": "
+        << u["detail"].get<std::string>() << "\n";
+  }
   std::snprintf(line, sizeof line, "success %d / %d = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes, finished,
                 finished ? 100.0 * successes / finished : 0.0, 100 * s["success_rate_wilson95"][0].get<double>(),
                 100 * s["success_rate_wilson95"][1].get<double>());
@@ -213,13 +266,38 @@ static std::string summaryTable(const nlohmann::ordered_json& s) {
   return t.str();
 }
 
-CampaignReport reportCampaign(const std::filesystem::path& dir) {
+namespace {
+// DIR/campaign.json, checked for everything report and compare read from it:
+// InputError naming the file and the key otherwise.
+nlohmann::json readCampaignJson(const std::filesystem::path& dir, SuccessCriteria& crit) {
+  const std::string file = (dir / "campaign.json").string();
   const nlohmann::json c = readJson(dir / "campaign.json");
   if (!c.is_object() || !c.contains("runs"))
-    throw InputError((dir / "campaign.json").string(), "", 0, "not a campaign directory (no campaign.json: run `reemvs sweep` first)");
+    throw InputError(file, "", 0, "not a campaign directory (no readable campaign.json: run `reemvs sweep` first)");
+  if (!c.contains("name") || !c["name"].is_string()) throw InputError(file, "name", 0, "expected the campaign's name");
+  if (!c["runs"].is_array()) throw InputError(file, "runs", 0, "expected a list of runs");
+  for (size_t i = 0; i < c["runs"].size(); ++i) {
+    const auto& r = c["runs"][i];
+    const std::string key = "runs[" + std::to_string(i) + "]";
+    if (!r.is_object() || !r.contains("id") || !r["id"].is_string() || !r.contains("values") || !r["values"].is_object())
+      throw InputError(file, key, 0, "expected {id: string, values: mapping}");
+    const std::string id = r["id"].get<std::string>();
+    if (id.empty() || id.size() > 16 || !std::all_of(id.begin(), id.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+      throw InputError(file, key + ".id", 0, "'" + id + "' is not a run id (digits)");
+  }
+  const nlohmann::json success = c.contains("success") ? c["success"] : nlohmann::json();
+  for (const char* k : {"true_error_t_m", "true_error_r_deg"})
+    if (!success.is_object() || !success.contains(k) || !success[k].is_number() || !(success[k].get<double>() > 0))
+      throw InputError(file, std::string("success.") + k, 0, "expected a number > 0 (the accuracy a success needs)");
+  crit.true_error_t_m = success["true_error_t_m"].get<double>();
+  crit.true_error_r_deg = success["true_error_r_deg"].get<double>();
+  return c;
+}
+}  // namespace
+
+CampaignReport reportCampaign(const std::filesystem::path& dir) {
   SuccessCriteria crit;
-  crit.true_error_t_m = c["success"]["true_error_t_m"].get<double>();
-  crit.true_error_r_deg = c["success"]["true_error_r_deg"].get<double>();
+  const nlohmann::json c = readCampaignJson(dir, crit);
 
   // Factor columns, in the order the draws list them.
   std::vector<std::string> columns;
@@ -233,6 +311,7 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   std::vector<RunRecord> records;
   std::map<Outcome, int> counts;
   int finished = 0, successes = 0;
+  nlohmann::ordered_json unfinished = nlohmann::ordered_json::array();
   std::vector<double> ttc, err_t, err_r;
   double wall = 0, setup = 0;
   std::ostringstream csv;
@@ -243,7 +322,10 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   for (const auto& run : c["runs"]) {
     RunRecord r = readRun(dir, run["id"].get<std::string>(), crit);
     ++counts[r.outcome];
-    if (r.outcome != Outcome::Missing) ++finished;
+    if (isResult(r.outcome)) ++finished;
+    if (r.outcome == Outcome::Interrupted || r.outcome == Outcome::Incomplete)
+      unfinished.push_back({{"id", r.id}, {"outcome", nameOf(r.outcome)},
+                            {"detail", r.outcome == Outcome::Interrupted ? "cut short by a signal" : r.detail}});
     if (r.outcome == Outcome::Success) ++successes;
     if (r.metrics.is_object()) {
       if (r.metrics["time_to_converge_s"].is_number()) ttc.push_back(r.metrics["time_to_converge_s"].get<double>());
@@ -255,7 +337,9 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
     csv << r.id << ',' << nameOf(r.outcome) << ',' << (r.outcome == Outcome::Success ? 1 : 0);
     for (const auto& k : columns) csv << ',' << (run["values"].contains(k) ? csvField(valueText(run["values"][k])) : "");
     for (const char* k : metric_keys) csv << ',' << (r.metrics.is_object() ? fmt(number(r.metrics, k)) : "");
-    csv << ',' << (r.metrics.is_object() ? r.metrics.value("min_joint_limit_margin_joint", "") : "") << '\n';
+    const bool joint_named = r.metrics.is_object() && r.metrics.contains("min_joint_limit_margin_joint") &&
+                             r.metrics["min_joint_limit_margin_joint"].is_string();
+    csv << ',' << (joint_named ? csvField(r.metrics["min_joint_limit_margin_joint"].get<std::string>()) : "") << '\n';
     records.push_back(std::move(r));
   }
 
@@ -264,6 +348,7 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   s["runs"] = c["runs"].size();
   s["finished"] = finished;
   s["missing"] = counts[Outcome::Missing];
+  s["unfinished"] = unfinished;  // interrupted or incomplete runs, each with what is wrong (run again by sweep)
   s["successes"] = successes;
   s["success_rate"] = finished ? double(successes) / finished : 0.0;
   const auto [lo, hi] = wilsonInterval(successes, finished);
@@ -284,14 +369,10 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
 }
 
 CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::filesystem::path& b) {
-  const nlohmann::json ca = readJson(a / "campaign.json"), cb = readJson(b / "campaign.json");
-  for (const auto& [d, c] : {std::pair{a, ca}, std::pair{b, cb}})
-    if (!c.is_object() || !c.contains("runs")) throw InputError((d / "campaign.json").string(), "", 0, "not a campaign directory");
-  if (ca["runs"].size() != cb["runs"].size() || ca["seed"] != cb["seed"])
+  SuccessCriteria crit, crit_b;
+  const nlohmann::json ca = readCampaignJson(a, crit), cb = readCampaignJson(b, crit_b);
+  if (ca["runs"].size() != cb["runs"].size() || ca.value("seed", nlohmann::json()) != cb.value("seed", nlohmann::json()))
     throw InputError((b / "campaign.json").string(), "runs", 0, "not the same draws as " + (a / "campaign.json").string());
-  SuccessCriteria crit;
-  crit.true_error_t_m = ca["success"]["true_error_t_m"].get<double>();
-  crit.true_error_r_deg = ca["success"]["true_error_r_deg"].get<double>();
   int both = 0, agree = 0;
   std::map<std::string, int> pairs;
   nlohmann::ordered_json per = nlohmann::ordered_json::array();
@@ -300,7 +381,7 @@ CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::f
     if (cb["runs"][i]["id"] != id || ca["runs"][i]["values"] != cb["runs"][i]["values"])
       throw InputError((b / "campaign.json").string(), "runs", 0, "draw " + id + " differs from " + a.string() + "'s");
     const Outcome oa = readRun(a, id, crit).outcome, ob = readRun(b, id, crit).outcome;
-    if (oa == Outcome::Missing || ob == Outcome::Missing) continue;
+    if (!isResult(oa) || !isResult(ob)) continue;
     ++both;
     agree += oa == ob;
     if (oa != ob) ++pairs[std::string(nameOf(oa)) + " / " + nameOf(ob)];

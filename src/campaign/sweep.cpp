@@ -1,6 +1,9 @@
 #include "reemvs/campaign/sweep.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,11 +12,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "reemvs/campaign/report.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/interrupts.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
@@ -27,8 +33,18 @@ namespace {
 using SteadyClock = std::chrono::steady_clock;
 // How often the pool looks at its workers.
 constexpr auto kPollPeriod = std::chrono::milliseconds(20);
+// A sweep asked to stop gives its workers this long to write their
+// directories (a run ends within one control cycle of SIGTERM, then closes its
+// trace and video) before it kills them.
+constexpr double kStopGraceS = 20.0;
+// The lock a sweep holds on its campaign directory while it writes there.
+constexpr const char* kLockFile = "sweep.lock";
+// The names a sweep writes in a run's directory, and clears for a new draw.
+constexpr const char* kRunEntries[] = {"scenario.yaml", "scenario.yaml.part", "outcome.json", "outcome.json.part", "out"};
 
 std::string readFile(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return {};
   std::ifstream f(p, std::ios::binary);
   if (!f) return {};
   std::stringstream ss;
@@ -123,10 +139,33 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
                   fs::perm_options::add);
 }
 
+// Starts the worker for p: its own process group (a signal to the sweep's
+// group, Ctrl-C at a terminal, reaches the sweep alone, which stops the
+// workers itself), killed by the kernel if the sweep dies first.
+pid_t startWorker(const Pending& p, int raster, int lock_fd) {
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("sweep: fork failed");
+  if (pid == 0) {
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(kExitOutputsIncomplete);  // the sweep died before the line above
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
+    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster);
+  }
+  setpgid(pid, pid);  // also here, so that no signal can reach it before the child's own call
+  return pid;
+}
+
 // The local pool: `jobs` forked workers at a time, each run watched for its
-// wall-time limit; counts into res.
+// wall-time limit; counts into res.  A SIGINT or SIGTERM to the sweep stops
+// it: no new run starts, each worker is sent SIGTERM (it writes its directory,
+// status interrupted, which a resume runs again), those still alive after
+// kStopGraceS are killed.
 void runPool(const Campaign& c, const std::vector<Pending>& pending, const SweepOptions& opt,
-             SteadyClock::time_point t0, SweepResult& res) {
+             SteadyClock::time_point t0, int lock_fd, SweepResult& res) {
   const int jobs = std::max(1, opt.jobs);
   const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   const int raster = opt.raster_threads > 0 ? opt.raster_threads : (jobs > 1 ? std::max(1, cores / jobs) : 0);
@@ -146,14 +185,20 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
     std::fprintf(stderr, tty ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
                  done, pending.size(), res.successes, res.crashed, res.hung, eta);
   };
+  const InterruptScope interrupts;
+  std::optional<SteadyClock::time_point> stop_since;
   std::fflush(nullptr);  // nothing buffered is written twice by the children
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+  while ((next < pending.size() && !stop_since) || !running.empty()) {
+    if (!stop_since && interruptSignal() != 0) {
+      stop_since = SteadyClock::now();
+      res.interrupted_by = interruptSignal();
+      for (const auto& [cpid, r] : running) kill(-cpid, SIGTERM);
+    }
+    if (stop_since && std::chrono::duration<double>(SteadyClock::now() - *stop_since).count() > kStopGraceS)
+      for (const auto& [cpid, r] : running) kill(-cpid, SIGKILL);
+    while (!stop_since && next < pending.size() && static_cast<int>(running.size()) < jobs) {
       const Pending& p = pending[next++];
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("sweep: fork failed");
-      if (pid == 0) workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster);
-      running.emplace(pid, Running{p, SteadyClock::now()});
+      running.emplace(startWorker(p, raster, lock_fd), Running{p, SteadyClock::now()});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -162,13 +207,20 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
       running.erase(pid);
       ++done;
       ++res.ran;
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       if (r.hung) {
         // outcome.json says hung
       } else if (WIFSIGNALED(status)) {
-        writeOutcome(r.p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(WTERMSIG(status)));
-        ++res.crashed;
-      } else if (WEXITSTATUS(status) > 1) {
-        writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(WEXITSTATUS(status)));
+        if (!stop_since) {
+          writeOutcome(r.p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(WTERMSIG(status)));
+          ++res.crashed;
+        }
+      } else if (code == 128 + SIGINT || code == 128 + SIGTERM || code == kExitOutputsIncomplete) {
+        // Cut short by a signal, or its files could not be completed: what its
+        // directory holds says so (interrupted, incomplete), and a resume runs it again.
+        ++res.unfinished;
+      } else if (code > 1) {
+        writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(code));
         ++res.crashed;
       } else if (readRun(opt.out, r.p.id, c.success).outcome == Outcome::Success) {
         ++res.successes;
@@ -181,12 +233,88 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
         r.hung = true;
         writeOutcome(r.p.dir, Outcome::Hung, "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
         ++res.hung;
-        kill(cpid, SIGKILL);
+        kill(-cpid, SIGKILL);
       }
     }
     std::this_thread::sleep_for(kPollPeriod);
   }
   if (opt.progress && tty) std::fprintf(stderr, "\n");
+}
+
+// Whether `p` is a real directory (not a link to one), and not some other file.
+bool realDirectory(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(fs::symlink_status(p, ec));
+}
+
+// The campaign directory is a campaign's that reemvs wrote, or empty, or
+// absent: anything else is refused (unless force) before anything is written.
+void checkCampaignDirectory(const fs::path& out, bool force) {
+  std::error_code ec;
+  const auto st = fs::symlink_status(out, ec);
+  if (!fs::exists(st)) return;
+  if (fs::is_symlink(st) && !fs::exists(out, ec))
+    throw InputError("--out", "", 0, out.string() + " is a symbolic link to nothing: refusing to write through it");
+  if (!fs::is_directory(out, ec)) throw InputError("--out", "", 0, out.string() + " exists and is not a directory");
+  if (force || isReemvsDirectory(out, kCampaignKind) || holdsOnly(out, {kLockFile, kManifestFile})) return;
+  throw InputError("--out", "", 0,
+                   out.string() + " is not empty and is not a campaign directory reemvs wrote (no " + kManifestFile +
+                       "): refusing to write into it (--force writes into it, clearing only what a sweep writes)");
+}
+
+// Takes the campaign directory's lock, or refuses: two sweeps writing one
+// directory would run and record the same draws twice.  Returns the lock's fd
+// (held until the process exits).
+int lockCampaignDirectory(const fs::path& out) {
+  const fs::path lock = out / kLockFile;
+  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + lock.string());
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    throw InputError("--out", "", 0,
+                     out.string() + " is in use by another sweep (" + lock.string() +
+                         " is locked): wait for it to finish, or stop it, then run this again to resume");
+  }
+  return fd;
+}
+
+// Clears what a sweep wrote in run directory `run` (for another draw, or to run
+// it again), and nothing else (checkRunDirectories made sure `out` is a run's).
+void clearRunEntries(const fs::path& run, bool keep_scenario) {
+  for (const char* name : kRunEntries) {
+    if (keep_scenario && std::string(name).rfind("scenario.yaml", 0) == 0) continue;
+    fs::remove_all(run / name);
+  }
+}
+
+// The draws' run directories hold nothing a sweep did not write where it
+// would clear: runs/<id> a real directory, runs/<id>/out a run directory
+// reemvs wrote (or one that died before its first file).
+void checkRunDirectories(const fs::path& out, const std::vector<Draw>& draws, bool force) {
+  if (force) return;
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(out / "runs", ec)) && !realDirectory(out / "runs"))
+    throw InputError("--out", "", 0, (out / "runs").string() + " is not a directory reemvs wrote (--force replaces it)");
+  for (const Draw& d : draws) {
+    const fs::path run = out / "runs" / d.id, o = run / "out";
+    if (!fs::exists(fs::symlink_status(run, ec))) continue;
+    if (!realDirectory(run))
+      throw InputError("--out", "", 0, run.string() + " is not a directory reemvs wrote (--force replaces it)");
+    if (fs::exists(fs::symlink_status(o, ec)) &&
+        !(realDirectory(o) && (isReemvsDirectory(o, kRunKind) ||
+                               holdsOnly(o, {"INCOMPLETE", kManifestFile, std::string(kManifestFile) + ".part"}))))
+      throw InputError("--out", "", 0,
+                       o.string() + " is not a run directory reemvs wrote (no " + kManifestFile +
+                           "): refusing to clear it (--force does)");
+  }
+}
+
+// A path that goes into a job script must not carry a control character (a
+// newline would end a #SBATCH line and start a command).
+void checkScriptPath(const fs::path& p, const char* what) {
+  for (const char ch : p.string())
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      throw InputError(what, "", 0, "'" + p.string() + "' holds a control character: it cannot be written into jobs.txt");
 }
 
 }  // namespace
@@ -197,19 +325,38 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   const std::vector<Draw> draws = makeDraws(c);
   res.runs = static_cast<int>(draws.size());
 
-  // Every draw made and checked before anything is written.
+  // Every draw made and checked before anything is written.  The model's own
+  // checks (its marker textures) once per model and hand-marker choice.
   std::map<fs::path, ModelPtr> models;
-  std::vector<std::string> texts;
+  std::set<std::pair<fs::path, int>> textures_checked;
   std::vector<fs::path> model_of;
-  for (const Draw& d : draws) {
-    const Scenario s = drawScenario(c, d, opt.sets);
+  const bool tty = isatty(STDERR_FILENO);
+  auto last_line = SteadyClock::now();
+  for (size_t i = 0; i < draws.size(); ++i) {
+    const Scenario s = drawScenario(c, draws[i], opt.sets);
     auto it = models.find(s.modelPath());
     if (it == models.end()) it = models.emplace(s.modelPath(), loadModel(s.modelPath())).first;
-    checkScenarioAgainstModel(s, *it->second);
-    texts.push_back(toYaml(s));
+    const bool textures = textures_checked.emplace(s.modelPath(), static_cast<int>(s.perception.hand_markers)).second;
+    checkScenarioAgainstModel(s, *it->second, false, textures);
     model_of.push_back(s.modelPath());
+    if (opt.progress && (SteadyClock::now() - last_line > std::chrono::seconds(1) || i + 1 == draws.size())) {
+      std::fprintf(stderr, tty ? "\rchecking draws: %zu / %zu   " : "checking draws: %zu / %zu\n", i + 1, draws.size());
+      if (tty && i + 1 == draws.size()) std::fprintf(stderr, "\n");
+      last_line = SteadyClock::now();
+    }
   }
+  if (opt.emit_jobs) {
+    checkScriptPath(fs::absolute(opt.out), "--out");
+    checkScriptPath(fs::absolute(opt.executable), "the reemvs executable");
+  }
+  checkCampaignDirectory(opt.out, opt.force);
+  checkRunDirectories(opt.out, draws, opt.force);
 
+  fs::create_directories(opt.out);
+  const int lock_fd = lockCampaignDirectory(opt.out);
+  writeManifest(opt.out, kCampaignKind, false);  // from now on the directory is known as a campaign's
+  if (opt.force && fs::exists(fs::symlink_status(opt.out / "runs")) && !realDirectory(opt.out / "runs"))
+    fs::remove(opt.out / "runs");
   fs::create_directories(opt.out / "runs");
   nlohmann::ordered_json cj;
   cj["name"] = c.name;
@@ -228,22 +375,18 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   for (size_t i = 0; i < draws.size(); ++i) {
     const fs::path run = opt.out / "runs" / draws[i].id;
     const fs::path yaml = run / "scenario.yaml";
-    const bool same = readFile(yaml) == texts[i];
-    // A run cut short by a signal (a sweep stopped with Ctrl-C) has a result
-    // of sorts; resuming runs it again, as it does a run left INCOMPLETE.
-    const RunRecord done = readRun(opt.out, draws[i].id, c.success);
-    const bool interrupted = done.metrics.is_object() && done.metrics.value("status", "") == "interrupted";
-    if (same && done.outcome != Outcome::Missing && !fs::exists(run / "out" / "INCOMPLETE") && !interrupted) {
-      ++res.skipped;  // resume: this draw has its result
+    const std::string text = toYaml(drawScenario(c, draws[i], opt.sets));
+    const bool same = readFile(yaml) == text;
+    // A draw whose directory holds its result is done (resume); one cut short
+    // by a signal, half-written or with a file gone is run again.
+    if (same && isResult(readRun(opt.out, draws[i].id, c.success).outcome)) {
+      ++res.skipped;
       continue;
     }
-    if (!same) {
-      fs::remove_all(run);  // another draw lived here: its results are not this one's
-      fs::create_directories(run);
-      writeFileAtomic(yaml, texts[i]);
-    }
-    fs::remove_all(run / "out");
-    fs::remove(run / "outcome.json");
+    if (opt.force && fs::exists(fs::symlink_status(run)) && !realDirectory(run)) fs::remove(run);
+    fs::create_directories(run);
+    clearRunEntries(run, same);
+    if (!same) writeFileAtomic(yaml, text);
     pending.push_back({draws[i].id, run, yaml, &models.at(model_of[i])});
   }
   writeFileAtomic(opt.out / "campaign.json", cj.dump(2) + "\n");
@@ -251,7 +394,8 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   if (opt.emit_jobs)
     writeJobFiles(c, draws, opt);
   else
-    runPool(c, pending, opt, t0, res);
+    runPool(c, pending, opt, t0, lock_fd, res);
+  close(lock_fd);
   res.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
   return res;
 }

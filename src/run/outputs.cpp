@@ -9,6 +9,7 @@
 
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/joints.hpp"
+#include "reemvs/core/version.hpp"
 
 namespace reemvs {
 
@@ -37,6 +38,8 @@ double decayRate(const std::vector<double>& t, const std::vector<double>& y, dou
   if (std::abs(den) < 1e-12) return 0.0;
   return -(n * sty - st * sy) / den;
 }
+// A manifest is a few hundred bytes per file listed; beyond this it is not one.
+constexpr std::uintmax_t kMaxManifestBytes = 1 << 20;
 }  // namespace
 
 namespace {
@@ -230,27 +233,90 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
   std::filesystem::rename(part, path);
 }
 
+nlohmann::json readManifest(const std::filesystem::path& dir, const char* kind) {
+  std::error_code ec;
+  const auto p = dir / kManifestFile;
+  if (!std::filesystem::is_regular_file(p, ec) || std::filesystem::file_size(p, ec) > kMaxManifestBytes) return nullptr;
+  std::ifstream f(p, std::ios::binary);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+  if (!j.is_object() || j.value("tool", "") != "reemvs" || j.value("kind", "") != kind) return nullptr;
+  return j;
+}
+
+bool isReemvsDirectory(const std::filesystem::path& dir, const char* kind) { return !readManifest(dir, kind).is_null(); }
+
+void writeManifest(const std::filesystem::path& dir, const char* kind, bool complete) {
+  namespace fs = std::filesystem;
+  nlohmann::ordered_json j;
+  j["tool"] = "reemvs";
+  j["kind"] = kind;
+  j["version"] = kVersion;
+  if (std::string(kind) == kRunKind) j["complete"] = complete;
+  if (complete && std::string(kind) == kRunKind) {
+    nlohmann::ordered_json files = nlohmann::ordered_json::object();
+    std::vector<std::pair<std::string, std::uintmax_t>> found;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      if (!e.is_regular_file()) continue;
+      const std::string rel = fs::relative(e.path(), dir).generic_string();
+      if (rel == kManifestFile || rel == "INCOMPLETE") continue;
+      found.emplace_back(rel, e.file_size());
+    }
+    std::sort(found.begin(), found.end());
+    for (const auto& [rel, size] : found) files[rel] = size;
+    j["files"] = files;
+  }
+  writeFileAtomic(dir / kManifestFile, j.dump(2) + "\n");
+}
+
+bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (std::find(names.begin(), names.end(), e.path().filename().string()) == names.end()) return false;
+  return !ec;
+}
+
 RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::move(dir)) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  const auto st = fs::symlink_status(dir_, ec);
+  if (fs::is_symlink(st) && !fs::exists(dir_, ec))
+    throw InputError("--out", "", 0, dir_.string() + " is a symbolic link to nothing: refusing to write through it");
   if (fs::exists(dir_, ec)) {
-    if (!fs::is_directory(dir_)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
+    if (!fs::is_directory(dir_, ec)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
     const bool empty = fs::is_empty(dir_, ec);
-    const bool earlier_run = fs::exists(dir_ / "scenario.resolved.yaml") || fs::exists(dir_ / "INCOMPLETE");
-    if (!empty && !earlier_run && !force)
-      throw InputError("--out", "", 0, dir_.string() + " is not empty and holds no earlier run: refusing to write into it (--force clears it)");
+    // A directory holding only the marks of a run that died before its first
+    // file loses nothing when cleared.
+    const bool only_marks = holdsOnly(dir_, {"INCOMPLETE", kManifestFile, std::string(kManifestFile) + ".part"});
+    if (!empty && !only_marks && !isReemvsDirectory(dir_, kRunKind) && !force)
+      throw InputError("--out", "", 0,
+                       dir_.string() + " is not empty and is not a run directory reemvs wrote (no " + kManifestFile +
+                           "): refusing to write into it (--force clears it)");
     if (!empty) {
-      // Every file of the earlier run goes, so none can pass for this run's.
-      for (const auto& e : fs::directory_iterator(dir_)) fs::remove_all(e.path());
+      // Every file of the earlier run goes, so none can pass for this run's;
+      // the manifest last, so that a clearing cut short is still known as ours.
+      for (const auto& e : fs::directory_iterator(dir_))
+        if (e.path().filename() != kManifestFile) fs::remove_all(e.path());
+      fs::remove(dir_ / kManifestFile);
     }
   }
   fs::create_directories(dir_);
-  std::ofstream mark(dir_ / "INCOMPLETE");
-  mark << "this run has not finished writing its outputs\n";
-  mark.close();
-  if (!mark) throw std::runtime_error("cannot write " + (dir_ / "INCOMPLETE").string());
+  {
+    std::ofstream mark(dir_ / "INCOMPLETE");
+    mark << "this run has not finished writing its outputs\n";
+    mark.close();
+    if (!mark) throw std::runtime_error("cannot write " + (dir_ / "INCOMPLETE").string());
+  }
+  writeManifest(dir_, kRunKind, false);
 }
 
-void RunDirectory::commit() { std::filesystem::remove(dir_ / "INCOMPLETE"); }
+void RunDirectory::commit() {
+  writeManifest(dir_, kRunKind, true);
+  std::filesystem::remove(dir_ / "INCOMPLETE");
+}
 
 }  // namespace reemvs

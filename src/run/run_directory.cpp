@@ -1,54 +1,27 @@
 #include "reemvs/run/run_directory.hpp"
 
-#include <signal.h>
 #include <unistd.h>
-
-#include <atomic>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 #include "reemvs/core/data_dir.hpp"
+#include "reemvs/core/interrupts.hpp"
+#include "reemvs/core/spawn.hpp"
 #include "reemvs/run/outputs.hpp"
 
 namespace reemvs {
 
 namespace {
-// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none did.
-std::atomic<int> g_interrupt{0};
-extern "C" void onInterrupt(int sig) { g_interrupt.store(sig); }
 
-// SIGINT and SIGTERM end the loop (the run then writes what it has) for as
-// long as this lives; the previous handlers come back after.
-class InterruptScope {
- public:
-  InterruptScope() {
-    g_interrupt.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = onInterrupt;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~InterruptScope() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-}  // namespace
-
-int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
-                   const RunDirectoryOptions& o) {
-  RunDirectory dir(out, o.force);
+// The run and its files, into a directory already marked INCOMPLETE.
+int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const RunDirectoryOptions& o) {
   writeFileAtomic(dir.path() / "scenario.resolved.yaml", toYaml(s));
   const InterruptScope interrupts;
   TraceWriter trace(dir.path() / "trace.csv");
   RunOptions opt;
-  opt.interrupt = &g_interrupt;
+  opt.interrupt = interruptFlag();
   opt.on_row = [&trace](const TraceRow& row) { trace.add(row); };
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
@@ -70,13 +43,11 @@ int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesyst
   const auto metrics = computeMetrics(r, s);
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
-    const std::string cmd = std::string("/usr/bin/python3 '") + (dataDir() / "tools" / "plot_run.py").string() + "' '" +
-                            dir.path().string() + "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) {
+    if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {
       // A promised file is missing: the directory stays marked INCOMPLETE.
       std::filesystem::remove_all(dir.path() / "plots");
       if (!o.quiet) std::fprintf(stderr, "reemvs: plots failed (tools/plot_run.py): %s stays INCOMPLETE\n", dir.path().c_str());
-      return 1;
+      return kExitOutputsIncomplete;
     }
   }
   dir.commit();  // every promised file is complete (an interrupted run's, for the time it ran)
@@ -88,8 +59,23 @@ int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesyst
     if (!r.message.empty()) std::printf("%s\n", r.message.c_str());
     std::printf("outputs in %s\n", dir.path().string().c_str());
   }
-  if (r.status == RunStatus::Interrupted) return 128 + g_interrupt.load();
+  if (r.status == RunStatus::Interrupted) return 128 + interruptSignal();
   return r.status == RunStatus::Converged ? 0 : 1;
+}
+}  // namespace
+
+int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
+                   const RunDirectoryOptions& o) {
+  RunDirectory dir(out, o.force);
+  // From here on the directory is marked INCOMPLETE until every promised file
+  // is written; any failure to write one ends with kExitOutputsIncomplete.
+  try {
+    return runInto(dir, model, s, o);
+  } catch (const std::exception& e) {
+    if (!o.quiet)
+      std::fprintf(stderr, "reemvs: outputs incomplete: %s (%s stays marked INCOMPLETE)\n", e.what(), dir.path().c_str());
+    return kExitOutputsIncomplete;
+  }
 }
 
 }  // namespace reemvs

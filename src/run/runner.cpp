@@ -20,7 +20,7 @@
 namespace reemvs {
 
 
-void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) {
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video, bool check_textures) {
   // What the world and the robot need of the model: every joint with its
   // actuator, range and velocity limit; the can's mocap body.
   try {
@@ -59,6 +59,7 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video) 
   // A plate showing another marker's texture would be reported lost for the
   // whole run: the primary plate's and the object's, whose ids are the 2013
   // system's (the set's other members took their ids from their textures).
+  if (!check_textures) return;
   for (const MarkerSpec& spec : {specs.front(), specs.back()})
     if (const int shown = textureMarkerId(m, spec.plate_geom); shown != spec.id)
       throw s.errorAt("model", "plate '" + spec.plate_geom + "' shows " +

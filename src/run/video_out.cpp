@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "reemvs/run/outputs.hpp"
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -16,6 +17,14 @@ namespace reemvs {
 namespace {
 constexpr int kTrailWidthPx = 3;
 const cv::Scalar kTrailColor(0, 200, 0), kTrailJlaColor(0, 0, 255);  // BGR: green; red while JLA acts
+
+// A PNG written as every other output is (atomically, every byte checked):
+// throws when the image cannot be encoded or the file written.
+void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode " + path.string());
+  writeFileAtomic(path, std::string(png.begin(), png.end()));
+}
 }  // namespace
 
 VideoOut::VideoOut(const std::filesystem::path& path, double fps, const mjModel& m, int ext_cam, cv::Size head,
@@ -93,7 +102,7 @@ void VideoOut::finish() {
   finished_ = true;
   worker_->finish();  // rethrows a failure of the worker
   writer_->close();
-  if (last_ >= 0) cv::imwrite((path_.parent_path() / "video_last_frame.png").string(), slots_[static_cast<size_t>(last_)].frame);
+  if (last_ >= 0) writePngAtomic(path_.parent_path() / "video_last_frame.png", slots_[static_cast<size_t>(last_)].frame);
 }
 
 void VideoOut::job(OffscreenRenderer& r, mjData& d, int idx) {
@@ -101,7 +110,7 @@ void VideoOut::job(OffscreenRenderer& r, mjData& d, int idx) {
   const auto t0 = Clock::now();
   composeExternal(r, d, s);
   external_s_ += since(t0);
-  if (last_ < 0) cv::imwrite((path_.parent_path() / "video_first_frame.png").string(), s.frame);
+  if (last_ < 0) writePngAtomic(path_.parent_path() / "video_first_frame.png", s.frame);
   const auto t1 = Clock::now();
   writer_->write(s.frame);
   encode_s_ += since(t1);

@@ -12,13 +12,21 @@
 namespace reemvs {
 
 // One class per run.  Success is defined here and nowhere else (see classify).
-enum class Outcome { Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Crash, Hung, Missing };
+// The last three are not results: a run not yet run, cut short by a signal,
+// or whose directory does not hold a complete run; a sweep runs them again.
+enum class Outcome {
+  Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Crash, Hung, Missing, Interrupted, Incomplete
+};
 inline constexpr EnumName<Outcome> kOutcomeNames[] = {
     {Outcome::Success, "success"},   {Outcome::Timeout, "timeout"},         {Outcome::Lost, "lost"},
     {Outcome::Fault, "fault"},       {Outcome::JointLimit, "joint_limit"},  {Outcome::VelocityBound, "velocity_bound"},
     {Outcome::Inaccurate, "inaccurate"}, {Outcome::Crash, "crash"},         {Outcome::Hung, "hung"},
-    {Outcome::Missing, "missing"}};
+    {Outcome::Missing, "missing"},   {Outcome::Interrupted, "interrupted"}, {Outcome::Incomplete, "incomplete"}};
 constexpr const auto& enumNames(Outcome) { return kOutcomeNames; }
+// Whether the outcome is a run's result (a finished run, a crash or a hang).
+constexpr bool isResult(Outcome o) {
+  return o != Outcome::Missing && o != Outcome::Interrupted && o != Outcome::Incomplete;
+}
 
 // A run's class from its metrics.json: a run that did not converge is its
 // status (timeout, lost, fault); a converged run is a success when every joint
@@ -29,15 +37,19 @@ constexpr const auto& enumNames(Outcome) { return kOutcomeNames; }
 Outcome classify(const nlohmann::json& metrics, const SuccessCriteria& c);
 std::string successDefinition(const SuccessCriteria& c);
 
-// The outcome of run `id` under a campaign directory, from its files:
-// outcome.json (crash, hung: written by the local pool), out/metrics.json
-// (a finished run), out/INCOMPLETE without metrics (a run that died: crash),
-// or nothing (missing).
+// The outcome of run `id` under a campaign directory, from what its files
+// hold: a complete run directory (out/manifest.json complete, no INCOMPLETE,
+// every file it lists there at its size, metrics.json an object with a
+// status) is classified from its metrics (`interrupted` when a signal cut it
+// short); otherwise outcome.json (crash, hung: written by the local pool);
+// otherwise `incomplete` when out/ exists (detail: what is wrong with it),
+// `missing` when it does not.  Never throws: an unreadable directory is
+// `incomplete` with the error as its detail.
 struct RunRecord {
   std::string id;
   Outcome outcome = Outcome::Missing;
   nlohmann::json metrics;  // null unless the run finished
-  std::string detail;      // crash: the signal or exit code
+  std::string detail;      // crash: the signal or exit code; incomplete: what is wrong
 };
 RunRecord readRun(const std::filesystem::path& campaign_dir, const std::string& id, const SuccessCriteria& c);
 
@@ -50,7 +62,9 @@ struct CampaignReport {
   std::string table;               // what a user reads
 };
 // Reads DIR/campaign.json (written by `reemvs sweep`) and whatever runs have
-// finished.  Throws InputError if DIR is not a campaign directory.
+// finished; runs that are incomplete or unreadable are counted and named
+// (summary.json "unfinished"), never fatal.  Throws InputError if DIR is not a
+// campaign directory or campaign.json is malformed (file and key named).
 CampaignReport reportCampaign(const std::filesystem::path& dir);
 
 // Two directories of the same campaign run two ways (ArUco and ideal

@@ -11,6 +11,7 @@
 // DIR/runs/<id>/scenario.yaml   the complete scenario of the draw
 // DIR/runs/<id>/out/            its run directory (`reemvs run` outputs)
 // DIR/runs/<id>/outcome.json    crash or hung, when the local pool saw it
+// DIR/manifest.json       whose directory this is (outputs.hpp); DIR/sweep.lock
 // DIR/jobs.txt, DIR/slurm_array.sh   with --emit-jobs
 #include <filesystem>
 #include <string>
@@ -30,17 +31,28 @@ struct SweepOptions {
   // Software rasteriser threads per worker (LP_NUM_THREADS): 0 = cores / jobs
   // when jobs > 1, the driver's default otherwise.
   int raster_threads = 0;
+  // Write into a non-empty directory that is not a campaign's reemvs wrote
+  // (and replace links where run directories go).  Even then a sweep clears
+  // only the names it writes (runs/<id>/scenario.yaml, outcome.json, out/).
+  bool force = false;
 };
 
 struct SweepResult {
   int runs = 0, skipped = 0, ran = 0, crashed = 0, hung = 0, successes = 0;
+  int unfinished = 0;      // cut short by a signal, or outputs incomplete: run again by a resume
+  int interrupted_by = 0;  // the signal that stopped the sweep (SIGINT, SIGTERM), 0 if none did
   double wall_s = 0;
 };
 
 // Writes the draws (validated first: nothing is written if one is invalid) and
 // runs those without a result, or, with emit_jobs, writes the job files.  A
-// draw whose scenario.yaml is unchanged and whose results exist is not run
-// again (resume).  Throws InputError for bad input.
+// draw whose scenario.yaml is unchanged and whose directory holds its result
+// (report.hpp, readRun) is not run again (resume).  The directory must be
+// absent, empty or a campaign's that reemvs wrote (DIR/manifest.json) unless
+// opt.force; the sweep holds DIR/sweep.lock while it writes, and a second
+// sweep into DIR is refused.  Workers run in their own process groups and die
+// with the sweep; SIGINT or SIGTERM stops it cleanly (interrupted_by).
+// Throws InputError for bad input.
 SweepResult runSweep(const Campaign& c, const SweepOptions& opt);
 
 }  // namespace reemvs

@@ -41,11 +41,32 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s);
 // Write text to path atomically (path.part, then rename).
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
-// Marks DIR incomplete on construction, removes the mark on commit().  DIR
-// must be absent, empty or an earlier run's directory (it holds
-// scenario.resolved.yaml or INCOMPLETE), which is cleared first so that no
-// file of that run stays beside this one's; anything else is refused
-// (InputError naming --out) unless `force`, which clears it too.
+// The file by which reemvs knows a directory as its own: written first into
+// every run directory and campaign directory it creates, as
+//   {"tool": "reemvs", "kind": "run" | "campaign", "version": ...,
+//    "complete": bool, "files": {relative path: bytes, ...}}   (a run's: "files" once complete)
+// Only a directory holding one (or --force) is ever cleared; a run is
+// finished only when its manifest is complete and every file it lists is
+// there at its size.
+inline constexpr const char* kManifestFile = "manifest.json";
+inline constexpr const char* kRunKind = "run";
+inline constexpr const char* kCampaignKind = "campaign";
+// DIR's manifest, or null when it has none that reemvs wrote (of that kind).
+nlohmann::json readManifest(const std::filesystem::path& dir, const char* kind);
+bool isReemvsDirectory(const std::filesystem::path& dir, const char* kind);
+// Writes DIR's manifest atomically.  A run's is incomplete, or complete with
+// the size of every regular file under DIR (the manifest and INCOMPLETE left
+// out); a campaign's says only whose it is (its runs have their own).
+void writeManifest(const std::filesystem::path& dir, const char* kind, bool complete);
+// Whether DIR holds nothing, or only the named entries.
+bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names);
+
+// Marks DIR incomplete on construction (INCOMPLETE and an incomplete
+// manifest), and complete on commit() (the manifest with every file's size,
+// INCOMPLETE removed).  DIR must be absent, empty or a run directory reemvs
+// wrote (its manifest), which is cleared first so that no file of that run
+// stays beside this one's; anything else is refused (InputError naming
+// --out) unless `force`, which clears it too.
 class RunDirectory {
  public:
   explicit RunDirectory(std::filesystem::path dir, bool force = false);

@@ -8,6 +8,12 @@
 
 namespace reemvs {
 
+// The exit code of a run whose directory could not be completed (distinct
+// from 1, not converged, and 2, bad input).
+inline constexpr int kExitOutputsIncomplete = 3;
+// The interpreter the plot scripts run with (Debian's, which has matplotlib).
+inline constexpr const char* kPython = "/usr/bin/python3";
+
 struct RunDirectoryOptions {
   bool video = false;
   bool plots = true;      // tools/plot_run.py
@@ -21,8 +27,10 @@ struct RunDirectoryOptions {
 // SIGTERM end the run early: trace.csv and metrics.json (status interrupted)
 // are written, the video is closed so that what was recorded plays, the
 // plots drawn; INCOMPLETE stays only if that could not be done.  Returns the exit code `reemvs run` promises:
-// 0 converged, 1 otherwise (a plot that failed included, INCOMPLETE then
-// stays), 128 + the signal when interrupted (130, 143).
+// 0 converged, 1 not converged or fault, kExitOutputsIncomplete when a
+// promised file could not be written (a full disk, a plot that failed: the
+// directory then stays marked INCOMPLETE), 128 + the signal when interrupted
+// (130, 143).  Throws InputError before anything is written for a bad --out.
 int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
                    const RunDirectoryOptions& opt);
 

@@ -77,7 +77,9 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 // ranges; the camera exists and fits the model's off-screen buffer; the
 // markers' sites and plates exist and each plate's texture shows its marker;
 // with video, the external camera.  Throws InputError (file, key, line).
-void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video = false);
+// check_textures false leaves out the plates' textures (they depend on the
+// model and the hand-marker choice alone: a sweep decodes them once).
+void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video = false, bool check_textures = true);
 
 // The true world's model of a run: a copy of the compiled one at the
 // scenario's timestep, with the hand marker set shown in set mode and the
