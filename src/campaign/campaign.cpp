@@ -13,6 +13,7 @@
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/rng.hpp"
+#include "reemvs/scenario/yaml_input.hpp"
 
 namespace reemvs {
 
@@ -181,10 +182,16 @@ bool isScenarioLeaf(const std::string& key) {
   return it == keys.end() || it->rfind(key + ".", 0) != 0;
 }
 
+// Keys the campaign sets for every draw itself: a factor or a `set` on them would do nothing.
+bool setByTheCampaign(const std::string& key) { return key == "name" || key == "seed"; }
+constexpr const char* kSetByTheCampaign =
+    "set by the campaign for every draw (name: <campaign>_<id>; seed: from the campaign's seed and the draw)";
+
 Factor readFactor(const std::string& name, const Node& n) {
   Factor f;
   f.name = name;
   f.line = n.line();
+  if (setByTheCampaign(name)) throw InputError("", "factors." + name, f.line, kSetByTheCampaign);
   if (name == "can_on_table") {
     f.kind = Factor::Kind::CanOnTable;
     for (const auto& [k, v] : n.entries({"x", "y", "yaw_deg"})) f.parts[k] = readNumeric(v);
@@ -231,14 +238,6 @@ Factor readFactor(const std::string& name, const Node& n) {
   return f;
 }
 
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", 0, "cannot read campaign file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string numberText(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -274,28 +273,28 @@ double sampleNumber(const Distribution& d, Rng& rng) {
 
 Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& file) {
   const std::string fname = file.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fname, "", e.mark.line + 1, std::string("YAML syntax error: ") + e.msg);
-  }
+  const YAML::Node root = parseOneDocument(normaliseLineBreaks(yaml), fname);
   Campaign c;
   c.file = file;
   c.name = file.stem().string();
   const Node top(root, "", fname);
-  if (!root.IsMap()) top.fail("expected a mapping with base and factors");
+  if (!root || !root.IsMap()) top.fail("expected a mapping with base and factors");
+  // A run is named <campaign>_<id>, one safe directory name.
+  const size_t max_name = kMaxNameLength - 1 - kMaxRunIdDigits;
+  const auto goodName = [max_name](const std::string& n) { return safeName(n) && n.size() <= max_name; };
+  const std::string name_rule = "letters, digits, '_', '-', '.'; at most " + std::to_string(max_name) + " characters";
   bool have_base = false, have_draws = false;
   for (const auto& [k, v] : top.entries({"name", "base", "seed", "draws", "run_timeout_s", "set", "success", "factors"})) {
     if (k == "name") {
       c.name = v.text();
-      if (c.name.empty() || c.name.find('/') != std::string::npos || c.name == "." || c.name == "..")
-        v.fail("expected a name without '/'");
+      if (!goodName(c.name)) v.fail("'" + c.name + "' is not one safe directory name (" + name_rule + ")");
     } else if (k == "base") {
       c.base = std::filesystem::path(v.text());
       if (c.base.is_relative()) c.base = file.parent_path() / c.base;
       c.base = std::filesystem::absolute(c.base).lexically_normal();
-      if (!std::filesystem::is_regular_file(c.base)) v.fail("base scenario not found: " + c.base.string());
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(c.base, ec))
+        v.fail("base scenario not found: " + c.base.string() + (ec ? " (" + ec.message() + ")" : ""));
       have_base = true;
     } else if (k == "seed") {
       try {
@@ -305,7 +304,7 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
         v.fail("expected a non-negative integer");
       }
     } else if (k == "draws") {
-      c.draws = static_cast<int>(v.integer(1, 1000000));
+      c.draws = static_cast<int>(v.integer(1, kMaxCampaignRuns));
       have_draws = true;
     } else if (k == "run_timeout_s") {
       c.run_timeout_s = v.number();
@@ -313,6 +312,7 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
     } else if (k == "set") {
       for (const auto& [sk, sv] : v.entries()) {
         if (!isScenarioLeaf(sk) && !scenarioKeys().count(sk)) sv.fail("not a scenario key");
+        if (setByTheCampaign(sk)) sv.fail(kSetByTheCampaign);
         c.set.push_back(sk + "=" + sv.yamlText());
       }
     } else if (k == "success") {
@@ -336,6 +336,19 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
     return f.kind == Factor::Kind::Key && f.dist.kind == Distribution::Kind::Grid;
   });
   if (!have_draws && !grid) top.fail("missing key 'draws' (or a grid factor)");
+  if (!goodName(c.name))
+    top.fail("the file's name gives the campaign the name '" + c.name + "', not one safe directory name (" + name_rule +
+             "): set `name:`");
+  // The runs the design makes, bounded before a draw is made.
+  long runs = c.draws;
+  for (const Factor& f : c.factors)
+    if (f.kind == Factor::Kind::Key && f.dist.kind == Distribution::Kind::Grid) {
+      runs *= static_cast<long>(f.dist.values.size());
+      if (runs > kMaxCampaignRuns)
+        throw InputError(fname, "factors." + f.name, f.line,
+                         "the grid's cells times draws exceed " + std::to_string(kMaxCampaignRuns) +
+                             " runs, the most one campaign directory holds (split it: reemvs sweep --seed N)");
+    }
   // The base must be a valid scenario, with the campaign's `set` applied.
   try {
     (void)loadScenario(c.base, c.set);
@@ -346,7 +359,7 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
   return c;
 }
 
-Campaign loadCampaign(const std::filesystem::path& file) { return parseCampaign(readText(file), file); }
+Campaign loadCampaign(const std::filesystem::path& file) { return parseCampaign(readInputFile(file, "campaign"), file); }
 
 namespace {
 

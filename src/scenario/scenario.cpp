@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/scenario/yaml_input.hpp"
 
 namespace reemvs {
 
@@ -63,31 +64,8 @@ namespace {
 // section, optionalSection, list, require.
 // ---------------------------------------------------------------------------
 
-bool validUtf8(const std::string& s) {
-  for (size_t i = 0; i < s.size();) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    if (n == 0 || i + n > s.size()) return false;
-    for (int k = 1; k < n; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
-    i += static_cast<size_t>(n);
-  }
-  return true;
-}
-
-// A run's name is a directory under runs/: one safe path component.
-constexpr size_t kMaxNameLength = 100;
-bool safeName(const std::string& s) {
-  if (s.empty() || s.size() > kMaxNameLength || s == "." || s == "..") return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-  });
-}
-
 // Lists a scenario may hold: a file is written by hand or a script, not a log.
 constexpr size_t kMaxListEntries = 1000;
-// Largest scenario file read (bytes): the reference file is 6 kB.
-constexpr std::uintmax_t kMaxScenarioBytes = 1 << 20;
 
 // A numeric range, with the text that error messages quote.
 struct Range {
@@ -658,40 +636,10 @@ std::set<std::string> scenarioKeys() {
 
 Scenario parseScenario(const std::string& yaml, const std::filesystem::path& file) {
   const std::string fname = file.string();
-  // One document: a "---" after content, or a "..." anywhere, starts or ends
-  // another, which a reader would otherwise ignore.  (Decided on the text:
-  // yaml-cpp 0.7's LoadAll does not return on some malformed input, ",\n...".)
-  int first_content_line = 0;
-  {
-    std::istringstream lines(yaml);
-    bool content = false;
-    int n = 0;
-    for (std::string l; std::getline(lines, l);) {
-      ++n;
-      const bool marker3 = l.rfind("---", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
-      const bool marker_end = l.rfind("...", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
-      if (marker_end || (marker3 && content))
-        throw InputError(fname, "", n, "a second YAML document (or a document end): a scenario is one mapping");
-      const size_t first = l.find_first_not_of(" \t\r");
-      if (!marker3 && first != std::string::npos && l[first] != '#') {
-        if (!content) first_content_line = n;
-        content = true;
-      }
-    }
-  }
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fname, "", e.mark.line + 1, std::string("YAML syntax error: ") + e.msg);
-  }
+  YAML::Node root = parseOneDocument(normaliseLineBreaks(yaml), fname);
   Scenario s;
   s.file = file;
   s.name = file.stem().string();  // the default name
-  // yaml-cpp reads some malformed text (a first line ",") as an empty document
-  // and ignores the rest: content that gave no node is an error, not defaults.
-  if ((!root || root.IsNull()) && first_content_line > 0)
-    throw InputError(fname, "", first_content_line, "not a YAML mapping (the reader stopped here)");
   if (root && !root.IsNull() && !root.IsMap())
     throw InputError(fname, "", root.Mark().line + 1, "expected a mapping of scenario keys (scenarios/reference.yaml)");
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: every default
@@ -699,9 +647,13 @@ Scenario parseScenario(const std::string& yaml, const std::filesystem::path& fil
   visitSchema(r, s);
   r.finish();
   recordKeyLines(root, "", s.key_lines);
-  if (!std::filesystem::exists(s.modelPath()))
+  std::error_code ec;
+  const auto model_status = std::filesystem::status(s.modelPath(), ec);
+  if (!std::filesystem::is_regular_file(model_status))
     throw InputError(fname, "model", root["model"] ? root["model"].Mark().line + 1 : 0,
-                     "model file not found: " + s.modelPath().string());
+                     (std::filesystem::exists(model_status) ? "not a regular file (a directory, FIFO or device): "
+                                                            : "model file not found: ") +
+                         s.modelPath().string());
   return s;
 }
 
@@ -716,17 +668,7 @@ std::string toYaml(const Scenario& s) {
 }
 
 namespace {
-std::string readScenarioText(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file.string(), "", 0, "not a scenario file (no such file, or a directory)");
-  if (std::filesystem::file_size(file, ec) > kMaxScenarioBytes)
-    throw InputError(file.string(), "", 0, "larger than " + std::to_string(kMaxScenarioBytes) + " bytes: not a scenario");
-  std::ifstream f(file);
-  if (!f) throw InputError(file.string(), "", 0, "cannot read scenario file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string readScenarioText(const std::filesystem::path& file) { return readInputFile(file, "scenario"); }
 }  // namespace
 
 Scenario loadScenario(const std::filesystem::path& file) { return parseScenario(readScenarioText(file), file); }
@@ -745,7 +687,7 @@ Scenario loadScenario(const std::filesystem::path& file, const std::vector<std::
     const std::string key = ov.substr(0, eq);
     YAML::Node value;
     try {
-      value = YAML::Load(ov.substr(eq + 1));
+      value = YAML::Load(normaliseLineBreaks(ov.substr(eq + 1)));
     } catch (const YAML::Exception& e) {
       throw InputError(arg, key, 0, std::string("value is not YAML: ") + e.what());
     }

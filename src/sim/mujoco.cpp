@@ -2,6 +2,9 @@
 
 #include <array>
 #include <atomic>
+#include <cctype>
+#include <vector>
+#include <set>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -47,9 +50,75 @@ std::string takeMujocoWarning() {
   return w;
 }
 
+namespace {
+// Each value of attribute `name` in the XML text, with the offset it is at:
+// name="value" with blanks allowed around '=' (a plain scan: std::regex
+// recurses per character and overflows the stack on megabytes of text).
+std::vector<std::pair<size_t, std::string>> attributeValues(const std::string& text, const std::string& name) {
+  std::vector<std::pair<size_t, std::string>> out;
+  for (size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
+    const bool word_start = at == 0 || std::isspace(static_cast<unsigned char>(text[at - 1]));
+    size_t i = at + name.size();
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (!word_start || i >= text.size() || text[i] != '=') continue;
+    ++i;
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i >= text.size() || (text[i] != '"' && text[i] != '\'')) continue;
+    const size_t end = text.find(text[i], i + 1);
+    if (end == std::string::npos) break;
+    out.emplace_back(at, text.substr(i + 1, end - i - 1));
+  }
+  return out;
+}
+
+// The MJCF file's text, and that of the files it includes, checked: each a
+// regular file (MuJoCo would block forever reading a FIFO), the MJCF text at
+// most kMaxModelTextBytes in all; every other file an attribute names (mesh,
+// texture) that exists must be a regular file too.
+void checkModelFiles(const std::filesystem::path& mjcf) {
+  namespace fs = std::filesystem;
+  std::uintmax_t text_bytes = 0;
+  std::vector<fs::path> todo{mjcf};
+  std::set<fs::path> seen;
+  const fs::path top_dir = mjcf.parent_path();
+  std::vector<fs::path> asset_dirs{top_dir};
+  while (!todo.empty()) {
+    const fs::path f = todo.back();
+    todo.pop_back();
+    if (!seen.insert(f.lexically_normal()).second) continue;
+    std::error_code ec;
+    const auto st = fs::status(f, ec);
+    if (!fs::exists(st)) throw ModelError(f.string() + ": model file not found" + (ec ? " (" + ec.message() + ")" : ""));
+    if (!fs::is_regular_file(st)) throw ModelError(f.string() + ": not a regular file (a directory, FIFO or device): not a model");
+    text_bytes += fs::file_size(f, ec);
+    if (text_bytes > kMaxModelTextBytes)
+      throw ModelError(f.string() + ": the model's MJCF text exceeds " + std::to_string(kMaxModelTextBytes) +
+                       " bytes (the cap that bounds its compile time and memory)");
+    std::ifstream in(f, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* dir : {"meshdir", "texturedir", "assetdir"})
+      for (const auto& [at, v] : attributeValues(text, dir)) asset_dirs.push_back(top_dir / v);
+    for (const auto& [at, v] : attributeValues(text, "file")) {
+      const fs::path name = v;
+      const size_t tag = text.rfind('<', at);
+      if (tag != std::string::npos && text.compare(tag, 8, "<include") == 0) {
+        todo.push_back(name.is_absolute() ? name : f.parent_path() / name);
+        continue;
+      }
+      for (const fs::path& d : asset_dirs) {
+        const fs::path a = name.is_absolute() ? name : d / name;
+        const auto ast = fs::status(a, ec);
+        if (fs::exists(ast) && !fs::is_regular_file(ast))
+          throw ModelError(a.string() + ": not a regular file (a directory, FIFO or device), named by " + f.string());
+      }
+    }
+  }
+}
+}  // namespace
+
 ModelPtr loadModel(const std::filesystem::path& mjcf) {
   installMujocoHandlers();
-  if (!std::filesystem::exists(mjcf)) throw ModelError(mjcf.string() + ": model file not found");
+  checkModelFiles(mjcf);
   char err[1024] = {0};
   mjModel* m = nullptr;
   try {

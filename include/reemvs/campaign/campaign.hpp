@@ -70,6 +70,15 @@ struct SuccessCriteria {
   double true_error_r_deg = 1.0;
 };
 
+// The most runs one campaign directory holds (grid cells x draws), checked
+// before a draw is made: each run keeps its trace (about 1 MB for 40 s) and a
+// sweep holds every draw's values in memory (about 1 kB each), so 1e5 runs
+// are about 100 GB on disk and 100 MB in memory; more is split into
+// campaigns (`reemvs sweep --seed N` draws another set of the same design).
+inline constexpr long kMaxCampaignRuns = 100000;
+// Run ids have at least 4 digits and at most this many (kMaxCampaignRuns - 1).
+inline constexpr size_t kMaxRunIdDigits = 5;
+
 struct Campaign {
   std::filesystem::path file;
   std::string name;

@@ -33,7 +33,18 @@ void installMujocoHandlers();
 // The text of the last MuJoCo warning on this thread since the last call, or "".
 std::string takeMujocoWarning();
 
-// Compile an MJCF file.  Throws ModelError with the path and MuJoCo's message.
+// The most MJCF text a model may have, its included files counted (bytes).
+// The shipped scene is 24 kB.  MuJoCo 2.2.2's compile time grows about as
+// the square of the bodies (measured on these machines: 2,000 bodies 0.09 s,
+// 10,000 1.0 s, 30,000 8.8 s; 84,000 bodies in 4 MiB crashed the compiler),
+// so at this cap a model compiles (or is refused) in about 4 s and 90 MB
+// (21,000 one-geom bodies in 1 MiB: 4.1 s, 85 MB).
+inline constexpr std::uintmax_t kMaxModelTextBytes = 1 << 20;
+
+// Compile an MJCF file.  The file and those it includes must be regular files
+// within kMaxModelTextBytes, and any mesh or texture file it names that exists
+// a regular file (a FIFO would block the compiler forever).  Throws ModelError
+// with the path and MuJoCo's message.
 ModelPtr loadModel(const std::filesystem::path& mjcf);
 
 // Compile an MJCF document held in memory (unit tests' small inline models).
