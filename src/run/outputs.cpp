@@ -25,19 +25,22 @@ constexpr double kNormRiseAbsolute = 5e-4;
 // Error values below this are noise, not decay: they are left out of the decay fit.
 constexpr double kDecayFitFloor = 2e-3;
 
-// Least-squares slope of log(y) against t, over samples with y > floor; returns -slope.
-double decayRate(const std::vector<double>& t, const std::vector<double>& y, double floor) {
+// Least-squares slope of log(y) against t, as running sums over the samples
+// with y > floor: rate() returns -slope (0 with fewer than 3 samples).
+struct DecayFit {
   double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (!(y[i] > floor)) continue;
-    const double ly = std::log(y[i]);
-    n += 1, st += t[i], sy += ly, stt += t[i] * t[i], sty += t[i] * ly;
+  void add(double t, double y, double floor) {
+    if (!(y > floor)) return;
+    const double ly = std::log(y);
+    n += 1, st += t, sy += ly, stt += t * t, sty += t * ly;
   }
-  if (n < 3) return 0.0;
-  const double den = n * stt - st * st;
-  if (std::abs(den) < 1e-12) return 0.0;
-  return -(n * sty - st * sy) / den;
-}
+  double rate() const {
+    if (n < 3) return 0.0;
+    const double den = n * stt - st * st;
+    if (std::abs(den) < 1e-12) return 0.0;
+    return -(n * sty - st * sy) / den;
+  }
+};
 // A manifest is a few hundred bytes per file listed; beyond this it is not one.
 constexpr std::uintmax_t kMaxManifestBytes = 1 << 20;
 }  // namespace
@@ -127,8 +130,68 @@ nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
           {"video_encode", st.video_encode * k}, {"camera_wait", st.camera_wait * k}};
 }
 
-nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
+struct MetricsAccumulator::Sums {
+  bool any = false;
+  double first_belief_offset_t = 0, last_true_err_t = 0, last_true_err_r = 0;
+  bool have_hand = false;
+  double last_hand_et = 0, last_hand_er = 0;
+  double gaze_peak = 0, gaze_final = 0;
+  int visible = 0, frames = 0;
+  double jla_time = 0, prev_t = 0;
+  bool prev_jla = false;
+  VecX peak_qdot, min_q, max_q;
+  int rises = 0, pairs = 0;
+  double prev_norm = 0;
+  bool have_norm = false;
+  DecayFit norm_fit, comp_fit[6];
+};
+
+MetricsAccumulator::MetricsAccumulator() : sums_(std::make_unique<Sums>()) {}
+MetricsAccumulator::~MetricsAccumulator() = default;
+
+void MetricsAccumulator::add(const TraceRow& row) {
+  Sums& a = *sums_;
+  if (!a.any) {
+    a.any = true;
+    a.first_belief_offset_t = row.belief_offset_t;
+    a.peak_qdot = VecX::Zero(row.qdot_cmd.size());
+    a.min_q = row.q_true;
+    a.max_q = row.q_true;
+  }
+  a.last_true_err_t = row.true_err_t;
+  a.last_true_err_r = row.true_err_r;
+  if (row.gaze_active) {
+    a.gaze_peak = std::max(a.gaze_peak, row.gaze_e_px.norm());
+    a.gaze_final = row.gaze_e_px.norm();
+  }
+  // JLA's active time: each interval from a row with JLA acting to the next row.
+  if (a.frames > 0 && a.prev_jla) a.jla_time += row.t - a.prev_t;
+  a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
+  a.prev_t = row.t;
+  ++a.frames;
+  a.visible += row.both_visible ? 1 : 0;
+  for (int q = 0; q < row.qdot_cmd.size(); ++q) a.peak_qdot[q] = std::max(a.peak_qdot[q], std::abs(row.qdot_cmd[q]));
+  a.min_q = a.min_q.cwiseMin(row.q_true);
+  a.max_q = a.max_q.cwiseMax(row.q_true);
+  if (row.hand_active) {
+    a.have_hand = true;
+    a.last_hand_et = row.e.head<3>().norm();
+    a.last_hand_er = row.e.tail<3>().norm();
+    const double norm = row.e.norm();
+    if (a.have_norm) {
+      ++a.pairs;
+      if (norm - a.prev_norm > std::max(kNormRiseAbsolute, kNormRiseRelative * a.prev_norm)) ++a.rises;
+    }
+    a.prev_norm = norm;
+    a.have_norm = true;
+    a.norm_fit.add(row.t, norm, kDecayFitFloor);
+    for (int c = 0; c < 6; ++c) a.comp_fit[c].add(row.t, std::abs(row.e[c]), kDecayFitFloor);
+  }
+}
+
+nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s) const {
   using nlohmann::json;
+  const Sums& a = *sums_;
   json j;
   j["status"] = toString(r.status);
   j["message"] = r.message;
@@ -136,70 +199,36 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["perception"] = toString(s.perception.mode);
   j["seed"] = s.seed;
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
-  const TraceRow* last_hand = nullptr;
-  for (auto it = r.trace.rbegin(); it != r.trace.rend(); ++it)
-    if (it->hand_active) {
-      last_hand = &*it;
-      break;
-    }
-  j["final_vision_error_t_m"] = last_hand ? last_hand->e.head<3>().norm() : 0.0;
-  j["final_vision_error_r_rad"] = last_hand ? last_hand->e.tail<3>().norm() : 0.0;
-  j["final_true_error_t_m"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_t;
-  j["final_true_error_r_rad"] = r.trace.empty() ? 0.0 : r.trace.back().true_err_r;
-  j["initial_belief_offset_m"] = r.trace.empty() ? 0.0 : r.trace.front().belief_offset_t;
-  double gaze_peak = 0, gaze_final = 0;
-  int visible = 0, frames = 0;
+  j["final_vision_error_t_m"] = a.have_hand ? a.last_hand_et : 0.0;
+  j["final_vision_error_r_rad"] = a.have_hand ? a.last_hand_er : 0.0;
+  j["final_true_error_t_m"] = a.any ? a.last_true_err_t : 0.0;
+  j["final_true_error_r_rad"] = a.any ? a.last_true_err_r : 0.0;
+  j["initial_belief_offset_m"] = a.any ? a.first_belief_offset_t : 0.0;
+  // Joint margins over the run (true positions): 0 at a limit, 1 at mid-range.
   double min_margin = 1.0;
   std::string min_joint;
-  double jla_time = 0, peak_ratio = 0;
-  int rises = 0, pairs = 0;
-  std::vector<double> t, norm;
-  std::vector<std::vector<double>> comp(6);
-  for (size_t i = 0; i < r.trace.size(); ++i) {
-    const auto& row = r.trace[i];
-    if (row.gaze_active) {
-      gaze_peak = std::max(gaze_peak, row.gaze_e_px.norm());
-      gaze_final = row.gaze_e_px.norm();
-    }
-    ++frames;
-    visible += row.both_visible ? 1 : 0;
-    if (row.jla.size() && row.jla.maxCoeff() > 0 && i + 1 < r.trace.size()) jla_time += r.trace[i + 1].t - row.t;
-    for (int q = 0; q < row.qdot_cmd.size(); ++q) {
-      if (r.velocity_bounds[q] > 0) peak_ratio = std::max(peak_ratio, std::abs(row.qdot_cmd[q]) / r.velocity_bounds[q]);
-    }
-    if (row.hand_active) {
-      t.push_back(row.t);
-      norm.push_back(row.e.norm());
-      for (int c = 0; c < 6; ++c) comp[static_cast<size_t>(c)].push_back(std::abs(row.e[c]));
+  double peak_ratio = 0;
+  for (int q = 0; a.any && q < a.min_q.size(); ++q) {
+    const double range = r.upper[q] - r.lower[q];
+    const double mg = 2.0 * std::min(a.min_q[q] - r.lower[q], r.upper[q] - a.max_q[q]) / range;
+    if (mg < min_margin) {
+      min_margin = mg;
+      min_joint = std::string(kReemJointNames[static_cast<size_t>(q)]);
     }
   }
-  // Joint margins over the trace (true positions): 0 at a limit, 1 at mid-range.
-  for (const auto& row : r.trace) {
-    for (int q = 0; q < row.q_true.size(); ++q) {
-      const double range = r.upper[q] - r.lower[q];
-      const double mg = 2.0 * std::min(row.q_true[q] - r.lower[q], r.upper[q] - row.q_true[q]) / range;
-      if (mg < min_margin) {
-        min_margin = mg;
-        min_joint = std::string(kReemJointNames[static_cast<size_t>(q)]);
-      }
-    }
-  }
+  for (int q = 0; a.any && q < a.peak_qdot.size(); ++q)
+    if (r.velocity_bounds[q] > 0) peak_ratio = std::max(peak_ratio, a.peak_qdot[q] / r.velocity_bounds[q]);
   j["min_joint_limit_margin"] = min_margin;
   j["min_joint_limit_margin_joint"] = min_joint;
-  j["gaze_final_error_px"] = gaze_final;
-  j["gaze_peak_error_px"] = gaze_peak;
-  j["markers_visible_fraction"] = frames ? double(visible) / frames : 0.0;
-  j["jla_active_time_s"] = jla_time;
+  j["gaze_final_error_px"] = a.gaze_final;
+  j["gaze_peak_error_px"] = a.gaze_peak;
+  j["markers_visible_fraction"] = a.frames ? double(a.visible) / a.frames : 0.0;
+  j["jla_active_time_s"] = a.jla_time;
   j["peak_velocity_ratio"] = peak_ratio;
-  for (size_t i = 1; i < norm.size(); ++i) {
-    ++pairs;
-    const double d = norm[i] - norm[i - 1];
-    if (d > std::max(kNormRiseAbsolute, kNormRiseRelative * norm[i - 1])) ++rises;
-  }
-  j["norm_rise_fraction"] = pairs ? double(rises) / pairs : 0.0;
-  j["decay_rate_norm"] = decayRate(t, norm, kDecayFitFloor);
+  j["norm_rise_fraction"] = a.pairs ? double(a.rises) / a.pairs : 0.0;
+  j["decay_rate_norm"] = a.norm_fit.rate();
   json dc = json::array();
-  for (int c = 0; c < 6; ++c) dc.push_back(decayRate(t, comp[static_cast<size_t>(c)], kDecayFitFloor));
+  for (int c = 0; c < 6; ++c) dc.push_back(a.comp_fit[c].rate());
   j["decay_rate_components"] = dc;
   j["hand_lambda"] = s.hand.params.gain.lambda;
   j["velocity_bound_rad_s"] = s.hand.params.max_velocity;
@@ -217,6 +246,12 @@ nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   return j;
+}
+
+nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
+  MetricsAccumulator a;
+  for (const TraceRow& row : r.trace) a.add(row);
+  return a.finish(r, s);
 }
 
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text) {

@@ -22,7 +22,12 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   TraceWriter trace(dir.path() / "trace.csv");
   RunOptions opt;
   opt.interrupt = interruptFlag();
-  opt.on_row = [&trace](const TraceRow& row) { trace.add(row); };
+  MetricsAccumulator metrics_of_rows;
+  opt.on_row = [&trace, &metrics_of_rows](const TraceRow& row) {
+    trace.add(row);
+    metrics_of_rows.add(row);
+  };
+  opt.keep_trace = false;  // rows go to the file and the metrics as they come
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
   const bool tty = isatty(STDERR_FILENO);
@@ -40,7 +45,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   const RunResult r = runScenario(model, s, opt);
   if (!o.quiet && o.progress && tty) std::fprintf(stderr, "\n");
   trace.close();
-  const auto metrics = computeMetrics(r, s);
+  const auto metrics = metrics_of_rows.finish(r, s);
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {

@@ -333,6 +333,7 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       qdot_cmd = out.qdot;
       res.stages.control += since(tc);
       const auto tr = Clock::now();
+      if (!opt.keep_trace) res.trace.clear();  // the latest row only (its storage reused)
       res.trace.push_back(rig.recorder.row(in, out, q_true, world));
       if (opt.on_row) opt.on_row(res.trace.back());
       res.stages.recording += since(tr);

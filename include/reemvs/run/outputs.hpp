@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <memory>
 
 #include "reemvs/run/runner.hpp"
 
@@ -35,7 +36,21 @@ class TraceWriter {
 // Wall seconds per simulated second, per stage: metrics.json's and bench's stage_time_s.
 nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s);
 
-// metrics.json (keys documented in README).
+// metrics.json (keys documented in README), computed in one pass over the
+// trace rows as they come: memory does not grow with the run.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator();
+  ~MetricsAccumulator();
+  void add(const TraceRow& row);
+  // The metrics of the rows added, with the run's result (its trace not read).
+  nlohmann::json finish(const RunResult& r, const Scenario& s) const;
+
+ private:
+  struct Sums;
+  std::unique_ptr<Sums> sums_;
+};
+// The same over r.trace (a run that kept its trace).
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s);
 
 // Write text to path atomically (path.part, then rename).

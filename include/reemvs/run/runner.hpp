@@ -36,7 +36,7 @@ struct RunResult {
   // (the stepping loop) + closing the video.
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
-  std::vector<TraceRow> trace;
+  std::vector<TraceRow> trace;  // every row, or the last one (RunOptions::keep_trace)
   StageTimes stages;
   VecX velocity_bounds;  // per joint: the bound of the controller that owns it (0: none)
   VecX lower, upper;     // joint limits (rad), from the model
@@ -56,6 +56,9 @@ struct RunOptions {
   ControllerFactory controller;
   // Each trace row as it is recorded (trace.csv streamed to disk).
   std::function<void(const TraceRow&)> on_row;
+  // Keep every row in RunResult::trace; false keeps only the latest row, so
+  // that a long run's memory stays flat (rows reach on_row either way).
+  bool keep_trace = true;
   // When it holds a non-zero value (a signal number), the run ends after the
   // current step with status interrupted.
   const std::atomic<int>* interrupt = nullptr;
