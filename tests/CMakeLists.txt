@@ -87,6 +87,12 @@ add_test(NAME cli.campaign_faults
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/check_campaign.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR} faults)
 set_tests_properties(cli.campaign_faults PROPERTIES LABELS unit TIMEOUT 300)
 
+# Hostile and unlucky use of run, report and sweep: no shell, no data loss,
+# sweeps that survive their own faults, hostile campaign files.
+add_test(NAME cli.hostile
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/check_hostile.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.hostile PROPERTIES LABELS unit TIMEOUT 600 RUN_SERIAL TRUE)
+
 # Install and embed (README, "Install, package, embed"): the installed binary
 # runs without the source tree; find_package(reemvs) and your own controller;
 # the Debian package's files and Depends.

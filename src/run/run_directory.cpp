@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "reemvs/core/data_dir.hpp"
+#include "reemvs/core/errors.hpp"
 #include "reemvs/core/interrupts.hpp"
 #include "reemvs/core/spawn.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -71,14 +73,18 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
 
 int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
                    const RunDirectoryOptions& o) {
-  RunDirectory dir(out, o.force);
-  // From here on the directory is marked INCOMPLETE until every promised file
-  // is written; any failure to write one ends with kExitOutputsIncomplete.
+  // Once the directory is marked INCOMPLETE, any failure to write a promised
+  // file ends with kExitOutputsIncomplete (the mark stays); bad input before
+  // that is an InputError, with nothing written.
+  std::optional<RunDirectory> dir;
   try {
-    return runInto(dir, model, s, o);
+    dir.emplace(out, o.force);
+    return runInto(*dir, model, s, o);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
-    if (!o.quiet)
-      std::fprintf(stderr, "reemvs: outputs incomplete: %s (%s stays marked INCOMPLETE)\n", e.what(), dir.path().c_str());
+    if (!std::filesystem::exists(out / "INCOMPLETE")) throw;
+    if (!o.quiet) std::fprintf(stderr, "reemvs: outputs incomplete: %s (%s stays marked INCOMPLETE)\n", e.what(), out.c_str());
     return kExitOutputsIncomplete;
   }
 }

@@ -9,7 +9,8 @@ check_faults.py REEMVS SOURCE_DIR
   then one without video, leaves no video.mp4).
 - A non-empty --out that holds no run is refused (exit 2, untouched) unless --force.
 - A full disk (REEMVS_OUTPUT_BYTE_LIMIT, the output layer's write-failure
-  hook): whatever the limit, the directory is complete or marked INCOMPLETE.
+  hook): whatever the limit, the directory is complete or marked INCOMPLETE,
+  and the exit code says which (3: outputs incomplete); with --video too.
 - Bad input through the CLI: exit 2 and no directory.
 """
 import json
@@ -94,17 +95,21 @@ with tempfile.TemporaryDirectory() as t:
 
     # A full disk at every stage: complete, or marked INCOMPLETE.
     outcomes = {}
-    for limit in (10, 2000, 20000, 200000, 2000000, 20000000):
-        d = tmp / f"full{limit}"
+    for limit, video in ((10, False), (2000, False), (20000, False), (200000, False), (2000000, False),
+                         (20000000, False), (200000, True), (20000000, True)):
+        d = tmp / f"full{limit}{'v' if video else ''}"
         env = dict(os.environ, REEMVS_OUTPUT_BYTE_LIMIT=str(limit))
-        r = run("run", PREGRASP, "--perception", "ideal", "--duration", "2", "--out", str(d), "--quiet", env=env)
+        r = run("run", PREGRASP, "--perception", "ideal", "--duration", "2", "--out", str(d), "--quiet",
+                *(["--video"] if video else []), env=env)
         complete = all((d / f).exists() and (d / f).stat().st_size > 0 for f in PROMISED)
         marked = (d / "INCOMPLETE").exists()
         if not complete and not marked:
             fail(f"byte limit {limit}: exit {r.returncode}, no INCOMPLETE and missing files: {sorted(p.name for p in d.rglob('*'))}")
-        if marked and r.returncode == 0:
-            fail(f"byte limit {limit}: INCOMPLETE but exit 0")
-        outcomes[limit] = "complete" if complete and not marked else "INCOMPLETE"
+        if marked and r.returncode != 3:  # exit 3: outputs incomplete (README, exit codes)
+            fail(f"byte limit {limit}: INCOMPLETE but exit {r.returncode}, not 3")
+        if not marked and r.returncode == 3:
+            fail(f"byte limit {limit}: exit 3 but the directory is complete")
+        outcomes[(limit, video)] = "complete" if complete and not marked else "INCOMPLETE"
     if "complete" not in outcomes.values() or "INCOMPLETE" not in outcomes.values():
         fail(f"the limits did not reach both outcomes: {outcomes}")
     print("full disk:", outcomes)

@@ -11,11 +11,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "reemvs/campaign/campaign.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
+#include "reemvs/scenario/yaml_input.hpp"
 #include "reemvs/sim/mujoco.hpp"
 
 using namespace reemvs;
@@ -261,4 +263,115 @@ TEST(Hardening, FuzzedScenariosAreAcceptedOrRefusedNeverWorse) {
   }
   std::printf("%d mutants: %d accepted, %d refused\n", kMutants, accepted, refused);
   EXPECT_GT(refused, kMutants / 4);  // the mutations do reach the checks
+}
+
+// Seeded mutations of every shipped campaign file, as above: each mutant is
+// accepted (and its draws made, the first one resolved to a scenario) or
+// refused with an InputError naming the campaign or its base scenario; never
+// another exception, a crash or a hang.
+constexpr int kCampaignMutants = 1000;
+
+TEST(Hardening, FuzzedCampaignsAreAcceptedOrRefusedNeverWorse) {
+  const fs::path dir = fs::path(kSourceDir) / "scenarios" / "campaigns";
+  std::vector<std::string> bases;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".yaml") {
+      std::ifstream f(e.path());
+      std::stringstream ss;
+      ss << f.rdbuf();
+      bases.push_back(ss.str());
+    }
+  ASSERT_GE(bases.size(), 2u);
+  // Named as if beside the shipped campaigns, so that their relative bases resolve.
+  const fs::path file = dir / "fuzzed_campaign.yaml";
+  const std::string base_file = (fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml").lexically_normal().string();
+  Rng rng(2027, 0);
+  int accepted = 0, refused = 0;
+  for (int i = 0; i < kCampaignMutants; ++i) {
+    const std::string m = mutate(bases[static_cast<size_t>(i) % bases.size()], rng);
+    try {
+      const Campaign c = parseCampaign(m, file);
+      const std::vector<Draw> draws = makeDraws(c);
+      EXPECT_LE(static_cast<long>(draws.size()), kMaxCampaignRuns) << "mutant " << i;
+      ASSERT_FALSE(draws.empty()) << "mutant " << i;
+      try {
+        (void)drawScenario(c, draws.front(), {});
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), file.string()) << "mutant " << i << ": " << e.what();  // a drawn value out of range
+      }
+      ++accepted;
+    } catch (const InputError& e) {
+      EXPECT_TRUE(e.file() == file.string() || fs::path(e.file()).lexically_normal().string() == base_file)
+          << "mutant " << i << ": " << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "mutant " << i << " threw " << e.what() << ":\n" << m;
+    }
+  }
+  std::printf("%d campaign mutants: %d accepted, %d refused\n", kCampaignMutants, accepted, refused);
+  EXPECT_GT(refused, kCampaignMutants / 4);  // the mutations do reach the checks
+  EXPECT_GT(accepted, kCampaignMutants / 20);  // and some stay valid campaigns, whose draws are made
+}
+
+// YAML 1.2's line breaks: CR LF, LF and a lone CR each end a line, in both
+// readers (yaml-cpp 0.7 alone took "# comment\rkey: 1" as one comment line).
+TEST(Hardening, EveryYamlLineBreakEndsALine) {
+  for (const char* br : {"\r", "\r\n", "\n"}) {
+    const std::string text = std::string("# a comment") + br + "nosuch_key: 1" + br;
+    try {
+      (void)parseScenario(text, fakeFile());
+      ADD_FAILURE() << "the key after the comment was hidden";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "nosuch_key") << e.what();
+      EXPECT_EQ(e.line(), 2) << e.what();
+    }
+  }
+  const std::string campaign = std::string("# c\rbase: ../pregrasp.yaml\rdraws: 2\rnosuch: 1\r");
+  try {
+    (void)parseCampaign(campaign, fs::path(kSourceDir) / "scenarios" / "campaigns" / "cr.yaml");
+    ADD_FAILURE() << "the campaign's keys after a lone CR were hidden";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "nosuch") << e.what();
+    EXPECT_EQ(e.line(), 4) << e.what();
+  }
+  EXPECT_EQ(normaliseLineBreaks("a\rb\r\nc\nd\r"), "a\nb\nc\nd\n");
+}
+
+// Campaign names become directory names (<name>_<id>): refused at parse time
+// unless one safe path component with room for the id.
+TEST(Hardening, CampaignNamesAreCheckedWhenRead) {
+  const fs::path file = fs::path(kSourceDir) / "scenarios" / "campaigns" / "named.yaml";
+  for (const std::string& name : {std::string("a b"), std::string(300, 'x'), std::string("\"a\\nb\""), std::string("\"\\xff\""),
+                                  std::string("..")}) {
+    try {
+      (void)parseCampaign("name: " + name + "\nbase: ../pregrasp.yaml\ndraws: 2\n", file);
+      ADD_FAILURE() << "name " << name << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "name") << e.what();
+      EXPECT_EQ(e.line(), 1) << e.what();
+    }
+  }
+  EXPECT_EQ(parseCampaign("name: ok_name-1.2\nbase: ../pregrasp.yaml\ndraws: 2\n", file).name, "ok_name-1.2");
+}
+
+// The design's size is bounded before a draw is made: draws alone, and the
+// grid's cells times draws.
+TEST(Hardening, CampaignSizeIsBoundedBeforeDrawing) {
+  const fs::path file = fs::path(kSourceDir) / "scenarios" / "campaigns" / "big.yaml";
+  const auto refusedAt = [&](const std::string& yaml) {
+    try {
+      (void)parseCampaign(yaml, file);
+    } catch (const InputError& e) {
+      return e.key() + ":" + std::to_string(e.line());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusedAt("base: ../pregrasp.yaml\ndraws: 1000000\n"), "draws:2");
+  std::string grid = "base: ../pregrasp.yaml\ndraws: 1000\nfactors:\n";
+  grid += "  hand.lambda: {grid: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]}\n";
+  grid += "  gaze.lambda: {grid: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]}\n";
+  grid += "  encoders.noise_std: {grid: [0, 0.001]}\n";
+  EXPECT_EQ(refusedAt(grid), "factors.encoders.noise_std:6");
+  EXPECT_EQ(refusedAt("base: ../pregrasp.yaml\ndraws: 2\nfactors:\n  name: {choice: [a, b]}\n"), "factors.name:4");
+  EXPECT_EQ(refusedAt("base: ../pregrasp.yaml\ndraws: 2\nset:\n  seed: 5\n"), "set.seed:4");
 }
