@@ -13,7 +13,7 @@ namespace reemvs {
 
 namespace {
 // The intrinsics the detector believes: the true ones with the calibration error.
-CameraIntrinsics believedIntrinsics(CameraIntrinsics K, const CalibrationError& e) {
+CameraIntrinsics withCalibrationError(CameraIntrinsics K, const CalibrationError& e) {
   K.fx *= e.focal_scale;
   K.fy *= e.focal_scale;
   K.cx += e.principal_offset_px.x();
@@ -27,6 +27,7 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       s_(s),
       cam_(requireId(m, mjOBJ_CAMERA, s.camera.name)),
       K_(intrinsicsFromModel(m, cam_, s.camera.width, s.camera.height)),
+      K_believed_(withCalibrationError(K_, s.perception.calibration)),
       hand_set_(handMarkers(m, s.perception.hand_markers)),
       object_spec_(objectMarkerSpec(m)),
       hand_site_(requireId(m, mjOBJ_SITE, hand_set_.primary().site)),
@@ -34,10 +35,10 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
       frame_every_(std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s))),
       latency_steps_(std::lround(s.camera.latency_s / s.timestep_s)),
       lens_(K_, s.camera.distortion),
-      rectification_(believedIntrinsics(K_, s.perception.calibration),
+      rectification_(K_believed_,
                      s.camera.distortion + s.perception.calibration.distortion_offset),
       lens_then_rectification_(lens_, rectification_),
-      aruco_(believedIntrinsics(K_, s.perception.calibration), hand_set_, object_spec_),
+      aruco_(K_believed_, hand_set_, object_spec_),
       ideal_(K_, hand_set_, object_spec_, s.perception.ideal, s.seed),
       sensor_(s.camera.noise, s.seed),
       object_occlusion_(m, object_spec_) {

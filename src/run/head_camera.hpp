@@ -48,7 +48,11 @@ class HeadCamera {
   HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, bool need_images);
 
   bool pipelined() const { return worker_ != nullptr; }
+  // The true intrinsics (rendering, ideal perception, recording): never a controller's.
   const CameraIntrinsics& intrinsics() const { return K_; }
+  // What the robot believes them to be: the true ones with the scenario's
+  // calibration error (perception.calibration); the detector's and the controller's.
+  const CameraIntrinsics& believedIntrinsics() const { return K_believed_; }
   int id() const { return cam_; }
   int frames() const { return frames_; }
   // A frame is captured at step k.
@@ -73,7 +77,7 @@ class HeadCamera {
   const mjModel& m_;
   const Scenario& s_;
   int cam_;
-  CameraIntrinsics K_;
+  CameraIntrinsics K_, K_believed_;
   HandMarkerSet hand_set_;  // the scenario's perception.hand_markers
   MarkerSpec object_spec_;
   int hand_site_, object_site_;

@@ -138,8 +138,8 @@ struct Rig {
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),
         camera(world.model(), s, opt.pipelined_camera, opt.video),
         tracker(s.perception.hold_time_s),
-        control(opt.controller ? opt.controller(model, controlParams(s, camera.intrinsics()))
-                               : std::make_unique<ServoController>(model, controlParams(s, camera.intrinsics()))),
+        control(opt.controller ? opt.controller(model, controlParams(s, camera.believedIntrinsics()))
+                               : std::make_unique<ServoController>(model, controlParams(s, camera.believedIntrinsics()))),
         recorder(hand_site,
                  requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(), s.camera.width,
                  s.camera.height, model) {

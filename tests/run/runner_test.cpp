@@ -287,3 +287,27 @@ TEST(RunScenario, IdealPerceptionLetsArucoDecideInItsBandsOnly) {
   EXPECT_GT(gap(aruco), 1e-6);
   EXPECT_LT(gap(aruco), 5e-3);
 }
+
+// The truth/belief wall: a controller is given the intrinsics the robot
+// believes (the true ones with perception.calibration's error), as the
+// detector is, never the camera's true ones.
+TEST(RunScenario, ControllersAreGivenTheBelievedIntrinsicsNotTheTrueOnes) {
+  Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                            {"perception.mode=ideal", "stop.duration_s=0.2", "perception.calibration.focal_scale=1.05",
+                             "perception.calibration.principal_offset_px=[3, -2]"});
+  const ModelPtr model = loadModel(s.modelPath());
+  const int cam = mj_name2id(model.get(), mjOBJ_CAMERA, s.camera.name.c_str());
+  ASSERT_GE(cam, 0);
+  const CameraIntrinsics truth = intrinsicsFromModel(*model, cam, s.camera.width, s.camera.height);
+  CameraIntrinsics given{};
+  RunOptions opt;
+  opt.controller = [&given](ModelPtr nominal, const ControlParams& p) -> std::unique_ptr<Controller> {
+    given = p.K;
+    return std::make_unique<ServoController>(nominal, p);
+  };
+  (void)runScenario(model, s, opt);
+  EXPECT_DOUBLE_EQ(given.fx, truth.fx * 1.05);
+  EXPECT_DOUBLE_EQ(given.fy, truth.fy * 1.05);
+  EXPECT_DOUBLE_EQ(given.cx, truth.cx + 3);
+  EXPECT_DOUBLE_EQ(given.cy, truth.cy - 2);
+}

@@ -59,7 +59,7 @@ struct ControlParams {
   GazeConfig gaze{};
   Pose oMmstar = Pose::Identity();   // the goal: hand-marker pose in the object-marker frame
   std::string camera = "head_camera";  // the camera the observations come from, in the nominal model
-  CameraIntrinsics K{};              // its intrinsics (gaze error in px)
+  CameraIntrinsics K{};              // its intrinsics as the robot believes them (calibrated, not true; gaze error in px)
   RobustParams robust{};             // beyond the paper; paperBehaviour() for the 2013 controller
 };
 ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K);
