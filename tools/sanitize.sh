@@ -6,7 +6,7 @@
 # LeakSanitizer on any leak except those inside Mesa's OSMesa / llvmpipe
 # (tools/lsan.supp: the GL driver's own per-process state, no reemvs frame).
 # tools/test.sh runs this in CI (CI=true) or with REEMVS_SANITIZERS=1.  Every
-# test but installing and packaging (below).
+# test but installing, packaging and the trace hashes (below).
 set -euo pipefail
 REEMVS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$REEMVS_ROOT/tools/deps.sh"
@@ -22,5 +22,7 @@ export LSAN_OPTIONS="suppressions=$REEMVS_ROOT/tools/lsan.supp:print_suppression
 cd "$B"
 # Installing and packaging are left out here: a consumer linked against a
 # sanitized static library needs the sanitizer's runtime on its own link line,
-# which the exported target does not carry (they run in the plain pass).
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)' "$@"
+# which the exported target does not carry (they run in the plain pass); and
+# the trace hashes, which are a Release build's (another optimisation may
+# round otherwise).
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.trace_hashes' "$@"
