@@ -64,7 +64,25 @@ add_library(reemvs::reemvs ALIAS reemvs_lib)
 file(GLOB REEMVS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(reemvs ${REEMVS_APP_SOURCES})
 target_compile_options(reemvs PRIVATE ${REEMVS_WARNINGS})
-target_link_libraries(reemvs PRIVATE reemvs_lib CLI11::CLI11)
+# The whole library in the executable, its symbols exported: a controller
+# plugin (--controller PLUGIN.so, run/controller_plugin.hpp) calls into it
+# without linking a copy of its own.
+set_target_properties(reemvs PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(reemvs PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,reemvs_lib>" CLI11::CLI11)
+
+# --- What a controller plugin builds against (reemvs::plugin): the headers
+# and their dependencies' headers, no library (the executable has it).
+add_library(reemvs_plugin INTERFACE)
+set_target_properties(reemvs_plugin PROPERTIES EXPORT_NAME plugin)
+target_include_directories(reemvs_plugin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(reemvs_plugin INTERFACE
+  $<BUILD_INTERFACE:mujoco::mujoco> $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+  $<INSTALL_INTERFACE:mujoco::mujoco> $<INSTALL_INTERFACE:Eigen3::Eigen> $<INSTALL_INTERFACE:nlohmann_json::nlohmann_json>)
+target_include_directories(reemvs_plugin SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+add_library(reemvs::plugin ALIAS reemvs_plugin)
 
 # --- Marker texture generator (tools/make_markers.cpp) --------------------
 add_executable(reemvs_make_markers tools/make_markers.cpp)
@@ -77,7 +95,7 @@ target_include_directories(reemvs_make_markers PRIVATE "${CMAKE_CURRENT_BINARY_D
 #   the binary relative to itself, core/data_dir.hpp); P/include/reemvs;
 #   P/lib/libreemvs.a and P/lib/cmake/reemvs (find_package(reemvs): reemvs::reemvs).
 install(TARGETS reemvs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS reemvs_lib EXPORT reemvsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS reemvs_lib reemvs_plugin EXPORT reemvsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/reemvs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/generated/reemvs/core/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/reemvs/core)

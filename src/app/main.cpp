@@ -30,6 +30,7 @@
 #include "reemvs/core/spawn.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
+#include "reemvs/run/controller_plugin.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
@@ -39,7 +40,7 @@
 namespace {
 
 struct RunArgs {
-  std::string file, out, perception, duration, seed;
+  std::string file, out, perception, duration, seed, controller;
   std::vector<std::string> sets;
   bool video = false, quiet = false, no_plots = false, force = false;
 };
@@ -55,6 +56,11 @@ int runCommand(RunArgs a) {
   const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
   reemvs::checkScenarioAgainstModel(s, *model, a.video);
   reemvs::RunDirectoryOptions o;
+  if (!a.controller.empty()) {
+    const reemvs::LoadedController c = reemvs::loadControllerPlugin(a.controller);
+    o.controller = c.factory;
+    o.controller_name = c.name;
+  }
   o.force = a.force;
   o.video = a.video;
   o.quiet = a.quiet;
@@ -72,6 +78,9 @@ CLI::App* declareRun(CLI::App& app, RunArgs& a) {
                   "KEY=VALUE: override a scenario key with a YAML value, in order, e.g. --set hand.projector=classical "
                   "(repeatable; default: none)");
   run->add_option("--out", a.out, "output directory (default: runs/<scenario name>)");
+  run->add_option("--controller", a.controller,
+                  "PLUGIN.so: your own controller, a shared library with REEMVS_CONTROLLER_PLUGIN "
+                  "(reemvs/run/controller_plugin.hpp; default: the built-in one)");
   run->add_flag("--video", a.video, "also write video.mp4: head camera beside an external view (default: off)");
   run->add_option("--perception", a.perception, "aruco | ideal: override perception.mode (default: the scenario's)")
       ->check(CLI::IsMember({"aruco", "ideal"}));
@@ -134,7 +143,7 @@ CLI::App* declareBench(CLI::App& app, BenchArgs& a) {
 }
 
 struct SweepArgs {
-  std::string file, out, perception;
+  std::string file, out, perception, controller;
   std::vector<std::string> sets;
   std::uint64_t seed = 0;
   bool seed_given = false;
@@ -156,6 +165,7 @@ int sweepCommand(const SweepArgs& a) {
   so.progress = !a.quiet;
   so.raster_threads = a.raster_threads;
   so.force = a.force;
+  if (!a.controller.empty()) so.controller = reemvs::loadControllerPlugin(a.controller);
   so.executable = std::filesystem::canonical("/proc/self/exe");
   const reemvs::SweepResult r = reemvs::runSweep(c, so);
   if (!a.quiet) {
@@ -192,6 +202,8 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
                     "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet", a.quiet, "no progress (default: a line per finished run on stderr)");
+  sweep->add_option("--controller", a.controller,
+                    "PLUGIN.so: every draw's controller, as run --controller (default: the built-in one)");
   sweep->add_flag("--force", a.force,
                   "write into a non-empty --out that is not a campaign directory reemvs wrote; even then only the "
                   "files a sweep writes are cleared (default: refused)");

@@ -19,6 +19,8 @@ namespace reemvs {
 
 namespace {
 
+std::string numberText(double v);  // shortest text that reads back to v (below)
+
 // The 2013 start configurations a perturbation may be taken around
 // (reem13_parameters.md); joints not listed are those of step 2.
 std::map<std::string, double> initialGraspPoseStep1() {
@@ -31,8 +33,6 @@ std::map<std::string, double> initialGraspPoseStep1() {
   return q;
 }
 
-// Largest bias a campaign may draw: the scenario schema's own bound.
-constexpr double kMaxBias = 0.5;
 
 class Node {
  public:
@@ -228,7 +228,8 @@ Factor readFactor(const std::string& name, const Node& n) {
     const double worst = f.dist.kind == Distribution::Kind::Uniform ? std::max(std::abs(f.dist.a), std::abs(f.dist.b))
                          : f.dist.clipped                            ? std::max(std::abs(f.dist.lo), std::abs(f.dist.hi))
                                                                      : 0.0;
-    if (worst > kMaxBias) n.fail("biases beyond 0.5 rad (the scenario's bound)");
+    if (worst > kMaxEncoderBias)
+      n.fail("biases beyond " + numberText(kMaxEncoderBias) + " rad (the scenario's bound)");
   } else {
     if (!isScenarioLeaf(name))
       throw InputError("", "factors." + name, f.line, "not a scenario key (the key paths of scenarios/reference.yaml)");

@@ -75,7 +75,7 @@ std::string injectedFault(const std::string& id) {
 // The worker: one run in a forked child, which inherits the compiled model
 // (no compile, no exec per run) and writes the run directory as `reemvs run` does.
 [[noreturn]] void workerMain(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
-                             int raster_threads) {
+                             int raster_threads, const std::optional<LoadedController>& controller) {
   if (raster_threads > 0) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
   const std::string fault = injectedFault(id);
   if (fault == "crash") std::abort();
@@ -87,6 +87,10 @@ std::string injectedFault(const std::string& id) {
     RunDirectoryOptions o;
     o.quiet = true;
     o.plots = false;
+    if (controller) {
+      o.controller = controller->factory;
+      o.controller_name = controller->name;
+    }
     code = runToDirectory(model, s, out, o);
   } catch (const InputError& e) {
     std::fprintf(stderr, "reemvs sweep: run %s: %s\n", id.c_str(), e.what());
@@ -119,7 +123,8 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
   std::ostringstream jobs;
   for (const Draw& d : draws)
     jobs << shellQuote(exe.string()) << " run " << shellQuote((dir / "runs" / d.id / "scenario.yaml").string())
-         << " --out " << shellQuote((dir / "runs" / d.id / "out").string()) << " --quiet --no-plots\n";
+         << " --out " << shellQuote((dir / "runs" / d.id / "out").string()) << " --quiet --no-plots"
+         << (opt.controller ? " --controller " + shellQuote(opt.controller->path.string()) : std::string()) << "\n";
   writeFileAtomic(opt.out / "jobs.txt", jobs.str());
   std::ostringstream sb;
   sb << "#!/bin/bash\n"
@@ -142,7 +147,7 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
 // Starts the worker for p: its own process group (a signal to the sweep's
 // group, Ctrl-C at a terminal, reaches the sweep alone, which stops the
 // workers itself), killed by the kernel if the sweep dies first.
-pid_t startWorker(const Pending& p, int raster, int lock_fd) {
+pid_t startWorker(const Pending& p, int raster, int lock_fd, const std::optional<LoadedController>& controller) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("sweep: fork failed");
@@ -153,7 +158,7 @@ pid_t startWorker(const Pending& p, int raster, int lock_fd) {
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
-    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster);
+    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, controller);
   }
   setpgid(pid, pid);  // also here, so that no signal can reach it before the child's own call
   return pid;
@@ -198,7 +203,7 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
       for (const auto& [cpid, r] : running) kill(-cpid, SIGKILL);
     while (!stop_since && next < pending.size() && static_cast<int>(running.size()) < jobs) {
       const Pending& p = pending[next++];
-      running.emplace(startWorker(p, raster, lock_fd), Running{p, SteadyClock::now()});
+      running.emplace(startWorker(p, raster, lock_fd, opt.controller), Running{p, SteadyClock::now()});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -348,6 +353,7 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   if (opt.emit_jobs) {
     checkScriptPath(fs::absolute(opt.out), "--out");
     checkScriptPath(fs::absolute(opt.executable), "the reemvs executable");
+    if (opt.controller) checkScriptPath(opt.controller->path, "--controller");
   }
   checkCampaignDirectory(opt.out, opt.force);
   checkRunDirectories(opt.out, draws, opt.force);

@@ -8,7 +8,8 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   row.q_true = q_true;
   row.q_meas = in.joints.q();
   row.qdot_cmd = out.qdot;
-  row.jla = out.jla;
+  // A controller that computes no avoidance (a user's) leaves jla empty: 0 per joint.
+  row.jla = out.jla.size() == q_true.size() ? out.jla : VecX::Zero(q_true.size());
   const MarkerObservation& hand = in.markers.hand;
   const MarkerObservation& object = in.markers.object;
   row.hand_status = out.hand_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : hand.status;

@@ -30,6 +30,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
     metrics_of_rows.add(row);
   };
   opt.keep_trace = false;  // rows go to the file and the metrics as they come
+  opt.controller = o.controller;
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
   const bool tty = isatty(STDERR_FILENO);
@@ -47,7 +48,8 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   const RunResult r = runScenario(model, s, opt);
   if (!o.quiet && o.progress && tty) std::fprintf(stderr, "\n");
   trace.close();
-  const auto metrics = metrics_of_rows.finish(r, s);
+  auto metrics = metrics_of_rows.finish(r, s);
+  metrics["controller"] = o.controller_name;
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {

@@ -321,7 +321,13 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       const auto tc = Clock::now();
       const ControlInput in{t, q_meas, rig.tracker.update(have_new ? &latest : nullptr, t), have_new};
       have_new = false;
-      const ControlOutput out = rig.control->step(in);
+      ControlOutput out;
+      try {
+        out = rig.control->step(in);
+      } catch (const std::exception& e) {
+        out = ControlOutput{};  // a controller that throws (a user's) stops the robot like a fault
+        out.fault = std::string("the controller threw: ") + e.what();
+      }
       const bool bad = out.fault || out.qdot.size() != n || !out.qdot.allFinite();
       if (bad) {
         // A fault, or a command no joint may be sent (a controller of the user's): stop the robot.

@@ -86,8 +86,6 @@ Range above(double lo, double hi, const char* text) {  // (lo, hi]
   return Range{[lo, hi](double v) { return v > lo && v <= hi; }, text};
 }
 
-// Largest encoder bias accepted: beyond this it is a wrong file, not a miscalibration.
-constexpr double kMaxEncoderBias = 0.5;
 
 template <class A>
 void visitGain(A& a, GainParams& g) {

@@ -37,7 +37,37 @@ if [[ "$WHAT" == install ]]; then
   cmake -S "$SRC/tests/consumer" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release > "$T/consumer.log"
   cmake --build "$T/consumer" -j 2 >> "$T/consumer.log" 2>&1 || fail "consumer build: $(tail -20 "$T/consumer.log")"
   "$T/consumer/my_controller" "$P/share/reemvs/scenarios/pregrasp.yaml" 6 || fail "the consumer's controller did not reduce the error"
-  echo "install: prefix complete, installed run and plots from $T/elsewhere, consumer built and run"
+  # The same law as a plugin of the installed executable: the whole run directory, and a campaign.
+  plugin="$T/consumer/libplain_pbvs.so"
+  [[ -f "$plugin" ]] || fail "no plugin built: $(ls "$T/consumer")"
+  ( cd "$T/elsewhere" && "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --perception ideal --duration 6 \
+      --controller "$plugin" --out plugin_run > plugin.log 2>&1 ) || [[ $? -eq 1 ]] || fail "run --controller: $(cat "$T/elsewhere/plugin.log")"
+  R="$T/elsewhere/plugin_run"
+  for f in metrics.json trace.csv plots/hand_error.png manifest.json; do [[ -s "$R/$f" ]] || fail "run --controller wrote no $f"; done
+  grep -q '"controller": "plain_pbvs"' "$R/metrics.json" || fail "metrics.json does not name the plugin's controller"
+  /usr/bin/python3 - "$R/trace.csv" <<'PY' || fail "the plugin's controller did not reduce the true error"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+first, last = float(rows[0]["true_err_t"]), float(rows[-1]["true_err_t"])
+print(f"plugin: true hand error {1e3 * first:.1f} mm -> {1e3 * last:.1f} mm over {rows[-1]['time']} s")
+sys.exit(0 if last < 0.5 * first else 1)
+PY
+  printf 'name: plugin_sweep\nbase: %s\nseed: 4\ndraws: 6\nset:\n  perception.mode: ideal\n  stop.duration_s: 3\nfactors:\n  goal_turn_deg: {uniform: [-5, 5]}\n' \
+    "$P/share/reemvs/scenarios/pregrasp.yaml" > "$T/plugin_sweep.yaml"
+  "$P/bin/reemvs" sweep "$T/plugin_sweep.yaml" --out "$T/plugin_sweep" --jobs 2 --quiet --controller "$plugin" \
+    > "$T/sweep.log" 2>&1 || fail "sweep --controller: $(cat "$T/sweep.log")"
+  "$P/bin/reemvs" report "$T/plugin_sweep" --no-plots > "$T/report.log" || fail "report: $(cat "$T/report.log")"
+  grep -q "6 of 6 runs finished" "$T/report.log" || fail "sweep --controller: $(cat "$T/report.log")"
+  [[ $(grep -l '"controller": "plain_pbvs"' "$T"/plugin_sweep/runs/*/out/metrics.json | wc -l) -eq 6 ]] || fail "a draw ran another controller"
+  # Plugins that are not: another ABI, a file that is no library, no such file: exit 2, the reason named, nothing written.
+  for bad in "$T/consumer/libwrong_abi.so" "$T/plugin_sweep.yaml" "$T/nothing.so"; do
+    rc=0; "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --controller "$bad" --out "$T/bad_run" > "$T/bad.log" 2>&1 || rc=$?
+    [[ $rc -eq 2 && ! -e "$T/bad_run" ]] || fail "--controller $bad: exit $rc: $(cat "$T/bad.log")"
+    grep -q -- "--controller" "$T/bad.log" || fail "--controller $bad: the message does not name the option: $(cat "$T/bad.log")"
+  done
+  grep -q "ABI" <("$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --controller "$T/consumer/libwrong_abi.so" 2>&1) \
+    || fail "a plugin of another ABI is not refused for its ABI"
+  echo "install: prefix complete, installed run and plots from $T/elsewhere, consumer built and run; plugin run, 6-draw plugin sweep, bad plugins refused"
 else
   ( cd "$BUILD" && cpack -G DEB -B "$T/pkg" > "$T/cpack.log" 2>&1 ) || fail "cpack: $(tail -20 "$T/cpack.log")"
   deb="$(ls "$T"/pkg/reemvs_*_amd64.deb)"

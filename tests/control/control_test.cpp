@@ -17,7 +17,7 @@
 using namespace reemvs;
 
 namespace {
-// Agreement with ViSP asked by issue 6.
+// Agreement with ViSP, the oracle for features, interaction matrices and projectors.
 constexpr double kOracleTol = 1e-9;
 
 Pose randomPose(Rng& r, double max_angle = 2.5) {

@@ -1,4 +1,4 @@
-// The perception rig through the camera's effects (issue 17), each alone: pose
+// The perception rig through the camera's effects, each alone: pose
 // error (median, p95) of both markers over 50 poses each, and the detection
 // rate, as a function of the effect's level; the level where detection
 // starts to fail (below 99 %).  Noise (on three samples per pixel and on a
@@ -25,7 +25,7 @@ using reemvs::testing::MarkerRig;
 
 namespace {
 constexpr int kPosesPerMarker = 50;
-// "Detection starts to fail": the rate over both markers' poses below this (issue 17).
+// "Detection starts to fail": the rate over both markers' poses below this.
 constexpr double kDetectionRateFloor = 0.99;
 // The single-marker rig's accuracy thresholds (perception_test.cpp,
 // Aruco.PoseAccuracyOverTheWorkspace): an effect at a level a 2012 camera has

@@ -1,4 +1,4 @@
-// Ideal perception that predicts ArUco (issue "ideal perception"): the
+// Ideal perception that predicts ArUco: the
 // foreshortened image size below which ArUco stops detecting, measured on the
 // rendered rig; occlusion by scene geometry; and the detected / missing
 // decisions of both perceptions on the same rendered states.
@@ -179,7 +179,7 @@ AgreementCount scoreRenderedStates(int samples, std::uint64_t seed) {
 
 // Detected / missing agree on 200 rendered states (400 decisions) of the full
 // scene: measured 0.993 (0.922 with the rules before: corners in the image
-// and facing the camera).  The named share is the issue's goal for outcomes.
+// and facing the camera).  The named share is the goal set for outcome agreement.
 constexpr double kDecisionAgreement = 0.95;
 
 TEST(IdealAgreement, DecisionsAgreeOnRenderedStates) {

@@ -24,7 +24,7 @@ DistortionCoeffs barrel() {
   d << -0.25, 0.08, 0.001, -0.0005, 0.0;
   return d;
 }
-// The tolerance for distortion then undistortion.
+// The tolerance asked of distortion then undistortion.
 constexpr double kRoundTripPx = 0.1;
 // The image of a small blurred spot through the bilinear remap: its centroid
 // within this of where the model puts its centre.

@@ -1,5 +1,5 @@
-// Marker perception on rendered images against ground truth (issue "marker
-// perception"), and the renderer's geometry (issue "simulation core").
+// Marker perception on rendered images against ground truth,
+// and the renderer's geometry.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,7 +26,7 @@ namespace {
 
 // --- thresholds ----------------------------------------------------------------
 // Accuracy over 50 poses per marker, distances 0.4-1.2 m, tilts up to 60 deg.
-// The issue's goal: median translation <= 0.5 % of the distance, median
+// The perception goal: median translation <= 0.5 % of the distance, median
 // rotation <= 1 deg.  Measured (656 x 492): with ArUco's SUBPIX corners alone,
 // translation median 0.47 % (hand) / 0.58 % (object), p95 1.7 % / 1.3 %,
 // rotation median 0.44 / 0.47 deg, p95 1.7 / 1.7 deg; with the corners refined
@@ -39,7 +39,7 @@ constexpr double kP95TranslationShare = 0.012;
 constexpr double kMedianRotationDeg = 0.25;
 constexpr double kP95RotationDeg = 2.0;
 // The renderer against the camera model: a sphere's image centroid within
-// 0.5 px of the projection of its centre (issue "simulation core").
+// 0.5 px of the projection of its centre.
 constexpr double kCentroidTolerancePx = 0.5;
 // A texture-mapping mistake (plate turned or mirrored against its site) gives
 // an orientation error of tens of degrees; a correct model stays within a few

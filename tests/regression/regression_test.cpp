@@ -33,7 +33,7 @@ constexpr double kMinVisibleFraction = 0.99;
 // decay at the gain; measured 0.196 for lambda 0.2, i.e. 2 % off).
 constexpr double kDecayRateTolerance = 0.20;
 // Paper Fig. 9c: without feed-forward the gaze error grows at the start; the
-// issue asks for a peak at least twice the one with feed-forward (measured
+// goal is a peak at least twice the one with feed-forward (measured
 // 83 px against 12 px, ideal perception).
 constexpr double kFeedForwardPeakRatio = 2.0;
 // Paper Fig. 11-12: with the encoder biases the servo still ends within 5 mm
@@ -42,7 +42,7 @@ constexpr double kFeedForwardPeakRatio = 2.0;
 constexpr double kOpenLoopMinMiss = 0.02;
 // ... because the biases put the believed hand at least 3 cm off (measured 3.5 cm).
 constexpr double kMinBeliefOffset = 0.03;
-// "The joint reaches its limit": within 1e-3 rad (issue).
+// "The joint reaches its limit": within 1e-3 rad.
 constexpr double kAtLimit = 1e-3;
 // ||e|| "keeps decreasing": the share of control cycles where it rose beyond
 // noise (metrics norm_rise_fraction) stays below 5 % (measured with ArUco:
@@ -137,8 +137,8 @@ TEST(Regression, HandOnlyJointLimitAvoidanceKeepsTheElbowInside) {
 }
 
 // Projector ablation on the same scenario (ideal perception: a control property).
-// The issue expects `none` to reach the limit or fail, and the large operator to
-// give avoidance more room than the classical one (paper Sec. II).  Measured
+// Expected from the paper: `none` reaching the limit or failing, and the large
+// operator giving avoidance more room than the classical one (paper Sec. II).  Measured
 // here: the elbow's path peaks 0.21 rad short of its limit whatever the
 // projector, `none` converges too, and since the elbow enters the zone only
 // after the switched operator has become the classical one, large and classical
@@ -287,7 +287,7 @@ TEST(Regression, Fig7aComponentsRiseWhileTheNormDecays) {
   for (int j : x.s.hand.params.joints.indices()) EXPECT_GT(closestApproachToLimit(x.r, j), 0.0) << kReemJointNames[j];
 }
 
-// --- beyond the paper (issue 16): each failure of the 2013 controller and its fix
+// --- beyond the paper: each failure of the 2013 controller and its fix
 void thePapersSwitches(Scenario& s) {
   s.robust.object_memory = false;
   s.robust.hand_memory = false;
@@ -353,7 +353,7 @@ TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
   EXPECT_EQ(paper.m["min_joint_limit_margin_joint"].get<std::string>(), "head_1");
 }
 
-// --- a camera that behaves like a real one (issue 17) --------------------------
+// --- a camera that behaves like a real one --------------------------
 // realistic_camera: sensor noise on a Bayer mosaic, JPEG 80, a barrel lens,
 // calibration errors and a mounting offset; measured 26.3 s, 1.9 mm / 0.26 deg.
 TEST(Regression, RealisticCameraConverges) {

@@ -1,4 +1,4 @@
-// The pipelined camera (issue "performance"): rendering on a thread of its own
+// The pipelined camera: rendering on a thread of its own
 // while the loop steps the physics of the camera's latency must change nothing
 // but the speed.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""reemvs bench writes the figures the README and issue name, finite and
+"""reemvs bench writes the figures the README names, finite and
 consistent with each other.  Asserts nothing about speed: a slow machine passes."""
 import json
 import math

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Run directories that do not lie (issue "hardening"), as a user meets them.
+"""Run directories that do not lie, as a user meets them.
 
 check_faults.py REEMVS SOURCE_DIR
 - SIGINT and SIGTERM mid-run: exit 130 / 143; trace.csv was on disk during the

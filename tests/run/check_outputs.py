@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""What a run leaves behind, checked from the outside (issue "run outputs").
+"""What a run leaves behind, checked from the outside.
 
 Runs `reemvs run` on a short pregrasp (ideal perception, with video and plots),
 then checks the files as a user's script would read them: the trace.csv header

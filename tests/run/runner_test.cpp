@@ -311,3 +311,28 @@ TEST(RunScenario, ControllersAreGivenTheBelievedIntrinsicsNotTheTrueOnes) {
   EXPECT_DOUBLE_EQ(given.cx, truth.cx + 3);
   EXPECT_DOUBLE_EQ(given.cy, truth.cy - 2);
 }
+
+// A user's controller that fills only qdot (no avoidance activations) still
+// gets a full trace row, and one that throws stops the robot with status
+// fault and its message, never a crash.
+TEST(RunScenario, AControllerThatThrowsEndsTheRunWithAFault) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=ideal", "stop.duration_s=2"});
+  struct Throwing : Controller {
+    int cycles = 0;
+    ControlOutput step(const ControlInput& in) override {
+      if (++cycles > 10) throw std::runtime_error("my law diverged");
+      ControlOutput out;
+      out.qdot = VecX::Zero(in.joints.q().size());
+      return out;
+    }
+  };
+  RunOptions opt;
+  opt.controller = [](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> { return std::make_unique<Throwing>(); };
+  const RunResult r = runScenario(s, opt);
+  EXPECT_EQ(r.status, RunStatus::Fault);
+  EXPECT_NE(r.message.find("my law diverged"), std::string::npos) << r.message;
+  ASSERT_EQ(r.trace.size(), 10u);
+  const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  for (const TraceRow& row : r.trace) EXPECT_EQ(fields(traceCsvRow(row)), fields(traceCsvHeader()));
+}

@@ -1,4 +1,4 @@
-// The run's video (issue "outputs", made fast under issue "performance"): the
+// The run's video: the
 // H.264 writer against what it was given, the renderer's in-place path, and
 // the rule that recording a video changes nothing in the run.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Hostile scenario input (issue "hardening"): every one refused with an
+// Hostile scenario and campaign input: every one refused with an
 // InputError that names the file, the key and the line; and a seeded fuzzer
 // over mutations of the shipped scenarios: no crash, no other exception.
 #include <gtest/gtest.h>

@@ -16,7 +16,7 @@ using namespace reemvs;
 namespace {
 std::string scenePath() { return std::string(kSourceDir) + "/models/scene_pregrasp.xml"; }
 std::string robotPath() { return std::string(kSourceDir) + "/models/reem_upper_body.xml"; }
-// The facts table gives positions to 0.1 mm; the issue asks for 1 mm.
+// The facts table gives positions to 0.1 mm; the model is held to 1 mm.
 constexpr double kFkTol = 1e-3;
 }  // namespace
 

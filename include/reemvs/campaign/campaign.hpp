@@ -65,7 +65,7 @@ struct Factor {
 // strictly inside its limits; peak velocity ratio at most 1.
 struct SuccessCriteria {
   // 5 mm / 1 deg: the regression suite's accuracy thresholds (tests/regression)
-  // and the goal the robustness issue sets.
+  // and the robust controller's accuracy goal.
   double true_error_t_m = 0.005;
   double true_error_r_deg = 1.0;
 };

@@ -14,10 +14,12 @@
 // DIR/manifest.json       whose directory this is (outputs.hpp); DIR/sweep.lock
 // DIR/jobs.txt, DIR/slurm_array.sh   with --emit-jobs
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "reemvs/campaign/campaign.hpp"
+#include "reemvs/run/controller_plugin.hpp"
 
 namespace reemvs {
 
@@ -35,6 +37,9 @@ struct SweepOptions {
   // (and replace links where run directories go).  Even then a sweep clears
   // only the names it writes (runs/<id>/scenario.yaml, outcome.json, out/).
   bool force = false;
+  // Every draw's controller (--controller PLUGIN.so), loaded once here; the
+  // workers inherit it, and jobs.txt names the plugin's path.  Empty: built-in.
+  std::optional<LoadedController> controller;
 };
 
 struct SweepResult {

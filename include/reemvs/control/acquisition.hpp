@@ -1,5 +1,5 @@
 #pragma once
-// What the controller does beyond the paper's laws (issue 16), each a
+// What the controller does beyond the paper's laws, each a
 // scenario switch (`robust.*`), on by default; the paper's behaviour is every
 // switch off:
 //  - limit_guard: no joint of any task is driven past its limit less a margin

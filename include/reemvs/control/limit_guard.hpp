@@ -1,6 +1,6 @@
 #pragma once
 // Joint-limit guard: what keeps every joint of every task strictly inside its
-// limits, whatever the task asks (issue 16; not in the paper, whose only
+// limits, whatever the task asks (beyond the paper, whose only
 // treatment of limits is the hand task's avoidance, eq. 4-5, and which lets
 // the gaze task drive the neck into its stops).
 //

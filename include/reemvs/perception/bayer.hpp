@@ -1,5 +1,5 @@
 #pragma once
-// The head camera's colour filter (issue 17).  A single-chip colour camera,
+// The head camera's colour filter.  A single-chip colour camera,
 // as REEM's Stingray F033C is, samples one colour per pixel through a Bayer
 // filter (2 x 2 tiles of one red, two greens and one blue); the sensor's noise
 // falls on those samples, one per pixel, and the driver interpolates the two

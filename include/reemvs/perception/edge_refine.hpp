@@ -5,7 +5,7 @@
 // intersections of adjacent lines.  A corner detector sees a few pixels round
 // one corner; a side's line uses the whole side, which averages out the
 // staircase of an image rendered without anti-aliasing.  Written here for the
-// ArUco perception (issue "perception": pose accuracy).
+// ArUco perception (its pose accuracy: README, "Perception, rendering, motors").
 #include <array>
 #include <opencv2/core.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
-// Lens distortion of the head camera (issue "a camera that behaves like a
-// real one"): the radial-tangential model of OpenCV (Brown-Conrady: k1, k2,
+// Lens distortion of the head camera (a camera that behaves like a real
+// one): the radial-tangential model of OpenCV (Brown-Conrady: k1, k2,
 // p1, p2, k3) applied to the rendered pinhole image with a remap; the robot
 // then rectifies the image with its own calibration (Rectification, as ROS's
 // image_proc does) and detects on the rectified image with its believed

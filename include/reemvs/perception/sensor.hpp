@@ -1,5 +1,5 @@
 #pragma once
-// The head camera's sensor and transport (issue 17): per pixel and channel,
+// The head camera's sensor and transport: per pixel and channel,
 // Gaussian read noise and signal-dependent shot noise on the image the lens
 // formed, then, optionally, JPEG compression at a quality (as a ROS
 // compressed image transport would), before the robot rectifies and detects.

@@ -37,7 +37,7 @@ namespace reemvs {
 struct BenchOptions {
   double duration_s = 10.0;  // simulated seconds per configuration
   int repeat = 3;            // rounds of the five configurations, interleaved; figures are medians
-  bool camera_effects = false;  // also time each camera effect alone (issue 17)
+  bool camera_effects = false;  // also time each camera effect alone
 };
 
 // The camera effects the benchmark times, each a change to the scenario: name and change.

@@ -20,6 +20,9 @@ struct RunDirectoryOptions {
   bool quiet = false;     // nothing on stdout / stderr
   bool progress = true;   // the progress bar (on a terminal) or lines (otherwise), unless quiet
   bool force = false;     // clear a non-empty --out that holds no earlier run (RunDirectory)
+  // The run's controller (--controller PLUGIN.so: controller_plugin.hpp); empty: the built-in one.
+  ControllerFactory controller;
+  std::string controller_name = "built-in";  // metrics.json "controller"
 };
 
 // Runs s on `model` (compiled and checked against s) and writes `out`

@@ -76,8 +76,12 @@ struct PerceptionConfig {
   CalibrationError calibration{};
 };
 
+// Largest encoder bias accepted (rad), by the scenario and by a campaign's
+// draws: beyond this it is a wrong file, not a miscalibration.
+inline constexpr double kMaxEncoderBias = 0.5;
+
 struct EncoderConfig {
-  std::map<std::string, double> bias;  // rad, by joint name
+  std::map<std::string, double> bias;  // rad, by joint name, |bias| <= kMaxEncoderBias
   double noise_std = 0.0;
   double resolution = 0.0;
 };

@@ -1,0 +1,67 @@
+#pragma once
+// Your own controller in the whole run, from the command line:
+//   reemvs run SCENARIO.yaml --controller PLUGIN.so
+//   reemvs sweep CAMPAIGN.yaml --controller PLUGIN.so
+// The run directory, plots, video and campaigns are the same as with the
+// built-in controller.  PLUGIN.so is a shared library built against the
+// installed package (find_package(reemvs): target reemvs::plugin) that
+// defines one C entry point, written by this macro:
+//
+//   #include <reemvs/run/controller_plugin.hpp>
+//   class MyController : public reemvs::Controller {
+//    public:
+//     MyController(reemvs::ModelPtr nominal, const reemvs::ControlParams& params);
+//     reemvs::ControlOutput step(const reemvs::ControlInput& in) override;
+//   };
+//   REEMVS_CONTROLLER_PLUGIN(MyController, "my_controller")
+//
+// The plugin does not link the reemvs library: the reemvs executable exports
+// it, and the plugin's calls into it (KinematicModel, the task laws) resolve
+// there.  A plugin built against another reemvs version or plugin ABI is
+// refused with a message saying which (exit 2), as is a file that is not one.
+#include <filesystem>
+#include <string>
+
+#include "reemvs/core/version.hpp"
+#include "reemvs/run/control_cycle.hpp"
+
+namespace reemvs {
+
+// Raised whenever Controller, ControlInput, ControlOutput, ControlParams or
+// ControllerPluginInfo change: a plugin built with another value is refused.
+inline constexpr int kControllerPluginAbi = 1;
+
+// What a plugin's entry point returns.
+struct ControllerPluginInfo {
+  int abi = 0;                         // kControllerPluginAbi the plugin was built with
+  const char* reemvs_version = "";     // kVersion it was built against
+  const char* name = "";               // recorded in metrics.json ("controller")
+  Controller* (*make)(const ModelPtr& nominal, const ControlParams& params) = nullptr;  // owned by the caller
+};
+
+// The entry point's name: extern "C" const ControllerPluginInfo* reemvs_controller_plugin().
+inline constexpr const char* kControllerPluginSymbol = "reemvs_controller_plugin";
+
+#define REEMVS_CONTROLLER_PLUGIN(CLASS, NAME)                                                             \
+  extern "C" const ::reemvs::ControllerPluginInfo* reemvs_controller_plugin() {                           \
+    static const ::reemvs::ControllerPluginInfo info{                                                    \
+        ::reemvs::kControllerPluginAbi, ::reemvs::kVersion, NAME,                                        \
+        [](const ::reemvs::ModelPtr& nominal, const ::reemvs::ControlParams& params) -> ::reemvs::Controller* { \
+          return new CLASS(nominal, params);                                                             \
+        }};                                                                                               \
+    return &info;                                                                                         \
+  }
+
+struct LoadedController {
+  std::string name;              // the plugin's name
+  std::filesystem::path path;    // absolute
+  ControllerFactory factory;     // for RunOptions::controller
+};
+
+// Loads PLUGIN.so (kept loaded for the life of the process) and checks its
+// entry point, ABI and version.  Throws InputError naming --controller and the
+// file: no such file, not a loadable library (dlopen's message), no entry
+// point, another ABI or version.
+LoadedController loadControllerPlugin(const std::filesystem::path& so);
+
+}  // namespace reemvs
