@@ -15,7 +15,10 @@
 // it, and the command that runs on it.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <map>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -38,6 +41,22 @@
 #include "reemvs/sim/mujoco.hpp"
 
 namespace {
+
+// Test hooks of the CLI (tests/run/check_faults.py, tests/campaign/check_campaign.py),
+// injected into the library, which reads no environment for them:
+//   REEMVS_OUTPUT_BYTE_LIMIT=N   outputs fail as a full disk after N bytes
+//   REEMVS_SWEEP_FAULT="crash=0003,hang=0005"   those runs' workers abort, or never finish
+void injectOutputFaults() {
+  if (const char* e = std::getenv("REEMVS_OUTPUT_BYTE_LIMIT"); e && *e) reemvs::injectOutputByteLimit(std::atoll(e));
+}
+std::map<std::string, std::string> injectedSweepFaults() {
+  std::map<std::string, std::string> faults;
+  const char* env = std::getenv("REEMVS_SWEEP_FAULT");
+  std::stringstream ss(env ? env : "");
+  for (std::string item; std::getline(ss, item, ',');)
+    if (const auto eq = item.find('='); eq != std::string::npos) faults[item.substr(eq + 1)] = item.substr(0, eq);
+  return faults;
+}
 
 struct RunArgs {
   std::string file, out, perception, duration, seed, controller;
@@ -165,6 +184,7 @@ int sweepCommand(const SweepArgs& a) {
   so.progress = !a.quiet;
   so.raster_threads = a.raster_threads;
   so.force = a.force;
+  so.injected_faults = injectedSweepFaults();
   if (!a.controller.empty()) so.controller = reemvs::loadControllerPlugin(a.controller);
   so.executable = std::filesystem::canonical("/proc/self/exe");
   const reemvs::SweepResult r = reemvs::runSweep(c, so);
@@ -293,6 +313,7 @@ CLI::App* declareCalibrate(CLI::App& app, CalibrateArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  injectOutputFaults();
   CLI::App app{"reemvs: closed-loop visual servoing of a simulated REEM upper body"};
   app.set_version_flag("--version", std::string("reemvs ") + reemvs::kVersion);
   app.require_subcommand(0, 1);

@@ -58,26 +58,12 @@ std::string shellQuote(const std::string& s) {
   return out + "'";
 }
 
-// A test hook, for fault-injection tests only: REEMVS_SWEEP_FAULT="crash=0003,hang=0005"
-// makes the pool's worker for those runs abort, or never finish.
-std::string injectedFault(const std::string& id) {
-  const char* env = std::getenv("REEMVS_SWEEP_FAULT");
-  if (!env) return {};
-  std::stringstream ss(env);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto eq = item.find('=');
-    if (eq != std::string::npos && item.substr(eq + 1) == id) return item.substr(0, eq);
-  }
-  return {};
-}
-
 // The worker: one run in a forked child, which inherits the compiled model
 // (no compile, no exec per run) and writes the run directory as `reemvs run` does.
 [[noreturn]] void workerMain(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
-                             int raster_threads, const std::optional<LoadedController>& controller) {
+                             int raster_threads, const std::optional<LoadedController>& controller,
+                             const std::string& fault) {
   if (raster_threads > 0) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
-  const std::string fault = injectedFault(id);
   if (fault == "crash") std::abort();
   if (fault == "hang")
     for (;;) pause();
@@ -147,7 +133,7 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
 // Starts the worker for p: its own process group (a signal to the sweep's
 // group, Ctrl-C at a terminal, reaches the sweep alone, which stops the
 // workers itself), killed by the kernel if the sweep dies first.
-pid_t startWorker(const Pending& p, int raster, int lock_fd, const std::optional<LoadedController>& controller) {
+pid_t startWorker(const Pending& p, int raster, int lock_fd, const SweepOptions& opt) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("sweep: fork failed");
@@ -158,7 +144,9 @@ pid_t startWorker(const Pending& p, int raster, int lock_fd, const std::optional
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
-    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, controller);
+    const auto fault = opt.injected_faults.find(p.id);
+    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, opt.controller,
+               fault == opt.injected_faults.end() ? std::string() : fault->second);
   }
   setpgid(pid, pid);  // also here, so that no signal can reach it before the child's own call
   return pid;
@@ -203,7 +191,7 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
       for (const auto& [cpid, r] : running) kill(-cpid, SIGKILL);
     while (!stop_since && next < pending.size() && static_cast<int>(running.size()) < jobs) {
       const Pending& p = pending[next++];
-      running.emplace(startWorker(p, raster, lock_fd, opt.controller), Running{p, SteadyClock::now()});
+      running.emplace(startWorker(p, raster, lock_fd, opt), Running{p, SteadyClock::now()});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);

@@ -46,18 +46,18 @@ constexpr std::uintmax_t kMaxManifestBytes = 1 << 20;
 }  // namespace
 
 namespace {
-// Fault injection, for tests: with REEMVS_OUTPUT_BYTE_LIMIT=N the output layer
-// fails as a full disk would once N bytes of outputs have been written by this
-// process (tests/run/check_faults.py).
-std::atomic<long long> g_output_bytes{0};
+// The output byte budget of injectOutputByteLimit (-1: none), and what was spent.
+std::atomic<long long> g_output_limit{-1}, g_output_bytes{0};
 bool spendOutputBytes(size_t n) {
-  static const long long limit = [] {
-    const char* e = std::getenv("REEMVS_OUTPUT_BYTE_LIMIT");
-    return e && *e ? std::atoll(e) : -1LL;
-  }();
+  const long long limit = g_output_limit.load();
   return limit < 0 || (g_output_bytes += static_cast<long long>(n)) <= limit;
 }
 }  // namespace
+
+void injectOutputByteLimit(long long bytes) {
+  g_output_bytes.store(0);
+  g_output_limit.store(bytes);
+}
 
 std::string traceCsvHeader() {
   std::ostringstream o;

@@ -14,6 +14,7 @@
 // DIR/manifest.json       whose directory this is (outputs.hpp); DIR/sweep.lock
 // DIR/jobs.txt, DIR/slurm_array.sh   with --emit-jobs
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ struct SweepOptions {
   // Every draw's controller (--controller PLUGIN.so), loaded once here; the
   // workers inherit it, and jobs.txt names the plugin's path.  Empty: built-in.
   std::optional<LoadedController> controller;
+  // Fault injection, for tests: run id -> "crash" (the worker aborts) or
+  // "hang" (it never finishes).  The CLI fills it from REEMVS_SWEEP_FAULT.
+  std::map<std::string, std::string> injected_faults;
 };
 
 struct SweepResult {

@@ -53,6 +53,12 @@ class MetricsAccumulator {
 // The same over r.trace (a run that kept its trace).
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s);
 
+// Fault injection, for tests: from now on the output layer (trace, every
+// atomic file, the manifest, the video's PNGs) fails as a full disk would once
+// `bytes` more bytes of outputs have been written by this process; -1 (the
+// default) never.  The CLI sets it from REEMVS_OUTPUT_BYTE_LIMIT.
+void injectOutputByteLimit(long long bytes);
+
 // Write text to path atomically (path.part, then rename).
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
