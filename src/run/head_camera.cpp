@@ -70,8 +70,8 @@ HeadCamera::HeadCamera(const mjModel& m, const Scenario& s, bool may_pipeline, b
 
 void HeadCamera::maskHidden(Observations& ob, double stamp) const {
   for (const auto& e : s_.events) {
-    if (e.type != "hide_marker" || stamp < e.start_s || stamp >= e.end_s) continue;
-    MarkerObservation& o = e.marker == "hand" ? ob.hand : ob.object;
+    if (e.type != EventType::HideMarker || stamp < e.start_s || stamp >= e.end_s) continue;
+    MarkerObservation& o = e.marker == EventMarker::Hand ? ob.hand : ob.object;
     o.detected = false;
     o.status = MarkerStatus::Lost;
   }

@@ -249,8 +249,8 @@ void visitSchema(A& a, Scenario& s) {
   });
   a.section("robust", [&](auto& r) { visitRobust(r, s.robust); });
   a.list("events", s.events, [&](auto& e, Event& x) {
-    e.text("type", x.type, {"hide_marker"});
-    e.text("marker", x.marker, {"hand", "object"});
+    e.choice("type", x.type);
+    e.choice("marker", x.marker);
     e.number("start_s", x.start_s, between(0, 1e5, "0..1e5 s"));
     e.number("end_s", x.end_s, between(0, 1e5, "0..1e5 s"));
     e.require("end_s", x.end_s > x.start_s, "end_s must exceed start_s", /*at_mapping=*/true);

@@ -101,9 +101,19 @@ struct ControlConfig {
   double rate_hz = 0.0;  // 0: on each new image; else own rate, zero-order hold on the last detection
 };
 
+// A scripted event of the run.  The only kind so far: a perception mask, the
+// marker reported unseen over [start_s, end_s).
+enum class EventType { HideMarker };
+inline constexpr EnumName<EventType> kEventTypeNames[] = {{EventType::HideMarker, "hide_marker"}};
+constexpr const auto& enumNames(EventType) { return kEventTypeNames; }
+// Which marker an event is about.
+enum class EventMarker { Hand, Object };
+inline constexpr EnumName<EventMarker> kEventMarkerNames[] = {{EventMarker::Hand, "hand"}, {EventMarker::Object, "object"}};
+constexpr const auto& enumNames(EventMarker) { return kEventMarkerNames; }
+
 struct Event {
-  std::string type = "hide_marker";  // the only kind so far: a perception mask
-  std::string marker = "hand";       // "hand" | "object"
+  EventType type = EventType::HideMarker;
+  EventMarker marker = EventMarker::Hand;
   double start_s = 0.0, end_s = 0.0;
 };
 
