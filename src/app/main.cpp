@@ -225,8 +225,8 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
   sweep->add_option("--controller", a.controller,
                     "PLUGIN.so: every draw's controller, as run --controller (default: the built-in one)");
   sweep->add_flag("--force", a.force,
-                  "write into a non-empty --out that is not a campaign directory reemvs wrote; even then only the "
-                  "files a sweep writes are cleared (default: refused)");
+                  "write into a non-empty --out that is not a campaign directory reemvs wrote, and replace runs/<id>/out "
+                  "directories reemvs did not write; other files are kept (default: refused)");
   return sweep;
 }
 

@@ -327,7 +327,7 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
       unfinished.push_back({{"id", r.id}, {"outcome", nameOf(r.outcome)},
                             {"detail", r.outcome == Outcome::Interrupted ? "cut short by a signal" : r.detail}});
     if (r.outcome == Outcome::Success) ++successes;
-    if (r.metrics.is_object()) {
+    if (r.metrics.is_object() && isResult(r.outcome)) {  // an interrupted run's figures are not a result's
       if (r.metrics["time_to_converge_s"].is_number()) ttc.push_back(r.metrics["time_to_converge_s"].get<double>());
       err_t.push_back(number(r.metrics, "final_true_error_t_m"));
       err_r.push_back(number(r.metrics, "final_true_error_r_rad"));

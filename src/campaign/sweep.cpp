@@ -58,6 +58,10 @@ std::string shellQuote(const std::string& s) {
   return out + "'";
 }
 
+// A worker whose run ended with an error that is neither bad input nor an
+// output it could not write (the message is on the sweep's stderr): a crash.
+constexpr int kExitWorkerError = 4;
+
 // The worker: one run in a forked child, which inherits the compiled model
 // (no compile, no exec per run) and writes the run directory as `reemvs run` does.
 [[noreturn]] void workerMain(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
@@ -67,7 +71,7 @@ std::string shellQuote(const std::string& s) {
   if (fault == "crash") std::abort();
   if (fault == "hang")
     for (;;) pause();
-  int code = 3;
+  int code = kExitWorkerError;
   try {
     const Scenario s = loadScenario(scenario);
     RunDirectoryOptions o;
@@ -212,6 +216,9 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
         // Cut short by a signal, or its files could not be completed: what its
         // directory holds says so (interrupted, incomplete), and a resume runs it again.
         ++res.unfinished;
+      } else if (code == kExitWorkerError) {
+        writeOutcome(r.p.dir, Outcome::Crash, "the run failed with an error (its message is on the sweep's stderr)");
+        ++res.crashed;
       } else if (code > 1) {
         writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(code));
         ++res.crashed;
@@ -249,7 +256,7 @@ void checkCampaignDirectory(const fs::path& out, bool force) {
   if (fs::is_symlink(st) && !fs::exists(out, ec))
     throw InputError("--out", "", 0, out.string() + " is a symbolic link to nothing: refusing to write through it");
   if (!fs::is_directory(out, ec)) throw InputError("--out", "", 0, out.string() + " exists and is not a directory");
-  if (force || isReemvsDirectory(out, kCampaignKind) || holdsOnly(out, {kLockFile, kManifestFile})) return;
+  if (force || isReemvsDirectory(out, kCampaignKind) || holdsOnly(out, {kLockFile})) return;
   throw InputError("--out", "", 0,
                    out.string() + " is not empty and is not a campaign directory reemvs wrote (no " + kManifestFile +
                        "): refusing to write into it (--force writes into it, clearing only what a sweep writes)");
@@ -295,7 +302,7 @@ void checkRunDirectories(const fs::path& out, const std::vector<Draw>& draws, bo
       throw InputError("--out", "", 0, run.string() + " is not a directory reemvs wrote (--force replaces it)");
     if (fs::exists(fs::symlink_status(o, ec)) &&
         !(realDirectory(o) && (isReemvsDirectory(o, kRunKind) ||
-                               holdsOnly(o, {"INCOMPLETE", kManifestFile, std::string(kManifestFile) + ".part"}))))
+                               holdsOnlyDeadRunMarks(o))))
       throw InputError("--out", "", 0,
                        o.string() + " is not a run directory reemvs wrote (no " + kManifestFile +
                            "): refusing to clear it (--force does)");
@@ -308,6 +315,16 @@ void checkScriptPath(const fs::path& p, const char* what) {
   for (const char ch : p.string())
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
       throw InputError(what, "", 0, "'" + p.string() + "' holds a control character: it cannot be written into jobs.txt");
+}
+
+// The campaign directory also goes unquoted into #SBATCH --output=, where a
+// blank ends the option and '%' is one of Slurm's file-name patterns.
+void checkSbatchPath(const fs::path& p) {
+  for (const char ch : p.string())
+    if (ch == ' ' || ch == '\t' || ch == '%' || ch == '"' || ch == '\'' || ch == '\\')
+      throw InputError("--out", "", 0,
+                       "'" + p.string() + "' holds a blank, a quote, a backslash or '%', which #SBATCH lines cannot carry: "
+                       "choose another --out for --emit-jobs");
 }
 
 }  // namespace
@@ -340,6 +357,7 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   }
   if (opt.emit_jobs) {
     checkScriptPath(fs::absolute(opt.out), "--out");
+    checkSbatchPath(fs::absolute(opt.out).lexically_normal());
     checkScriptPath(fs::absolute(opt.executable), "the reemvs executable");
     if (opt.controller) checkScriptPath(opt.controller->path, "--controller");
   }

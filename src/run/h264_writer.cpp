@@ -1,5 +1,7 @@
 #include "h264_writer.hpp"
 
+#include "reemvs/core/errors.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -22,7 +24,7 @@ void H264Writer::fail(const std::string& what, int err) const {
     av_strerror(err, buf, sizeof buf);
     msg += std::string(": ") + buf;
   }
-  throw std::runtime_error(msg);
+  throw OutputError(msg);  // the video file could not be made or written
 }
 
 H264Writer::H264Writer(const std::filesystem::path& path, cv::Size size, double fps, const H264Options& opt)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/file_read.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/version.hpp"
 
@@ -97,7 +98,7 @@ std::string traceCsv(const RunResult& r, const Scenario&) {
 TraceWriter::TraceWriter(const std::filesystem::path& path, double flush_every_s)
     : path_(path), part_(path.string() + ".part"), flush_every_s_(flush_every_s) {
   f_ = std::fopen(part_.c_str(), "wb");
-  if (!f_) throw std::runtime_error("cannot write " + part_.string());
+  if (!f_) throw OutputError("cannot write " + part_.string());
   const std::string h = traceCsvHeader();
   failed_ = !spendOutputBytes(h.size()) || std::fwrite(h.data(), 1, h.size(), f_) != h.size();
 }
@@ -118,7 +119,7 @@ void TraceWriter::close() {
   failed_ |= std::fflush(f_) != 0;
   failed_ |= std::fclose(f_) != 0;
   f_ = nullptr;
-  if (failed_) throw std::runtime_error("write failed: " + part_.string() + " (disk full?)");
+  if (failed_) throw OutputError("write failed: " + part_.string() + " (disk full?)");
   std::filesystem::rename(part_, path_);
 }
 
@@ -258,12 +259,12 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
   const auto part = std::filesystem::path(path.string() + ".part");
   {
     std::ofstream f(part, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + part.string());
-    if (!spendOutputBytes(text.size())) throw std::runtime_error("write failed: " + part.string() + " (disk full)");
+    if (!f) throw OutputError("cannot write " + part.string());
+    if (!spendOutputBytes(text.size())) throw OutputError("write failed: " + part.string() + " (disk full)");
     f << text;
     f.flush();
     f.close();
-    if (!f) throw std::runtime_error("write failed: " + part.string() + " (disk full?)");
+    if (!f) throw OutputError("write failed: " + part.string() + " (disk full?)");
   }
   std::filesystem::rename(part, path);
 }
@@ -308,6 +309,20 @@ void writeManifest(const std::filesystem::path& dir, const char* kind, bool comp
   writeFileAtomic(dir / kManifestFile, j.dump(2) + "\n");
 }
 
+bool holdsOnlyDeadRunMarks(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == "INCOMPLETE") {
+      const FileRead r = readRegularFile(e.path(), 4096);
+      if (r.status != FileRead::Status::Ok || r.text != kIncompleteText) return false;
+    } else if (name != kManifestFile || !isReemvsDirectory(dir, kRunKind)) {
+      return false;
+    }
+  }
+  return !ec;
+}
+
 bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names) {
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
@@ -324,10 +339,7 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::mo
   if (fs::exists(dir_, ec)) {
     if (!fs::is_directory(dir_, ec)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
     const bool empty = fs::is_empty(dir_, ec);
-    // A directory holding only the marks of a run that died before its first
-    // file loses nothing when cleared.
-    const bool only_marks = holdsOnly(dir_, {"INCOMPLETE", kManifestFile, std::string(kManifestFile) + ".part"});
-    if (!empty && !only_marks && !isReemvsDirectory(dir_, kRunKind) && !force)
+    if (!empty && !holdsOnlyDeadRunMarks(dir_) && !isReemvsDirectory(dir_, kRunKind) && !force)
       throw InputError("--out", "", 0,
                        dir_.string() + " is not empty and is not a run directory reemvs wrote (no " + kManifestFile +
                            "): refusing to write into it (--force clears it)");
@@ -342,9 +354,9 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::mo
   fs::create_directories(dir_);
   {
     std::ofstream mark(dir_ / "INCOMPLETE");
-    mark << "this run has not finished writing its outputs\n";
+    mark << kIncompleteText;
     mark.close();
-    if (!mark) throw std::runtime_error("cannot write " + (dir_ / "INCOMPLETE").string());
+    if (!mark) throw OutputError("cannot write " + (dir_ / "INCOMPLETE").string());
   }
   writeManifest(dir_, kRunKind, false);
 }

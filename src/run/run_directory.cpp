@@ -71,23 +71,29 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   if (r.status == RunStatus::Interrupted) return 128 + interruptSignal();
   return r.status == RunStatus::Converged ? 0 : 1;
 }
+// Says why the directory stays INCOMPLETE; the exit code that says so.
+int outputsIncomplete(const std::exception& e, const std::filesystem::path& out, const RunDirectoryOptions& o) {
+  if (!o.quiet) std::fprintf(stderr, "reemvs: outputs incomplete: %s (%s stays marked INCOMPLETE)\n", e.what(), out.c_str());
+  return kExitOutputsIncomplete;
+}
 }  // namespace
 
 int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesystem::path& out,
                    const RunDirectoryOptions& o) {
-  // Once the directory is marked INCOMPLETE, any failure to write a promised
+  // Once the directory is marked INCOMPLETE, a failure to write a promised
   // file ends with kExitOutputsIncomplete (the mark stays); bad input before
-  // that is an InputError, with nothing written.
+  // that is an InputError, with nothing written; any other error (a
+  // controller plugin's constructor that throws, say) propagates, the mark left.
   std::optional<RunDirectory> dir;
   try {
     dir.emplace(out, o.force);
     return runInto(*dir, model, s, o);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
+  } catch (const OutputError& e) {
     if (!std::filesystem::exists(out / "INCOMPLETE")) throw;
-    if (!o.quiet) std::fprintf(stderr, "reemvs: outputs incomplete: %s (%s stays marked INCOMPLETE)\n", e.what(), out.c_str());
-    return kExitOutputsIncomplete;
+    return outputsIncomplete(e, out, o);
+  } catch (const std::filesystem::filesystem_error& e) {
+    if (!std::filesystem::exists(out / "INCOMPLETE")) throw;
+    return outputsIncomplete(e, out, o);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "reemvs/core/errors.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/sim/camera.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -22,7 +23,7 @@ const cv::Scalar kTrailColor(0, 200, 0), kTrailJlaColor(0, 0, 255);  // BGR: gre
 // throws when the image cannot be encoded or the file written.
 void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode " + path.string());
+  if (!cv::imencode(".png", image, png)) throw OutputError("cannot encode " + path.string());
   writeFileAtomic(path, std::string(png.begin(), png.end()));
 }
 }  // namespace

@@ -1,10 +1,10 @@
 #include "reemvs/scenario/yaml_input.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/file_read.hpp"
 
 namespace reemvs {
 
@@ -48,24 +48,15 @@ std::string normaliseLineBreaks(std::string text) {
 }
 
 std::string readInputFile(const std::filesystem::path& file, const std::string& what) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto st = fs::status(file, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory)
-    throw InputError(file.string(), "", 0, "cannot read " + what + " file: " + ec.message());
-  if (!fs::is_regular_file(st))
-    throw InputError(file.string(), "", 0,
-                     fs::exists(st) ? "not a regular file (a directory, FIFO or device): not a " + what + " file"
-                                    : "no such " + what + " file");
-  const auto size = fs::file_size(file, ec);
-  if (ec || size > kMaxInputFileBytes)
-    throw InputError(file.string(), "", 0,
-                     "larger than " + std::to_string(kMaxInputFileBytes) + " bytes: not a " + what + " file");
-  std::ifstream f(file, std::ios::binary);
-  if (!f) throw InputError(file.string(), "", 0, "cannot read " + what + " file");
-  std::string text(static_cast<size_t>(size), '\0');
-  f.read(text.data(), static_cast<std::streamsize>(size));
-  text.resize(static_cast<size_t>(f.gcount()));
+  FileRead r = readRegularFile(file, kMaxInputFileBytes);
+  switch (r.status) {
+    case FileRead::Status::Ok: break;
+    case FileRead::Status::Missing: throw InputError(file.string(), "", 0, "no such " + what + " file");
+    case FileRead::Status::NotRegular: throw InputError(file.string(), "", 0, r.error + ": not a " + what + " file");
+    case FileRead::Status::TooLarge: throw InputError(file.string(), "", 0, r.error + ": not a " + what + " file");
+    case FileRead::Status::Unreadable: throw InputError(file.string(), "", 0, "cannot read " + what + " file: " + r.error);
+  }
+  std::string text = std::move(r.text);
   if (const size_t bad = firstInvalidUtf8(text); bad != std::string::npos) {
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'));
     throw InputError(file.string(), "", line, "not valid UTF-8");

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/file_read.hpp"
 
 namespace reemvs {
 namespace {
@@ -51,14 +52,16 @@ std::string takeMujocoWarning() {
 }
 
 namespace {
-// Each value of attribute `name` in the XML text, with the offset it is at:
-// name="value" with blanks allowed around '=' (a plain scan: std::regex
+// Each value of an attribute whose name starts with `prefix` (file, and a cube
+// texture's fileright, fileleft, ...) in the XML text, with the offset it is
+// at: name="value", blanks allowed around '=' (a plain scan: std::regex
 // recurses per character and overflows the stack on megabytes of text).
-std::vector<std::pair<size_t, std::string>> attributeValues(const std::string& text, const std::string& name) {
+std::vector<std::pair<size_t, std::string>> attributeValues(const std::string& text, const std::string& prefix) {
   std::vector<std::pair<size_t, std::string>> out;
-  for (size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
+  for (size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at + 1)) {
     const bool word_start = at == 0 || std::isspace(static_cast<unsigned char>(text[at - 1]));
-    size_t i = at + name.size();
+    size_t i = at + prefix.size();
+    while (i < text.size() && std::isalpha(static_cast<unsigned char>(text[i]))) ++i;
     while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
     if (!word_start || i >= text.size() || text[i] != '=') continue;
     ++i;
@@ -72,9 +75,12 @@ std::vector<std::pair<size_t, std::string>> attributeValues(const std::string& t
 }
 
 // The MJCF file's text, and that of the files it includes, checked: each a
-// regular file (MuJoCo would block forever reading a FIFO), the MJCF text at
-// most kMaxModelTextBytes in all; every other file an attribute names (mesh,
-// texture) that exists must be a regular file too.
+// regular file (MuJoCo would block forever reading a FIFO), read without
+// blocking, the MJCF text at most kMaxModelTextBytes in all; every other file
+// an attribute names (mesh, texture, a cube texture's faces) that exists
+// must be a regular file too.  An include is looked for beside the including
+// file and beside the top file (MuJoCo 2.2.2 resolves nested includes
+// against the top file's directory).
 void checkModelFiles(const std::filesystem::path& mjcf) {
   namespace fs = std::filesystem;
   std::uintmax_t text_bytes = 0;
@@ -82,34 +88,49 @@ void checkModelFiles(const std::filesystem::path& mjcf) {
   std::set<fs::path> seen;
   const fs::path top_dir = mjcf.parent_path();
   std::vector<fs::path> asset_dirs{top_dir};
+  const auto notRegular = [](const fs::path& p) {
+    std::error_code ec;
+    const auto st = fs::status(p, ec);
+    return fs::exists(st) && !fs::is_regular_file(st);
+  };
   while (!todo.empty()) {
     const fs::path f = todo.back();
     todo.pop_back();
     if (!seen.insert(f.lexically_normal()).second) continue;
-    std::error_code ec;
-    const auto st = fs::status(f, ec);
-    if (!fs::exists(st)) throw ModelError(f.string() + ": model file not found" + (ec ? " (" + ec.message() + ")" : ""));
-    if (!fs::is_regular_file(st)) throw ModelError(f.string() + ": not a regular file (a directory, FIFO or device): not a model");
-    text_bytes += fs::file_size(f, ec);
-    if (text_bytes > kMaxModelTextBytes)
-      throw ModelError(f.string() + ": the model's MJCF text exceeds " + std::to_string(kMaxModelTextBytes) +
-                       " bytes (the cap that bounds its compile time and memory)");
-    std::ifstream in(f, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const FileRead r = readRegularFile(f, kMaxModelTextBytes - text_bytes);
+    switch (r.status) {
+      case FileRead::Status::Ok: break;
+      case FileRead::Status::Missing: throw ModelError(f.string() + ": model file not found");
+      case FileRead::Status::NotRegular: throw ModelError(f.string() + ": " + r.error + ": not a model");
+      case FileRead::Status::TooLarge:
+        throw ModelError(f.string() + ": the model's MJCF text exceeds " + std::to_string(kMaxModelTextBytes) +
+                         " bytes (the cap that bounds its compile time and memory)");
+      case FileRead::Status::Unreadable: throw ModelError(f.string() + ": cannot read the model: " + r.error);
+    }
+    text_bytes += r.text.size();
+    const std::string& text = r.text;
     for (const char* dir : {"meshdir", "texturedir", "assetdir"})
       for (const auto& [at, v] : attributeValues(text, dir)) asset_dirs.push_back(top_dir / v);
     for (const auto& [at, v] : attributeValues(text, "file")) {
       const fs::path name = v;
       const size_t tag = text.rfind('<', at);
       if (tag != std::string::npos && text.compare(tag, 8, "<include") == 0) {
-        todo.push_back(name.is_absolute() ? name : f.parent_path() / name);
+        bool found = false;
+        for (const fs::path& d : {f.parent_path(), top_dir}) {
+          const fs::path inc = name.is_absolute() ? name : d / name;
+          std::error_code ec;
+          if (notRegular(inc)) throw ModelError(inc.string() + ": not a regular file (a directory, FIFO or device), included by " + f.string());
+          if (fs::is_regular_file(inc, ec)) {
+            todo.push_back(inc);
+            found = true;
+          }
+        }
+        if (!found) throw ModelError(f.string() + ": included file not found: " + v);
         continue;
       }
       for (const fs::path& d : asset_dirs) {
         const fs::path a = name.is_absolute() ? name : d / name;
-        const auto ast = fs::status(a, ec);
-        if (fs::exists(ast) && !fs::is_regular_file(ast))
-          throw ModelError(a.string() + ": not a regular file (a directory, FIFO or device), named by " + f.string());
+        if (notRegular(a)) throw ModelError(a.string() + ": not a regular file (a directory, FIFO or device), named by " + f.string());
       }
     }
   }

@@ -112,6 +112,20 @@ def no_data_loss(tmp):
     r = run("run", PREGRASP, "--perception", "ideal", "--duration", "1", "--out", f, "--quiet")
     if r.returncode != 2 or not (f / "precious.txt").exists():
         fail(f"a stray INCOMPLETE passed for an earlier run: exit {r.returncode}")
+    # A user's files that happen to bear the names of reemvs's marks are not marks.
+    for name, text in (("manifest.json", '{"my": "precious"}'), ("INCOMPLETE", "my notes")):
+        u = tmp / ("mark_" + name)
+        u.mkdir()
+        (u / name).write_text(text)
+        r = run("run", PREGRASP, "--perception", "ideal", "--duration", "1", "--out", u, "--quiet", "--no-plots")
+        if r.returncode != 2 or (u / name).read_text() != text:
+            fail(f"a user's {name} was taken for reemvs's: exit {r.returncode}")
+    cu = tmp / "camp_manifest"
+    cu.mkdir()
+    (cu / "manifest.json").write_text("precious")
+    r = run("sweep", c, "--out", cu, "--emit-jobs", "--quiet")
+    if r.returncode != 2 or (cu / "manifest.json").read_text() != "precious":
+        fail(f"sweep overwrote a user's manifest.json: exit {r.returncode}")
     link = tmp / "dangling"
     link.symlink_to(tmp / "nowhere")
     r = run("run", PREGRASP, "--perception", "ideal", "--duration", "1", "--out", link, "--quiet")
@@ -140,6 +154,8 @@ def sweeps(tmp):
     cut = [u["id"] for u in s["unfinished"]]
     if len(cut) != 2 or s["by_outcome"]["crash"] != 0 or any(u["outcome"] != "interrupted" for u in s["unfinished"]):
         fail(f"after SIGTERM: {text}")
+    if s["finished"] == 0 and (s["final_true_error_t_m"]["median"] is not None or s["run_wall_time_s"]["sum"] != 0):
+        fail(f"an interrupted run's figures counted as a result's: {text}")
     # SIGKILL: the workers die with the sweep (parent-death signal).
     p = subprocess.Popen([REEMVS, "sweep", str(c), "--out", str(d), "--jobs", "2", "--quiet"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -225,6 +241,26 @@ def bad_campaigns(tmp):
         r = run("sweep", f, "--out", tmp / "out_dev", "--quiet", timeout=60)
         if r.returncode != 2 or (tmp / "out_dev").exists() or "not a regular file" not in r.stderr:
             fail(f"{f}: exit {r.returncode}: {r.stderr}")
+    # Models whose files MuJoCo would block on, or that are no files: refused, never read.
+    inc = tmp / "inc"
+    (inc / "sub").mkdir(parents=True)
+    (inc / "main.xml").write_text('<mujoco><include file="sub/a.xml"/></mujoco>\n')
+    (inc / "sub" / "a.xml").write_text('<mujoco><include file="b.xml"/></mujoco>\n')
+    (inc / "sub" / "b.xml").write_text("<mujoco/>\n")
+    os.mkfifo(inc / "b.xml")  # where MuJoCo 2.2.2 looks for a nested include: beside the top file
+    cube = tmp / "cube"
+    cube.mkdir()
+    (cube / "main.xml").write_text('<mujoco><asset><texture name="t" type="cube" fileright="r.png"/></asset></mujoco>\n')
+    os.mkfifo(cube / "r.png")
+    proc = tmp / "proc"
+    proc.mkdir()
+    (proc / "main.xml").write_text('<mujoco><include file="/proc/self/pagemap"/></mujoco>\n')
+    for model in (inc / "main.xml", cube / "main.xml", proc / "main.xml"):
+        sc = tmp / "hostile_model.yaml"
+        sc.write_text(f"name: m\nmodel: {model}\n")
+        r = run("check", sc, timeout=60)
+        if r.returncode != 2 or (str(model.parent) not in r.stderr and "/proc/self/pagemap" not in r.stderr):
+            fail(f"model {model}: exit {r.returncode}: {r.stderr}")
     model_fifo = tmp / "model.xml"
     os.mkfifo(model_fifo)
     sc = tmp / "fifo_model.yaml"

@@ -3,6 +3,8 @@
 // cycle commands nothing while a marker is lost.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/control_cycle.hpp"
 #include "reemvs/run/outputs.hpp"
+#include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/camera.hpp"
@@ -335,4 +338,23 @@ TEST(RunScenario, AControllerThatThrowsEndsTheRunWithAFault) {
   ASSERT_EQ(r.trace.size(), 10u);
   const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
   for (const TraceRow& row : r.trace) EXPECT_EQ(fields(traceCsvRow(row)), fields(traceCsvHeader()));
+}
+
+// Exit code 3 says an output could not be written, nothing else: a run that
+// fails for another reason once its directory exists (a controller whose
+// constructor throws) raises that error, and the directory stays marked.
+TEST(RunToDirectory, AnErrorThatIsNoWriteFailureIsNotOutputsIncomplete) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=ideal", "stop.duration_s=0.5"});
+  const fs::path dir = fs::temp_directory_path() / ("reemvs_throwing_ctor_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  RunDirectoryOptions o;
+  o.quiet = true;
+  o.plots = false;
+  o.controller = [](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> {
+    throw std::runtime_error("my controller cannot start");
+  };
+  EXPECT_THROW(runToDirectory(loadModel(s.modelPath()), s, dir, o), std::runtime_error);
+  EXPECT_TRUE(fs::exists(dir / "INCOMPLETE"));
+  fs::remove_all(dir);
 }

@@ -34,9 +34,10 @@ struct SweepOptions {
   // Software rasteriser threads per worker (LP_NUM_THREADS): 0 = cores / jobs
   // when jobs > 1, the driver's default otherwise.
   int raster_threads = 0;
-  // Write into a non-empty directory that is not a campaign's reemvs wrote
-  // (and replace links where run directories go).  Even then a sweep clears
-  // only the names it writes (runs/<id>/scenario.yaml, outcome.json, out/).
+  // Write into a non-empty directory that is not a campaign's reemvs wrote,
+  // and replace what stands where a sweep writes (runs/<id>/scenario.yaml,
+  // outcome.json, out/ even when reemvs did not write it, links); every
+  // other file is kept.
   bool force = false;
   // Every draw's controller (--controller PLUGIN.so), loaded once here; the
   // workers inherit it, and jobs.txt names the plugin's path.  Empty: built-in.

@@ -79,6 +79,12 @@ bool isReemvsDirectory(const std::filesystem::path& dir, const char* kind);
 // the size of every regular file under DIR (the manifest and INCOMPLETE left
 // out); a campaign's says only whose it is (its runs have their own).
 void writeManifest(const std::filesystem::path& dir, const char* kind, bool complete);
+// The text of the INCOMPLETE mark reemvs writes.
+inline constexpr const char* kIncompleteText = "this run has not finished writing its outputs\n";
+// Whether DIR holds only what a run that died before its first file leaves:
+// INCOMPLETE with reemvs's text, and a run manifest reemvs wrote.  (A
+// user's file of either name is not a mark.)
+bool holdsOnlyDeadRunMarks(const std::filesystem::path& dir);
 // Whether DIR holds nothing, or only the named entries.
 bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names);
 
