@@ -21,19 +21,7 @@ constexpr int kFactorBins = 4;
 // A JSON file the project wrote is far smaller; beyond this it is not one.
 constexpr std::uintmax_t kMaxJsonBytes = 64 << 20;
 
-// A regular file's JSON, or null (no such file, not a regular file, too
-// large, not JSON): never blocks on a FIFO or a device.
-nlohmann::json readJson(const std::filesystem::path& p) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec) || std::filesystem::file_size(p, ec) > kMaxJsonBytes) return nullptr;
-  std::ifstream f(p);
-  if (!f) return nullptr;
-  try {
-    return nlohmann::json::parse(f);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
-  }
-}
+nlohmann::json readJson(const std::filesystem::path& p) { return readJsonFile(p, kMaxJsonBytes); }
 
 double number(const nlohmann::json& j, const char* key, double def = NAN) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : def;

@@ -19,10 +19,12 @@
 
 #include "reemvs/campaign/report.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/core/file_read.hpp"
 #include "reemvs/core/interrupts.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
+#include "reemvs/scenario/yaml_input.hpp"
 
 namespace reemvs {
 
@@ -42,15 +44,8 @@ constexpr const char* kLockFile = "sweep.lock";
 // The names a sweep writes in a run's directory, and clears for a new draw.
 constexpr const char* kRunEntries[] = {"scenario.yaml", "scenario.yaml.part", "outcome.json", "outcome.json.part", "out"};
 
-std::string readFile(const fs::path& p) {
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) return {};
-  std::ifstream f(p, std::ios::binary);
-  if (!f) return {};
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+// A draw's scenario.yaml as written before ("" when there is none to read).
+std::string readFile(const fs::path& p) { return readRegularFile(p, kMaxInputFileBytes).text; }
 
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
@@ -259,7 +254,7 @@ void checkCampaignDirectory(const fs::path& out, bool force) {
   if (force || isReemvsDirectory(out, kCampaignKind) || holdsOnly(out, {kLockFile})) return;
   throw InputError("--out", "", 0,
                    out.string() + " is not empty and is not a campaign directory reemvs wrote (no " + kManifestFile +
-                       "): refusing to write into it (--force writes into it, clearing only what a sweep writes)");
+                       "): refusing to write into it (--force writes into it, replacing only what a sweep writes)");
 }
 
 // Takes the campaign directory's lock, or refuses: two sweeps writing one
@@ -300,9 +295,7 @@ void checkRunDirectories(const fs::path& out, const std::vector<Draw>& draws, bo
     if (!fs::exists(fs::symlink_status(run, ec))) continue;
     if (!realDirectory(run))
       throw InputError("--out", "", 0, run.string() + " is not a directory reemvs wrote (--force replaces it)");
-    if (fs::exists(fs::symlink_status(o, ec)) &&
-        !(realDirectory(o) && (isReemvsDirectory(o, kRunKind) ||
-                               holdsOnlyDeadRunMarks(o))))
+    if (fs::exists(fs::symlink_status(o, ec)) && !(realDirectory(o) && isClearableRunDirectory(o)))
       throw InputError("--out", "", 0,
                        o.string() + " is not a run directory reemvs wrote (no " + kManifestFile +
                            "): refusing to clear it (--force does)");
@@ -387,6 +380,8 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   for (size_t i = 0; i < draws.size(); ++i) {
     const fs::path run = opt.out / "runs" / draws[i].id;
     const fs::path yaml = run / "scenario.yaml";
+    // Resolved again rather than kept from the check above: about 1 ms a draw,
+    // against 8 kB of YAML per draw held for up to kMaxCampaignRuns draws.
     const std::string text = toYaml(drawScenario(c, draws[i], opt.sets));
     const bool same = readFile(yaml) == text;
     // A draw whose directory holds its result is done (resume); one cut short

@@ -132,7 +132,6 @@ nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s) {
 }
 
 struct MetricsAccumulator::Sums {
-  bool any = false;
   double first_belief_offset_t = 0, last_true_err_t = 0, last_true_err_r = 0;
   bool have_hand = false;
   double last_hand_et = 0, last_hand_er = 0;
@@ -143,7 +142,6 @@ struct MetricsAccumulator::Sums {
   VecX peak_qdot, min_q, max_q;
   int rises = 0, pairs = 0;
   double prev_norm = 0;
-  bool have_norm = false;
   DecayFit norm_fit, comp_fit[6];
 };
 
@@ -152,8 +150,7 @@ MetricsAccumulator::~MetricsAccumulator() = default;
 
 void MetricsAccumulator::add(const TraceRow& row) {
   Sums& a = *sums_;
-  if (!a.any) {
-    a.any = true;
+  if (a.frames == 0) {
     a.first_belief_offset_t = row.belief_offset_t;
     a.peak_qdot = VecX::Zero(row.qdot_cmd.size());
     a.min_q = row.q_true;
@@ -166,7 +163,7 @@ void MetricsAccumulator::add(const TraceRow& row) {
     a.gaze_final = row.gaze_e_px.norm();
   }
   // JLA's active time: each interval from a row with JLA acting to the next row.
-  if (a.frames > 0 && a.prev_jla) a.jla_time += row.t - a.prev_t;
+  if (a.prev_jla) a.jla_time += row.t - a.prev_t;
   a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
   a.prev_t = row.t;
   ++a.frames;
@@ -175,16 +172,15 @@ void MetricsAccumulator::add(const TraceRow& row) {
   a.min_q = a.min_q.cwiseMin(row.q_true);
   a.max_q = a.max_q.cwiseMax(row.q_true);
   if (row.hand_active) {
-    a.have_hand = true;
-    a.last_hand_et = row.e.head<3>().norm();
-    a.last_hand_er = row.e.tail<3>().norm();
     const double norm = row.e.norm();
-    if (a.have_norm) {
+    if (a.have_hand) {  // a pair of consecutive hand-task norms
       ++a.pairs;
       if (norm - a.prev_norm > std::max(kNormRiseAbsolute, kNormRiseRelative * a.prev_norm)) ++a.rises;
     }
+    a.have_hand = true;
+    a.last_hand_et = row.e.head<3>().norm();
+    a.last_hand_er = row.e.tail<3>().norm();
     a.prev_norm = norm;
-    a.have_norm = true;
     a.norm_fit.add(row.t, norm, kDecayFitFloor);
     for (int c = 0; c < 6; ++c) a.comp_fit[c].add(row.t, std::abs(row.e[c]), kDecayFitFloor);
   }
@@ -202,14 +198,14 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
   j["final_vision_error_t_m"] = a.have_hand ? a.last_hand_et : 0.0;
   j["final_vision_error_r_rad"] = a.have_hand ? a.last_hand_er : 0.0;
-  j["final_true_error_t_m"] = a.any ? a.last_true_err_t : 0.0;
-  j["final_true_error_r_rad"] = a.any ? a.last_true_err_r : 0.0;
-  j["initial_belief_offset_m"] = a.any ? a.first_belief_offset_t : 0.0;
+  j["final_true_error_t_m"] = a.last_true_err_t;  // 0 when no row was recorded
+  j["final_true_error_r_rad"] = a.last_true_err_r;
+  j["initial_belief_offset_m"] = a.first_belief_offset_t;
   // Joint margins over the run (true positions): 0 at a limit, 1 at mid-range.
   double min_margin = 1.0;
   std::string min_joint;
   double peak_ratio = 0;
-  for (int q = 0; a.any && q < a.min_q.size(); ++q) {
+  for (int q = 0; q < a.min_q.size(); ++q) {
     const double range = r.upper[q] - r.lower[q];
     const double mg = 2.0 * std::min(a.min_q[q] - r.lower[q], r.upper[q] - a.max_q[q]) / range;
     if (mg < min_margin) {
@@ -217,7 +213,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
       min_joint = std::string(kReemJointNames[static_cast<size_t>(q)]);
     }
   }
-  for (int q = 0; a.any && q < a.peak_qdot.size(); ++q)
+  for (int q = 0; q < a.peak_qdot.size(); ++q)
     if (r.velocity_bounds[q] > 0) peak_ratio = std::max(peak_ratio, a.peak_qdot[q] / r.velocity_bounds[q]);
   j["min_joint_limit_margin"] = min_margin;
   j["min_joint_limit_margin_joint"] = min_joint;
@@ -269,17 +265,18 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
   std::filesystem::rename(part, path);
 }
 
-nlohmann::json readManifest(const std::filesystem::path& dir, const char* kind) {
-  std::error_code ec;
-  const auto p = dir / kManifestFile;
-  if (!std::filesystem::is_regular_file(p, ec) || std::filesystem::file_size(p, ec) > kMaxManifestBytes) return nullptr;
-  std::ifstream f(p, std::ios::binary);
-  nlohmann::json j;
+nlohmann::json readJsonFile(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  const FileRead r = readRegularFile(path, max_bytes);
+  if (r.status != FileRead::Status::Ok) return nullptr;
   try {
-    j = nlohmann::json::parse(f);
+    return nlohmann::json::parse(r.text);
   } catch (const nlohmann::json::exception&) {
     return nullptr;
   }
+}
+
+nlohmann::json readManifest(const std::filesystem::path& dir, const char* kind) {
+  nlohmann::json j = readJsonFile(dir / kManifestFile, kMaxManifestBytes);
   if (!j.is_object() || j.value("tool", "") != "reemvs" || j.value("kind", "") != kind) return nullptr;
   return j;
 }
@@ -323,6 +320,10 @@ bool holdsOnlyDeadRunMarks(const std::filesystem::path& dir) {
   return !ec;
 }
 
+bool isClearableRunDirectory(const std::filesystem::path& dir) {
+  return isReemvsDirectory(dir, kRunKind) || holdsOnlyDeadRunMarks(dir);
+}
+
 bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names) {
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
@@ -339,7 +340,7 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::mo
   if (fs::exists(dir_, ec)) {
     if (!fs::is_directory(dir_, ec)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
     const bool empty = fs::is_empty(dir_, ec);
-    if (!empty && !holdsOnlyDeadRunMarks(dir_) && !isReemvsDirectory(dir_, kRunKind) && !force)
+    if (!empty && !isClearableRunDirectory(dir_) && !force)
       throw InputError("--out", "", 0,
                        dir_.string() + " is not empty and is not a run directory reemvs wrote (no " + kManifestFile +
                            "): refusing to write into it (--force clears it)");

@@ -22,6 +22,7 @@
 //     start_perturbation: {around: base, joints: [arm_right_1, ...], delta: {uniform: [-0.1, 0.1]}}
 //     encoder_bias: {joints: [torso_2, arm_right_1, ...], count: 3, value: {uniform: [-0.05, 0.05]}}
 // scenarios/campaigns/README.md documents every key.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -76,8 +77,9 @@ struct SuccessCriteria {
 // are about 100 GB on disk and 100 MB in memory; more is split into
 // campaigns (`reemvs sweep --seed N` draws another set of the same design).
 inline constexpr long kMaxCampaignRuns = 100000;
-// Run ids have at least 4 digits and at most this many (kMaxCampaignRuns - 1).
-inline constexpr size_t kMaxRunIdDigits = 5;
+// Run ids have at least 4 digits, and at most those of kMaxCampaignRuns - 1.
+constexpr size_t decimalDigits(long n) { return n < 10 ? 1 : 1 + decimalDigits(n / 10); }
+inline constexpr size_t kMaxRunIdDigits = std::max<size_t>(4, decimalDigits(kMaxCampaignRuns - 1));
 
 struct Campaign {
   std::filesystem::path file;

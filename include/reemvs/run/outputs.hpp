@@ -72,6 +72,9 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
 inline constexpr const char* kManifestFile = "manifest.json";
 inline constexpr const char* kRunKind = "run";
 inline constexpr const char* kCampaignKind = "campaign";
+// A JSON file's value, or null (no such file, not a regular file, larger than
+// max_bytes, not JSON): read through readRegularFile, so never blocking.
+nlohmann::json readJsonFile(const std::filesystem::path& path, std::uintmax_t max_bytes);
 // DIR's manifest, or null when it has none that reemvs wrote (of that kind).
 nlohmann::json readManifest(const std::filesystem::path& dir, const char* kind);
 bool isReemvsDirectory(const std::filesystem::path& dir, const char* kind);
@@ -85,6 +88,9 @@ inline constexpr const char* kIncompleteText = "this run has not finished writin
 // INCOMPLETE with reemvs's text, and a run manifest reemvs wrote.  (A
 // user's file of either name is not a mark.)
 bool holdsOnlyDeadRunMarks(const std::filesystem::path& dir);
+// A run directory reemvs may clear without --force: one it wrote (its
+// manifest), or one holding only a dead run's marks.
+bool isClearableRunDirectory(const std::filesystem::path& dir);
 // Whether DIR holds nothing, or only the named entries.
 bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>& names);
 
