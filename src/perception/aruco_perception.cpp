@@ -79,8 +79,10 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
   out.hand = fuseHand(hand_seen, stamp);
   last_box_ = cv::Rect();
   if (out.hand.detected && out.object.detected) {
-    std::vector<cv::Point2f> pts(out.object.corners.begin(), out.object.corners.end());
-    for (const auto& h : hand_seen) pts.insert(pts.end(), h.second.corners.begin(), h.second.corners.end());
+    std::vector<cv::Point2f> pts;
+    for (const ImagePoint& c : out.object.corners) pts.push_back(toCv(c));
+    for (const auto& h : hand_seen)
+      for (const ImagePoint& c : h.second.corners) pts.push_back(toCv(c));
     last_box_ = cv::boundingRect(pts);
   }
   return out;
@@ -112,7 +114,7 @@ MarkerObservation ArucoPerception::fuseHand(const std::vector<std::pair<int, Mar
     for (int i = 0; i < 4; ++i) {
       const Vec3 p = hm.mMx * local[i];
       obj.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-      img.push_back(ob.corners[static_cast<size_t>(i)]);
+      img.push_back(toCv(ob.corners[static_cast<size_t>(i)]));
     }
   }
   cv::Mat R, rvec, tvec;
@@ -120,7 +122,7 @@ MarkerObservation ArucoPerception::fuseHand(const std::vector<std::pair<int, Mar
   cv::Rodrigues(R, rvec);
   const Vec3 t0 = cMm0.translation();
   tvec = (cv::Mat_<double>(3, 1) << t0.x(), t0.y(), t0.z());
-  if (!cv::solvePnP(obj, img, K_.K(), cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE) ||
+  if (!cv::solvePnP(obj, img, cameraMatrix(K_), cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE) ||
       !cv::checkRange(rvec) || !cv::checkRange(tvec))
     return out;  // the best member's alone
   cv::Rodrigues(rvec, R);
@@ -128,7 +130,7 @@ MarkerObservation ArucoPerception::fuseHand(const std::vector<std::pair<int, Mar
   cv::cv2eigen(R, Re);
   const Pose fused = makePose(Re, Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
   std::vector<cv::Point2f> back;
-  cv::projectPoints(obj, rvec, tvec, K_.K(), cv::noArray(), back);
+  cv::projectPoints(obj, rvec, tvec, cameraMatrix(K_), cv::noArray(), back);
   double sq = 0;
   for (size_t i = 0; i < img.size(); ++i) sq += std::pow(cv::norm(back[i] - img[i]), 2);
   out.cMx = ObservedPose::fromImage(fused);
@@ -142,13 +144,13 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
   ob.id = id;
   ob.stamp = stamp;
   ob.source = PerceptionMode::Aruco;
-  for (int i = 0; i < 4; ++i) ob.corners[static_cast<size_t>(i)] = corners[static_cast<size_t>(i)];
+  for (int i = 0; i < 4; ++i) ob.corners[static_cast<size_t>(i)] = fromCv(corners[static_cast<size_t>(i)]);
   // Object points in the ArUco marker frame, in the order IPPE_SQUARE requires.
   const float h = static_cast<float>(side / 2.0);
   const std::vector<cv::Point3f> obj = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
   std::vector<cv::Mat> rvecs, tvecs;
   cv::Mat errs;
-  int n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE,
+  int n = cv::solvePnPGeneric(obj, corners, cameraMatrix(K_), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE,
                               cv::noArray(), cv::noArray(), errs);
   // OpenCV 4.6's IPPE (square and general) returns NaN for some quads that
   // are exactly symmetric about the principal point (seen: a plate centred on
@@ -160,7 +162,7 @@ MarkerObservation ArucoPerception::estimate(int id, double side, const std::vect
     return n > 0 && cv::checkRange(errs);
   };
   if (!finite())
-    n = cv::solvePnPGeneric(obj, corners, K_.K(), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_SQPNP, cv::noArray(),
+    n = cv::solvePnPGeneric(obj, corners, cameraMatrix(K_), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_SQPNP, cv::noArray(),
                             cv::noArray(), errs);
   if (n <= 0 || !finite()) return ob;  // not detected
   errs.convertTo(errs, CV_64F);  // solvePnPGeneric returns CV_32F reprojection errors

@@ -5,20 +5,22 @@
 
 namespace reemvs {
 
-std::array<cv::Point2f, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side) {
+std::array<ImagePoint, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side) {
   const double h = side / 2.0;
   const Vec3 obj[4] = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
-  std::array<cv::Point2f, 4> c{};
+  std::array<ImagePoint, 4> c{};
   for (int i = 0; i < 4; ++i) {
     const Vec3 p = cMx * obj[i];
     const Vec2 px = p.z() > 1e-6 ? K.project(p) : Vec2(-1e6, -1e6);
-    c[static_cast<size_t>(i)] = cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y()));
+    c[static_cast<size_t>(i)] = ImagePoint{static_cast<float>(px.x()), static_cast<float>(px.y())};
   }
   return c;
 }
 
 double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double side) {
-  const auto c = projectMarkerCorners(K, cMx, side);
+  std::array<cv::Point2f, 4> c;
+  const auto projected = projectMarkerCorners(K, cMx, side);
+  for (size_t i = 0; i < 4; ++i) c[i] = toCv(projected[i]);
   for (int i = 0; i < 4; ++i)
     if ((cMx * Vec3((i == 0 || i == 3 ? -0.5 : 0.5) * side, (i < 2 ? 0.5 : -0.5) * side, 0)).z() <= 1e-6) return 0.0;
   const auto mid = [&](int a, int b) { return 0.5f * (c[static_cast<size_t>(a)] + c[static_cast<size_t>(b)]); };
@@ -63,7 +65,7 @@ Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double s
 }
 
 MarkerObservation IdealPerception::make(int id, const Pose& cMx, double stamp, bool seen,
-                                        const std::array<cv::Point2f, 4>& corners) {
+                                        const std::array<ImagePoint, 4>& corners) {
   MarkerObservation ob;
   ob.id = id;
   ob.stamp = stamp;

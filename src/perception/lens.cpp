@@ -18,7 +18,7 @@ LensDistortion::LensDistortion(const CameraIntrinsics& K, const DistortionCoeffs
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) grid.emplace_back(static_cast<float>(u), static_cast<float>(v));
   std::vector<cv::Point2f> src;
-  const cv::Matx33d Km = K.K();
+  const cv::Matx33d Km = cameraMatrix(K);
   cv::undistortPoints(grid, src, Km, distortionRow(d), cv::noArray(), Km);
   source_ = cv::Mat(K.height, K.width, CV_32FC2, src.data()).clone();
   cv::convertMaps(source_, cv::noArray(), map1_, map2_, CV_16SC2);
@@ -38,7 +38,7 @@ MosaicRemap LensDistortion::mosaicRemap(BayerPattern p) const {
 
 Rectification::Rectification(const CameraIntrinsics& K, const DistortionCoeffs& d) : identity_(d.isZero(0.0)) {
   if (identity_) return;
-  const cv::Matx33d Km = K.K();
+  const cv::Matx33d Km = cameraMatrix(K);
   cv::Mat x, y;
   cv::initUndistortRectifyMap(Km, distortionRow(d), cv::noArray(), Km, cv::Size(K.width, K.height), CV_32FC1, x, y);
   cv::merge(std::vector<cv::Mat>{x, y}, source_);
@@ -86,7 +86,7 @@ Vec2 LensDistortion::distortPixel(const Vec2& p) const {
   const Vec2 n = K_.normalise(p);
   std::vector<cv::Point3d> ray{{n.x(), n.y(), 1.0}};
   std::vector<cv::Point2d> out;
-  cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K_.K(), distortionRow(d_), out);
+  cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cameraMatrix(K_), distortionRow(d_), out);
   return {out[0].x, out[0].y};
 }
 

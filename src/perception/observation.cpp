@@ -17,7 +17,7 @@ double viewAngleDeg(const Pose& cMx, ViewAngle a) {
   return std::atan2(std::abs(a == ViewAngle::AlongX ? v.x() : v.y()), v.z()) * 180.0 / M_PI;
 }
 
-double borderMargin(const std::array<cv::Point2f, 4>& c, int width, int height) {
+double borderMargin(const std::array<ImagePoint, 4>& c, int width, int height) {
   double m = std::numeric_limits<double>::infinity();
   for (const auto& p : c) {
     m = std::min({m, static_cast<double>(p.x), static_cast<double>(p.y), width - 1.0 - p.x, height - 1.0 - p.y});

@@ -60,7 +60,7 @@ void injectOutputByteLimit(long long bytes) {
   g_output_limit.store(bytes);
 }
 
-std::string traceCsvHeader() {
+std::string traceCsvHeader(const std::vector<std::string>& extra_columns) {
   std::ostringstream o;
   o << "time";
   for (int i = 0; i < 6; ++i) o << ",e_" << i;
@@ -69,7 +69,9 @@ std::string traceCsvHeader() {
   o << ",blend";
   for (auto j : kReemJointNames) o << ",jla_" << j;
   o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,belief_offset_t,hand_margin_px,object_margin_px,"
-       "both_visible\n";
+       "both_visible";
+  for (const std::string& c : extra_columns) o << ',' << c;
+  o << '\n';
   return o.str();
 }
 
@@ -85,12 +87,17 @@ std::string traceCsvRow(const TraceRow& row) {
   for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
   o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
     << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.belief_offset_t << ','
-    << row.hand_margin_px << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0) << '\n';
+    << row.hand_margin_px << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0);
+  for (const double v : row.extra) {
+    o << ',';
+    if (!std::isnan(v)) o << v;
+  }
+  o << '\n';
   return o.str();
 }
 
 std::string traceCsv(const RunResult& r, const Scenario&) {
-  std::string out = traceCsvHeader();
+  std::string out = traceCsvHeader(r.extra_columns);
   for (const auto& row : r.trace) out += traceCsvRow(row);
   return out;
 }
@@ -99,12 +106,19 @@ TraceWriter::TraceWriter(const std::filesystem::path& path, double flush_every_s
     : path_(path), part_(path.string() + ".part"), flush_every_s_(flush_every_s) {
   f_ = std::fopen(part_.c_str(), "wb");
   if (!f_) throw OutputError("cannot write " + part_.string());
-  const std::string h = traceCsvHeader();
-  failed_ = !spendOutputBytes(h.size()) || std::fwrite(h.data(), 1, h.size(), f_) != h.size();
+}
+
+void TraceWriter::setExtraColumns(std::vector<std::string> names) { extra_ = std::move(names); }
+
+void TraceWriter::writeHeader() {
+  header_written_ = true;
+  const std::string h = traceCsvHeader(extra_);
+  failed_ |= !spendOutputBytes(h.size()) || std::fwrite(h.data(), 1, h.size(), f_) != h.size();
 }
 
 void TraceWriter::add(const TraceRow& row) {
   if (!f_) return;
+  if (!header_written_) writeHeader();
   if (failed_) return;
   const std::string line = traceCsvRow(row);
   failed_ |= !spendOutputBytes(line.size()) || std::fwrite(line.data(), 1, line.size(), f_) != line.size();
@@ -116,6 +130,7 @@ void TraceWriter::add(const TraceRow& row) {
 
 void TraceWriter::close() {
   if (!f_) return;
+  if (!header_written_) writeHeader();
   failed_ |= std::fflush(f_) != 0;
   failed_ |= std::fclose(f_) != 0;
   f_ = nullptr;

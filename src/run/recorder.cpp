@@ -1,6 +1,34 @@
 #include "reemvs/run/recorder.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <limits>
+#include <stdexcept>
+
+#include "reemvs/run/outputs.hpp"
+
 namespace reemvs {
+
+Recorder::Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal,
+                   std::vector<std::string> extra_columns)
+    : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height),
+      belief_(std::move(nominal)), extra_columns_(std::move(extra_columns)) {
+  for (int j = 0; j < belief_.robot().size(); ++j)
+    jla_columns_.push_back(std::string(kColumnJlaPrefix) + belief_.robot().joint(j).name);
+  // A controller's own columns go into trace.csv's header as they are: a
+  // name of letters, digits and '_', none of the loop's, none twice.
+  std::string loop_header = "," + traceCsvHeader();
+  loop_header.back() = ',';  // ",time,e_0,...,both_visible,"
+  for (size_t i = 0; i < extra_columns_.size(); ++i) {
+    const std::string& name = extra_columns_[i];
+    const bool plain = !name.empty() && name.size() <= kMaxColumnNameLength &&
+                       std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
+    if (!plain) throw std::invalid_argument("the controller's trace column '" + name + "' is not a name of letters, digits and '_' (at most " + std::to_string(kMaxColumnNameLength) + ")");
+    if (loop_header.find("," + name + ",") != std::string::npos ||
+        std::find(extra_columns_.begin(), extra_columns_.begin() + static_cast<long>(i), name) != extra_columns_.begin() + static_cast<long>(i))
+      throw std::invalid_argument("the controller's trace column '" + name + "' is already a column of trace.csv");
+  }
+}
 
 TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) {
   TraceRow row;
@@ -8,24 +36,31 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   row.q_true = q_true;
   row.q_meas = in.joints.q();
   row.qdot_cmd = out.qdot;
-  // A controller that computes no avoidance (a user's) leaves jla empty: 0 per joint.
-  row.jla = out.jla.size() == q_true.size() ? out.jla : VecX::Zero(q_true.size());
+  // The well-known columns the controller set; a controller that computes no
+  // avoidance or gaze (a user's) leaves them at 0, its scales at 1.
+  const TraceColumns& c = out.columns;
+  row.jla = VecX::Zero(q_true.size());
+  for (size_t j = 0; j < jla_columns_.size() && j < static_cast<size_t>(row.jla.size()); ++j)
+    row.jla[static_cast<Eigen::Index>(j)] = c.get(jla_columns_[j]).value_or(0.0);
   const MarkerObservation& hand = in.markers.hand;
   const MarkerObservation& object = in.markers.object;
-  row.hand_status = out.hand_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : hand.status;
-  // The object pose the controller acted on: the tracker's, or its memory's.
-  row.object_status = out.object_source == MarkerStatus::Remembered ? MarkerStatus::Remembered : object.status;
+  // The marker poses the controller acted on: the tracker's, or its memory's.
+  row.hand_status = c.get(kColumnHandRemembered).value_or(0) > 0 ? MarkerStatus::Remembered : hand.status;
+  row.object_status = c.get(kColumnObjectRemembered).value_or(0) > 0 ? MarkerStatus::Remembered : object.status;
   row.both_visible = in.fresh_image && hand.detected && object.detected;
   row.hand_margin_px = hand.detected ? borderMargin(hand.corners, width_, height_) : -1;
   row.object_margin_px = object.detected ? borderMargin(object.corners, width_, height_) : -1;
   row.e = out.e;
-  row.blend = out.blend;
-  row.hand_scale = out.hand_scale;
   row.hand_active = out.hand_active;
-  row.gaze_e = out.gaze_e;
-  row.gaze_e_px = out.gaze_e_px;
-  row.gaze_scale = out.gaze_scale;
-  row.gaze_active = out.gaze_active;
+  row.blend = c.get(kColumnBlend).value_or(0.0);
+  row.hand_scale = c.get(kColumnHandScale).value_or(1.0);
+  row.gaze_e = Vec2(c.get(kColumnGazeX).value_or(0.0), c.get(kColumnGazeY).value_or(0.0));
+  row.gaze_e_px = Vec2(c.get(kColumnGazePxX).value_or(0.0), c.get(kColumnGazePxY).value_or(0.0));
+  row.gaze_scale = c.get(kColumnGazeScale).value_or(1.0);
+  row.gaze_active = c.get(kColumnGazeActive).value_or(0) > 0;
+  row.extra.reserve(extra_columns_.size());
+  for (const std::string& name : extra_columns_)
+    row.extra.push_back(c.get(name).value_or(std::numeric_limits<double>::quiet_NaN()));
   // Ground truth, for the record only.
   const Pose wMm_true = truth.siteWorldPose(hand_site_);
   const Pose mstarMm_true = (truth.siteWorldPose(object_site_) * oMmstar_).inverse() * wMm_true;

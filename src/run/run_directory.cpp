@@ -29,6 +29,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
     trace.add(row);
     metrics_of_rows.add(row);
   };
+  opt.on_columns = [&trace](const std::vector<std::string>& names) { trace.setExtraColumns(names); };
   opt.keep_trace = false;  // rows go to the file and the metrics as they come
   opt.controller = o.controller;
   opt.video = o.video;

@@ -9,7 +9,7 @@
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/marker_tracker.hpp"
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/servo_controller.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
 #include "reemvs/sim/world.hpp"
@@ -100,6 +100,17 @@ ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
   return m;
 }
 
+ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed) {
+  ControlParams p;
+  p.hand = s.hand;
+  p.gaze = s.gaze;
+  p.oMmstar = s.goal();
+  p.camera = s.camera.name;
+  p.K = believed;
+  p.robust = s.robust;
+  return p;
+}
+
 namespace {
 
 // The external view in the video (the pane beside the head camera's).
@@ -140,9 +151,8 @@ struct Rig {
         tracker(s.perception.hold_time_s),
         control(opt.controller ? opt.controller(model, controlParams(s, camera.believedIntrinsics()))
                                : std::make_unique<ServoController>(model, controlParams(s, camera.believedIntrinsics()))),
-        recorder(hand_site,
-                 requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(), s.camera.width,
-                 s.camera.height, model) {
+        recorder(hand_site, requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(),
+                 s.camera.width, s.camera.height, model, control ? control->columns() : std::vector<std::string>{}) {
     if (!control) throw std::invalid_argument("RunOptions::controller made no controller");
     world.reset(s.initialQ());
     world.setObjectPose(s.objectPose());
@@ -284,6 +294,8 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
   res.upper = world.robot().upper();
   res.velocity_bounds = velocityBounds(s, n);
   res.camera_pipelined = rig.camera.pipelined();
+  res.extra_columns = rig.recorder.extraColumns();
+  if (opt.on_columns) opt.on_columns(res.extra_columns);
 
   const double dt = s.timestep_s;
   const long steps = std::lround(s.stop.duration_s / dt);

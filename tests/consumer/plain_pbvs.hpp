@@ -6,7 +6,8 @@
 #include <memory>
 
 #include <reemvs/control/hand_task.hpp>
-#include <reemvs/run/control_cycle.hpp>
+#include <reemvs/control/controller.hpp>
+#include <reemvs/sim/kinematic_model.hpp>
 
 namespace consumer {
 

@@ -45,7 +45,7 @@ TEST(Lens, DistortionThenUndistortionReturnsThePoints) {
       const Vec2 p(40 + (K.width - 80) * i / 10.0, 40 + (K.height - 80) * j / 10.0);
       const Vec2 d = lens.distortPixel(p);
       std::vector<cv::Point2d> in{{d.x(), d.y()}}, out;
-      cv::undistortPoints(in, out, K.K(), distortionRow(barrel()), cv::noArray(), K.K());
+      cv::undistortPoints(in, out, cameraMatrix(K), distortionRow(barrel()), cv::noArray(), cameraMatrix(K));
       worst = std::max(worst, std::hypot(out[0].x - p.x(), out[0].y - p.y()));
     }
   EXPECT_LT(worst, kRoundTripPx);
@@ -151,7 +151,7 @@ TEST(Lens, OneRemapPutsAPointWhereTheTwoDo) {
       // Where the robot's model puts the lens's image of p back: undistorted with the believed coefficients.
       const Vec2 bentp = lens.distortPixel(p);
       std::vector<cv::Point2d> in{{bentp.x(), bentp.y()}}, out;
-      cv::undistortPoints(in, out, K.K(), distortionRow(d), cv::noArray(), K.K());
+      cv::undistortPoints(in, out, cameraMatrix(K), distortionRow(d), cv::noArray(), cameraMatrix(K));
       const Vec2 expected(out[0].x, out[0].y);
       EXPECT_LT((centroid(one) - centroid(two)).norm(), kRemapCentroidPx) << p.transpose();
       EXPECT_LT((centroid(one) - expected).norm(), kRemapCentroidPx) << p.transpose();

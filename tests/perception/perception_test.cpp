@@ -396,8 +396,8 @@ TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {
     ASSERT_EQ(a.object.detected, b.object.detected) << k;
     ASSERT_TRUE(a.hand.detected && a.object.detected) << "image " << k << ": hand " << a.hand.detected << " object " << a.object.detected;
     for (size_t i = 0; i < 4; ++i) {
-      worst = std::max<double>(worst, cv::norm(a.hand.corners[i] - b.hand.corners[i]));
-      worst = std::max<double>(worst, cv::norm(a.object.corners[i] - b.object.corners[i]));
+      worst = std::max<double>(worst, cv::norm(toCv(a.hand.corners[i]) - toCv(b.hand.corners[i])));
+      worst = std::max<double>(worst, cv::norm(toCv(a.object.corners[i]) - toCv(b.object.corners[i])));
     }
   }
   EXPECT_GE(with_roi.regionOfInterestHits(), 25);  // every image after the first (a few may fall back)

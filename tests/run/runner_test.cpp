@@ -11,7 +11,7 @@
 
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/servo_controller.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
@@ -117,16 +117,18 @@ TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBo
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
 
   const ControlOutput lost = cycle.step(ControlInput{0.0, q, withLost(v.seen, &Observations::hand), true});
+  const ServoDiagnostics lost_d = cycle.diagnostics();
   EXPECT_FALSE(lost.fault.has_value());
   EXPECT_FALSE(lost.hand_active);
-  EXPECT_FALSE(lost.gaze_active);
+  EXPECT_FALSE(lost_d.gaze_active);
   EXPECT_FALSE(lost.acquiring);
   EXPECT_EQ(lost.qdot.norm(), 0.0);
 
   const ControlOutput both = cycle.step(ControlInput{0.04, q, v.seen, true});
+  const ServoDiagnostics both_d = cycle.diagnostics();
   EXPECT_FALSE(both.fault.has_value());
   EXPECT_TRUE(both.hand_active);
-  EXPECT_TRUE(both.gaze_active);
+  EXPECT_TRUE(both_d.gaze_active);
   EXPECT_GT(both.qdot.norm(), 0.0);
   EXPECT_TRUE(both.qdot.allFinite());
   EXPECT_GT(both.e.norm(), 0.1);  // the start is far from the goal (~0.4 m)
@@ -147,19 +149,22 @@ TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
 
   // The hand not seen: the hand task waits, the head looks at where the model puts the hand.
   const ControlOutput hand_lost = cycle.step(ControlInput{0.0, q, withLost(v.seen, &Observations::hand), true});
+  const ServoDiagnostics hand_lost_d = cycle.diagnostics();
   EXPECT_TRUE(hand_lost.acquiring);
   EXPECT_FALSE(hand_lost.hand_active);
-  EXPECT_TRUE(hand_lost.gaze_active);
+  EXPECT_TRUE(hand_lost_d.gaze_active);
   // Only the neck moves, toward the hand the exact model puts where the image would show it.
   EXPECT_GT(neckSpeed(hand_lost), 0.0);
   EXPECT_NEAR(hand_lost.qdot.norm(), neckSpeed(hand_lost), 1e-12);
 
   // Both seen: the servo; then the object hidden: its remembered pose, the same as the last seen at the same readings.
   const ControlOutput both = cycle.step(ControlInput{0.04, q, v.seen, true});
+  const ServoDiagnostics both_d = cycle.diagnostics();
   EXPECT_TRUE(both.hand_active);
-  EXPECT_EQ(both.object_source, MarkerStatus::Fresh);
+  EXPECT_EQ(both_d.object_source, MarkerStatus::Fresh);
   const ControlOutput remembered = cycle.step(ControlInput{0.08, q, withLost(v.seen, &Observations::object), true});
-  EXPECT_EQ(remembered.object_source, MarkerStatus::Remembered);
+  const ServoDiagnostics remembered_d = cycle.diagnostics();
+  EXPECT_EQ(remembered_d.object_source, MarkerStatus::Remembered);
   EXPECT_TRUE(remembered.hand_active);
   EXPECT_FALSE(remembered.acquiring);
   // Same readings, same object pose: the same error (to rounding through the world frame).
@@ -174,9 +179,10 @@ TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
   const ControlOutput out = cycle.step(ControlInput{0.0, q, withLost(withLost(v.seen, &Observations::hand),
                                                                           &Observations::object), true});
+  const ServoDiagnostics out_d = cycle.diagnostics();
   EXPECT_TRUE(out.acquiring);
   EXPECT_FALSE(out.hand_active);
-  EXPECT_TRUE(out.gaze_active);
+  EXPECT_TRUE(out_d.gaze_active);
   const JointSet neck = JointSet::neck();
   // The scan moves the head at the gaze task's velocity bound (its leading joint), nothing else.
   EXPECT_NEAR(std::max(std::abs(out.qdot[neck[0]]), std::abs(out.qdot[neck[1]])), s.gaze.params.max_velocity, 1e-12);

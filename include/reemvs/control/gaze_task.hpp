@@ -12,28 +12,12 @@
 // only the translational part of its Jacobian moves the midpoint, so the
 // term is -1/2 L_v cRw Jp_m(q_h), with L_v the first three columns of L_e.
 #include "reemvs/control/gain.hpp"
+#include "reemvs/control/task_params.hpp"
 #include "reemvs/core/enum_names.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 
 namespace reemvs {
-
-enum class FeedForward {
-  None,      // no compensation (paper Fig. 9c)
-  Torso,     // 2013 torso_compensation_to_gaze
-  TorsoArm,  // 2013 torso_compensation_to_gaze + torso_arm_compensation_to_gaze
-};
-inline constexpr EnumName<FeedForward> kFeedForwardNames[] = {
-    {FeedForward::None, "none"}, {FeedForward::Torso, "torso"}, {FeedForward::TorsoArm, "torso_arm"}};
-constexpr const auto& enumNames(FeedForward) { return kFeedForwardNames; }
-
-struct GazeTaskParams {
-  JointSet joints = JointSet::neck();
-  double lambda = 0.5;                   // 1/s, 2013 gain_head
-  FeedForward feed_forward = FeedForward::TorsoArm;
-  Vec2 desired = Vec2::Zero();           // x*, y* (normalised), the image centre by default
-  double max_velocity = 0.2;             // rad/s, 2013 max_joint_velocity
-};
 
 // The point interaction matrix of eq. 11 at normalised (x, y) and depth Z.
 Eigen::Matrix<double, 2, 6> pointInteractionMatrix(double x, double y, double Z);

@@ -10,6 +10,7 @@
 // Inputs: m*Mm (from vision or from the kinematic model) and the nominal
 // kinematic model at q_meas.  Nothing here sees the true world.
 #include "reemvs/control/gain.hpp"
+#include "reemvs/control/task_params.hpp"
 #include "reemvs/control/joint_limit_avoidance.hpp"
 #include "reemvs/control/pbvs.hpp"
 #include "reemvs/control/projectors.hpp"
@@ -17,14 +18,6 @@
 #include "reemvs/sim/kinematic_model.hpp"
 
 namespace reemvs {
-
-struct HandTaskParams {
-  JointSet joints = JointSet::torsoAndRightArm();
-  GainParams gain{};                 // 2013: gain_torso_arm = 0.2
-  ProjectorParams projector{};       // 2013: joint_limit_avoidance_algorithm = 2 (large)
-  JlaParams jla{};
-  double max_velocity = 0.2;         // rad/s, 2013 max_joint_velocity
-};
 
 struct HandCommand {
   VecX qdot;            // over params.joints, after scaling

@@ -94,7 +94,7 @@ class IdealPerception {
 
  private:
   // The observation of a marker at cMx, `seen` or not; corners of the marker of `side` at corners_at.
-  MarkerObservation make(int id, const Pose& cMx, double stamp, bool seen, const std::array<cv::Point2f, 4>& corners);
+  MarkerObservation make(int id, const Pose& cMx, double stamp, bool seen, const std::array<ImagePoint, 4>& corners);
   CameraIntrinsics K_;
   HandMarkerSet hand_;
   MarkerSpec object_;
@@ -103,7 +103,7 @@ class IdealPerception {
 };
 
 // Image corners (ArUco order) of a square marker of `side` at pose cMx.
-std::array<cv::Point2f, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side);
+std::array<ImagePoint, 4> projectMarkerCorners(const CameraIntrinsics& K, const Pose& cMx, double side);
 // The marker's foreshortened width in the image (px): the smaller of the two
 // distances between the midpoints of opposite sides; 0 behind the camera.
 double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double side);

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "reemvs/core/version.hpp"
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/controller.hpp"
 
 namespace reemvs {
 

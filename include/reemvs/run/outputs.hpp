@@ -12,9 +12,11 @@
 
 namespace reemvs {
 
-// Header and rows of trace.csv.
+// Header and rows of trace.csv: the loop's columns, then the controller's own
+// (Controller::columns(), RunResult::extra_columns), an empty field where a
+// row has no value for one.
 std::string traceCsv(const RunResult& r, const Scenario& s);
-std::string traceCsvHeader();
+std::string traceCsvHeader(const std::vector<std::string>& extra_columns = {});
 std::string traceCsvRow(const TraceRow& row);
 
 // trace.csv written as the run goes: rows to trace.csv.part, flushed at least
@@ -23,6 +25,8 @@ std::string traceCsvRow(const TraceRow& row);
 class TraceWriter {
  public:
   TraceWriter(const std::filesystem::path& path, double flush_every_s = 1.0);
+  // The controller's own columns (RunOptions::on_columns), before the first row.
+  void setExtraColumns(std::vector<std::string> names);
   void add(const TraceRow& row);
   void close();  // throws if writing failed (a full disk)
 
@@ -31,6 +35,9 @@ class TraceWriter {
   std::FILE* f_ = nullptr;
   double flush_every_s_, last_flush_t_ = -1e300;
   bool failed_ = false;
+  std::vector<std::string> extra_;
+  bool header_written_ = false;
+  void writeHeader();
 };
 
 // Wall seconds per simulated second, per stage: metrics.json's and bench's stage_time_s.

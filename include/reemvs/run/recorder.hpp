@@ -2,9 +2,11 @@
 // The record of a run: one TraceRow per control cycle (trace.csv), built from
 // the cycle's input and output and from ground truth, which only the
 // recorder and the scoring read; and the wall time of the loop's stages.
+#include <string>
 #include <vector>
 
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/controller.hpp"
+#include "reemvs/sim/kinematic_model.hpp"
 #include "reemvs/sim/world.hpp"
 
 namespace reemvs {
@@ -26,6 +28,9 @@ struct TraceRow {
   double belief_offset_t = 0;     // m, |believed - true| hand-marker position (calibration error seen by the robot)
   double hand_margin_px = 0, object_margin_px = 0;  // from the last detection (negative: not seen)
   bool both_visible = false;      // both markers detected in this cycle's image
+  // The controller's own columns (Controller::columns()), in its order; NaN
+  // where it set none this cycle.
+  std::vector<double> extra;
 };
 
 struct StageTimes {
@@ -42,24 +47,30 @@ struct StageTimes {
   double camera_wait = 0;
 };
 
+// The longest name of a controller's own trace column.
+inline constexpr size_t kMaxColumnNameLength = 64;
+
 class Recorder {
  public:
   // The true hand-marker and object-marker sites of the world's model; the
   // goal oMm* and the image size, to score and describe each cycle; the
   // nominal model, for the calibration error (where the robot believes its
   // hand marker is, whatever the controller).
-  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal)
-      : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height),
-        belief_(std::move(nominal)) {}
+  // extra_columns: the controller's own (Controller::columns()).
+  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal,
+           std::vector<std::string> extra_columns = {});
 
   // The row of one cycle: what the controllers had and did, and the truth.
   TraceRow row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth);
+  const std::vector<std::string>& extraColumns() const { return extra_columns_; }
 
  private:
   int hand_site_, object_site_;
   Pose oMmstar_;
   int width_, height_;
   KinematicModel belief_;
+  std::vector<std::string> jla_columns_;  // kColumnJlaPrefix + each joint's name
+  std::vector<std::string> extra_columns_;
 };
 
 }  // namespace reemvs

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "reemvs/perception/observation.hpp"
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/controller.hpp"
 #include "reemvs/run/recorder.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
@@ -37,6 +37,7 @@ struct RunResult {
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
   std::vector<TraceRow> trace;  // every row, or the last one (RunOptions::keep_trace)
+  std::vector<std::string> extra_columns;  // the controller's own trace columns (Controller::columns())
   StageTimes stages;
   VecX velocity_bounds;  // per joint: the bound of the controller that owns it (0: none)
   VecX lower, upper;     // joint limits (rad), from the model
@@ -54,8 +55,10 @@ struct RunOptions {
   std::filesystem::path video_path;  // required with video
   // The controller of the run; empty: the built-in one (ServoController).
   ControllerFactory controller;
-  // Each trace row as it is recorded (trace.csv streamed to disk).
+  // Each trace row as it is recorded (trace.csv streamed to disk), after
+  // on_columns with the controller's own column names, once before the first row.
   std::function<void(const TraceRow&)> on_row;
+  std::function<void(const std::vector<std::string>&)> on_columns;
   // Keep every row in RunResult::trace; false keeps only the latest row, so
   // that a long run's memory stays flat (rows reach on_row either way).
   bool keep_trace = true;
@@ -65,6 +68,11 @@ struct RunOptions {
   // Called about every 0.5 s of simulated time: (t, duration, |e|, rtf).
   std::function<void(double, double, double, double)> progress;
 };
+
+// A controller's parameters from the scenario: its controller sections, the
+// goal, the camera's name and `believed` intrinsics (HeadCamera's, with the
+// scenario's calibration error), the hand frames of the model's marker layout.
+ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed);
 
 // Runs s on `model`, compiled from s.modelPath() and checked against s
 // (checkScenarioAgainstModel) by the caller: a sweep or a benchmark compiles

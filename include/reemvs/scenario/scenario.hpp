@@ -11,9 +11,8 @@
 #include <vector>
 
 #include "reemvs/control/acquisition.hpp"
-#include "reemvs/control/gaze_task.hpp"
 #include "reemvs/core/errors.hpp"
-#include "reemvs/control/hand_task.hpp"
+#include "reemvs/control/task_params.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -23,13 +22,6 @@
 #include "reemvs/sim/renderer.hpp"
 
 namespace reemvs {
-
-// Where the hand task's error comes from: both markers seen (the servo), or
-// the kinematic model and one look at the object (the open-loop baseline).
-enum class HandErrorSource { Vision, Kinematic };
-inline constexpr EnumName<HandErrorSource> kHandErrorSourceNames[] = {{HandErrorSource::Vision, "vision"},
-                                                                      {HandErrorSource::Kinematic, "kinematic"}};
-constexpr const auto& enumNames(HandErrorSource) { return kHandErrorSourceNames; }
 
 struct CameraConfig {
   std::string name = "head_camera";
@@ -84,17 +76,6 @@ struct EncoderConfig {
   std::map<std::string, double> bias;  // rad, by joint name, |bias| <= kMaxEncoderBias
   double noise_std = 0.0;
   double resolution = 0.0;
-};
-
-struct HandConfig {
-  bool enabled = true;
-  HandTaskParams params{};
-  HandErrorSource error_source = HandErrorSource::Vision;
-};
-
-struct GazeConfig {
-  bool enabled = true;
-  GazeTaskParams params{};
 };
 
 struct ControlConfig {

@@ -16,20 +16,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "reemvs/core/camera_intrinsics.hpp"
 #include "reemvs/core/pose.hpp"
 
 namespace reemvs {
 
-struct CameraIntrinsics {
-  int width = 0, height = 0;  // px
-  double fx = 0, fy = 0, cx = 0, cy = 0;  // px
-
-  cv::Matx33d K() const { return {fx, 0, cx, 0, fy, cy, 0, 0, 1}; }
-  // Pixel of a point in the optical frame (z > 0).
-  Vec2 project(const Vec3& cP) const { return {fx * cP.x() / cP.z() + cx, fy * cP.y() / cP.z() + cy}; }
-  // Normalised coordinates (x, y) of a pixel.
-  Vec2 normalise(const Vec2& px) const { return {(px.x() - cx) / fx, (px.y() - cy) / fy}; }
-};
+// OpenCV's camera matrix of the intrinsics.
+inline cv::Matx33d cameraMatrix(const CameraIntrinsics& k) { return {k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1}; }
 
 // Rotation from the MuJoCo camera frame to the optical frame (and back: it is its own inverse).
 Mat3 mujocoToOpticalRotation();

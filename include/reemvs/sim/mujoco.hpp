@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "reemvs/core/model_ptr.hpp"
+
 namespace reemvs {
 
 struct MjModelDeleter {
@@ -15,8 +17,6 @@ struct MjModelDeleter {
 struct MjDataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
-// A compiled model never changes after loading; several worlds may share it.
-using ModelPtr = std::shared_ptr<const mjModel>;
 using DataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 // Thrown from MuJoCo's error callback (mju_error) with MuJoCo's text.

@@ -1,6 +1,8 @@
-#include "reemvs/run/control_cycle.hpp"
+#include "reemvs/control/servo_controller.hpp"
 
 #include <algorithm>
+
+#include "reemvs/core/joints.hpp"
 
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/hand_task.hpp"
@@ -14,21 +16,10 @@ namespace {
 constexpr double kReadingsHistoryS = 1.1;
 }  // namespace
 
-ControlParams controlParams(const Scenario& s, const CameraIntrinsics& K) {
-  ControlParams p;
-  p.hand = s.hand;
-  p.gaze = s.gaze;
-  p.oMmstar = s.goal();
-  p.camera = s.camera.name;
-  p.K = K;
-  p.robust = s.robust;
-  return p;
-}
-
 ServoController::ServoController(ModelPtr nominal, ControlParams params)
     : p_(std::move(params)),
-      belief_(nominal, "arm_right_tool", "hand_marker", p_.camera),
-      past_(std::move(nominal), "arm_right_tool", "hand_marker", p_.camera),
+      belief_(nominal, p_.hand_frame, p_.hand_marker_frame, p_.camera),
+      past_(std::move(nominal), p_.hand_frame, p_.hand_marker_frame, p_.camera),
       scan_(p_.robust) {}
 
 Pose ServoController::cameraPoseAt(double t) {
@@ -105,16 +96,17 @@ ControlOutput ServoController::step(const ControlInput& in) {
   const int n = belief_.robot().size();
   ControlOutput out;
   out.qdot = VecX::Zero(n);
-  out.jla = VecX::Zero(n);
+  d_ = ServoDiagnostics{};
+  d_.jla = VecX::Zero(n);
   belief_.update(in.joints);
   recent_q_.emplace_back(in.t, in.joints.q());
   while (recent_q_.size() > 2 && in.t - recent_q_[1].first > kReadingsHistoryS) recent_q_.pop_front();
 
   Pose cMo = Pose::Identity(), cMm = Pose::Identity();
-  out.object_source = objectPose(in, cMo);
-  out.hand_source = handPose(in, cMm);
-  const bool object_ok = out.object_source != MarkerStatus::Lost;
-  const bool hand_ok = out.hand_source != MarkerStatus::Lost;
+  d_.object_source = objectPose(in, cMo);
+  d_.hand_source = handPose(in, cMm);
+  const bool object_ok = d_.object_source != MarkerStatus::Lost;
+  const bool hand_ok = d_.hand_source != MarkerStatus::Lost;
   const bool kinematic = p_.hand.error_source == HandErrorSource::Kinematic;
   if (kinematic && !kinematic_goal_set_ && object_ok) {
     // Open loop: the goal is fixed once, from the first look at the object.
@@ -132,30 +124,47 @@ ControlOutput ServoController::step(const ControlInput& in) {
     if (!hc.finite) {
       out.qdot.setZero();
       out.fault = "non-finite hand command; robot stopped";
+      recordColumns(out);
       return out;
     }
     qdot_h = hc.qdot;
     if (p_.robust.limit_guard.enabled) {
       const GuardedVelocity g = saturateInNullSpace(hc.J, hc.qdot, guardBox(hp.joints, hp.max_velocity, p_.robust.limit_guard.margin));
       qdot_h = g.qdot;
-      out.saturated += g.saturated;
+      d_.saturated += g.saturated;
     }
     for (int i = 0; i < hp.joints.size(); ++i) {
       out.qdot[hp.joints[i]] = qdot_h[i];
-      out.jla[hp.joints[i]] = hc.jla_activation[i];
+      d_.jla[hp.joints[i]] = hc.jla_activation[i];
     }
     out.e = hc.e;
-    out.blend = hc.blend;
-    out.hand_scale = hc.scale;
+    d_.blend = hc.blend;
+    d_.hand_scale = hc.scale;
     out.hand_active = true;
   }
   if (p_.gaze.enabled) runGaze(hand_ok, object_ok, cMm, cMo, qdot_h, out);
   if (!out.qdot.allFinite()) {
     out.qdot.setZero();
     out.fault = "non-finite command; robot stopped";
-    return out;
   }
+  recordColumns(out);
   return out;
+}
+
+void ServoController::recordColumns(ControlOutput& out) const {
+  TraceColumns& c = out.columns;
+  c.set(kColumnGazeX, d_.gaze_e.x());
+  c.set(kColumnGazeY, d_.gaze_e.y());
+  c.set(kColumnGazePxX, d_.gaze_e_px.x());
+  c.set(kColumnGazePxY, d_.gaze_e_px.y());
+  c.set(kColumnBlend, d_.blend);
+  const Robot& robot = belief_.robot();
+  for (int j = 0; j < d_.jla.size(); ++j) c.set(std::string(kColumnJlaPrefix) + robot.joint(j).name, d_.jla[j]);
+  c.set(kColumnHandScale, d_.hand_scale);
+  c.set(kColumnGazeScale, d_.gaze_scale);
+  c.set(kColumnGazeActive, d_.gaze_active ? 1 : 0);
+  c.set(kColumnHandRemembered, d_.hand_source == MarkerStatus::Remembered ? 1 : 0);
+  c.set(kColumnObjectRemembered, d_.object_source == MarkerStatus::Remembered ? 1 : 0);
 }
 
 void ServoController::runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h,
@@ -173,9 +182,9 @@ void ServoController::runGaze(bool hand_ok, bool object_ok, const Pose& cMm, con
     const GazeCommand gc = computeGazeCommand(cPm, cMo.translation(), belief_, p_.hand.params.joints, qdot_h, gp);
     if (!gc.finite) return;
     qdot_n = gc.qdot;
-    out.gaze_e = gc.e;
-    out.gaze_e_px = Vec2(gc.e.x() * p_.K.fx, gc.e.y() * p_.K.fy);
-    out.gaze_scale = gc.scale;
+    d_.gaze_e = gc.e;
+    d_.gaze_e_px = Vec2(gc.e.x() * p_.K.fx, gc.e.y() * p_.K.fy);
+    d_.gaze_scale = gc.scale;
   } else if (!object_ok && p_.robust.acquisition && gp.joints.size() == 2) {
     // The object never seen: scan the workspace with the head.
     const Vec2 head(belief_.q()[gp.joints[0]], belief_.q()[gp.joints[1]]);
@@ -186,10 +195,10 @@ void ServoController::runGaze(bool hand_ok, bool object_ok, const Pose& cMm, con
   if (p_.robust.limit_guard.enabled) {
     const GuardedVelocity g = clipToBox(qdot_n, guardBox(gp.joints, gp.max_velocity, p_.robust.neck_limit_margin));
     qdot_n = g.qdot;
-    out.saturated += g.saturated;
+    d_.saturated += g.saturated;
   }
   for (int i = 0; i < gp.joints.size(); ++i) out.qdot[gp.joints[i]] = qdot_n[i];
-  out.gaze_active = true;
+  d_.gaze_active = true;
 }
 
 }  // namespace reemvs

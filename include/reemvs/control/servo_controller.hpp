@@ -1,0 +1,77 @@
+#pragma once
+// The built-in controller of the loop (the default): the paper's laws with
+// the robust switches beyond them, behind the same interface as yours
+// (control/controller.hpp).
+#include <deque>
+#include <memory>
+#include <optional>
+
+#include "reemvs/control/acquisition.hpp"
+#include "reemvs/control/controller.hpp"
+#include "reemvs/sim/kinematic_model.hpp"
+
+namespace reemvs {
+
+// What the built-in controller computed in its last cycle, beyond
+// ControlOutput: the same values as its trace columns, typed, for tests and
+// programs that embed it.
+struct ServoDiagnostics {
+  double blend = 0;         // lbar(||e||) of eq. 4
+  VecX jla;                 // activation per joint (0 outside the hand task)
+  double hand_scale = 1;    // velocity-scaling factor
+  bool gaze_active = false;  // the gaze task (or the head scan) commanded
+  Vec2 gaze_e = Vec2::Zero();     // normalised image coordinates
+  Vec2 gaze_e_px = Vec2::Zero();  // px, through the believed intrinsics
+  double gaze_scale = 1;
+  // What the robust switches did (control/acquisition.hpp).
+  MarkerStatus object_source = MarkerStatus::Lost;  // the object pose acted on: the tracker's, or Remembered
+  MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
+  int saturated = 0;        // joints the limit guard held at their box's edge this cycle
+};
+
+// The built-in controller (the default): the paper's laws, the hand task
+// (PBVS, eq. 5-7, with JLA and velocity scaling) on the observed markers, or,
+// with error_source kinematic, on the kinematic model and one look at the
+// object (the open-loop baseline); the gaze task (IBVS, eq. 8-11) with the
+// hand command fed forward; plus, switch by switch (params.robust), the
+// limit guard, the object memory and marker acquisition.  With every switch
+// off (paperBehaviour()) it is the 2013 controller: markers lost, no command.
+class ServoController : public Controller {
+ public:
+  ServoController(ModelPtr nominal, ControlParams params);
+  ControlOutput step(const ControlInput& in) override;
+  // What the last step computed.
+  const ServoDiagnostics& diagnostics() const { return d_; }
+  const KinematicModel& belief() const { return belief_; }
+  const ControlParams& params() const { return p_; }
+
+ private:
+  // The object pose to act on (cMo, in this cycle's camera frame) and where it came from.
+  MarkerStatus objectPose(const ControlInput& in, Pose& cMo);
+  // The hand-marker pose to act on (cMm, in this cycle's camera frame) and where it came from.
+  MarkerStatus handPose(const ControlInput& in, Pose& cMm);
+  // The believed camera pose at the encoder readings of time t (interpolated
+  // over the recent cycles); past_ is left at those readings.
+  Pose cameraPoseAt(double t);
+  // The gaze task (or the head scan) into out.qdot's neck joints.
+  void runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h, ControlOutput& out);
+  // The diagnostics as the trace's well-known columns.
+  void recordColumns(ControlOutput& out) const;
+  // The limit guard's box over a joint set at the believed configuration.
+  VelocityBox guardBox(const JointSet& joints, double vmax, double margin) const;
+
+  ControlParams p_;
+  ServoDiagnostics d_;
+  KinematicModel belief_;
+  KinematicModel past_;  // the belief at an earlier image's readings (object memory)
+  bool kinematic_goal_set_ = false;
+  Pose wMmstar_believed_ = Pose::Identity();  // open loop: the goal, fixed at the first look at the object
+  std::optional<Pose> wMo_remembered_;  // the object, at its last detection, in the (believed) world frame
+  std::optional<Pose> hand_offset_;     // the hand last seen, in the frame where the model put it then
+  double past_t_ = -1;                  // s: the time past_ was last set to (-1: never)
+  Pose past_wMc_ = Pose::Identity();    // the believed camera pose then
+  std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
+  HeadScan scan_;
+};
+
+}  // namespace reemvs
