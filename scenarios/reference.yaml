@@ -62,9 +62,9 @@ camera:
     jpeg_quality: 0                # 0 (raw) or 1..100: JPEG transport at this quality
   bayer: none                      # none (three samples per pixel) or the colour filter's 2 x 2 tile, rggb, bggr, grbg,
                                    # gbrg: one sample per pixel, the noise on it, demosaiced (bilinear) before JPEG
+  auto_exposure_target_dn: 0       # 0 (fixed exposure) or 0..255 DN: each image scaled to this mean (gain 1/4..4)
   mount_offset_m: [0, 0, 0]        # the true camera's mounting against the model's, optical frame (x right, y down,
   mount_offset_deg: [0, 0, 0]      # z forward); |x| <= 0.1 m, rotation vector |r_i| <= 10 deg; the robot believes the model's
-  auto_exposure_target_dn: 0       # 0 (fixed exposure) or 0..255 DN: each image scaled to this mean (gain 1/4..4)
 
 lighting:                          # the scene's lights against the MJCF's (rendered images only)
   scale: 1.0                       # 0..10: every light's diffuse and specular term

@@ -33,7 +33,7 @@
 #include "reemvs/core/spawn.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/run/bench.hpp"
-#include "reemvs/run/controller_plugin.hpp"
+#include "reemvs/run/plugins.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
@@ -59,7 +59,7 @@ std::map<std::string, std::string> injectedSweepFaults() {
 }
 
 struct RunArgs {
-  std::string file, out, perception, duration, seed, controller;
+  std::string file, out, perception, duration, seed, controller, detector;
   std::vector<std::string> sets;
   bool video = false, quiet = false, no_plots = false, force = false;
 };
@@ -80,6 +80,11 @@ int runCommand(RunArgs a) {
     o.controller = c.factory;
     o.controller_name = c.name;
   }
+  if (!a.detector.empty()) {
+    const reemvs::LoadedDetector d = reemvs::loadDetectorPlugin(a.detector);
+    o.detector = d.factory;
+    o.detector_name = d.name;
+  }
   o.force = a.force;
   o.video = a.video;
   o.quiet = a.quiet;
@@ -99,7 +104,10 @@ CLI::App* declareRun(CLI::App& app, RunArgs& a) {
   run->add_option("--out", a.out, "output directory (default: runs/<scenario name>)");
   run->add_option("--controller", a.controller,
                   "PLUGIN.so: your own controller, a shared library with REEMVS_CONTROLLER_PLUGIN "
-                  "(reemvs/run/controller_plugin.hpp; default: the built-in one)");
+                  "(reemvs/control/controller_plugin.hpp; default: the built-in one)");
+  run->add_option("--detector", a.detector,
+                  "PLUGIN.so: your own marker detector, a shared library with REEMVS_DETECTOR_PLUGIN "
+                  "(reemvs/perception/detector_plugin.hpp; default: ArUco)");
   run->add_flag("--video", a.video, "also write video.mp4: head camera beside an external view (default: off)");
   run->add_option("--perception", a.perception, "aruco | ideal: override perception.mode (default: the scenario's)")
       ->check(CLI::IsMember({"aruco", "ideal"}));
@@ -162,7 +170,7 @@ CLI::App* declareBench(CLI::App& app, BenchArgs& a) {
 }
 
 struct SweepArgs {
-  std::string file, out, perception, controller;
+  std::string file, out, perception, controller, detector;
   std::vector<std::string> sets;
   std::uint64_t seed = 0;
   bool seed_given = false;
@@ -186,6 +194,7 @@ int sweepCommand(const SweepArgs& a) {
   so.force = a.force;
   so.injected_faults = injectedSweepFaults();
   if (!a.controller.empty()) so.controller = reemvs::loadControllerPlugin(a.controller);
+  if (!a.detector.empty()) so.detector = reemvs::loadDetectorPlugin(a.detector);
   so.executable = std::filesystem::canonical("/proc/self/exe");
   const reemvs::SweepResult r = reemvs::runSweep(c, so);
   if (!a.quiet) {
@@ -224,6 +233,7 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
   sweep->add_flag("--quiet", a.quiet, "no progress (default: a line per finished run on stderr)");
   sweep->add_option("--controller", a.controller,
                     "PLUGIN.so: every draw's controller, as run --controller (default: the built-in one)");
+  sweep->add_option("--detector", a.detector, "PLUGIN.so: every draw's detector, as run --detector (default: ArUco)");
   sweep->add_flag("--force", a.force,
                   "write into a non-empty --out that is not a campaign directory reemvs wrote, and replace runs/<id>/out "
                   "directories reemvs did not write; other files are kept (default: refused)");

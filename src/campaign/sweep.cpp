@@ -60,7 +60,7 @@ constexpr int kExitWorkerError = 4;
 // The worker: one run in a forked child, which inherits the compiled model
 // (no compile, no exec per run) and writes the run directory as `reemvs run` does.
 [[noreturn]] void workerMain(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
-                             int raster_threads, const std::optional<LoadedController>& controller,
+                             int raster_threads, const SweepOptions& opt,
                              const std::string& fault) {
   if (raster_threads > 0) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
   if (fault == "crash") std::abort();
@@ -72,9 +72,13 @@ constexpr int kExitWorkerError = 4;
     RunDirectoryOptions o;
     o.quiet = true;
     o.plots = false;
-    if (controller) {
-      o.controller = controller->factory;
-      o.controller_name = controller->name;
+    if (opt.controller) {
+      o.controller = opt.controller->factory;
+      o.controller_name = opt.controller->name;
+    }
+    if (opt.detector) {
+      o.detector = opt.detector->factory;
+      o.detector_name = opt.detector->name;
     }
     code = runToDirectory(model, s, out, o);
   } catch (const InputError& e) {
@@ -109,7 +113,8 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
   for (const Draw& d : draws)
     jobs << shellQuote(exe.string()) << " run " << shellQuote((dir / "runs" / d.id / "scenario.yaml").string())
          << " --out " << shellQuote((dir / "runs" / d.id / "out").string()) << " --quiet --no-plots"
-         << (opt.controller ? " --controller " + shellQuote(opt.controller->path.string()) : std::string()) << "\n";
+         << (opt.controller ? " --controller " + shellQuote(opt.controller->path.string()) : std::string())
+         << (opt.detector ? " --detector " + shellQuote(opt.detector->path.string()) : std::string()) << "\n";
   writeFileAtomic(opt.out / "jobs.txt", jobs.str());
   std::ostringstream sb;
   sb << "#!/bin/bash\n"
@@ -144,7 +149,7 @@ pid_t startWorker(const Pending& p, int raster, int lock_fd, const SweepOptions&
     signal(SIGTERM, SIG_DFL);
     if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
     const auto fault = opt.injected_faults.find(p.id);
-    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, opt.controller,
+    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, opt,
                fault == opt.injected_faults.end() ? std::string() : fault->second);
   }
   setpgid(pid, pid);  // also here, so that no signal can reach it before the child's own call
@@ -353,6 +358,7 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
     checkSbatchPath(fs::absolute(opt.out).lexically_normal());
     checkScriptPath(fs::absolute(opt.executable), "the reemvs executable");
     if (opt.controller) checkScriptPath(opt.controller->path, "--controller");
+    if (opt.detector) checkScriptPath(opt.detector->path, "--detector");
   }
   checkCampaignDirectory(opt.out, opt.force);
   checkRunDirectories(opt.out, draws, opt.force);

@@ -153,22 +153,22 @@ nlohmann::json medianOf(const std::vector<nlohmann::json>& rounds) {
 const std::vector<CameraEffect>& cameraEffects() {
   // Levels of scenarios/realistic_camera.yaml, each alone.
   static const std::vector<CameraEffect> effects = {
-      {"sensor_noise", [](Scenario& s) { s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25; }},
-      {"jpeg_80", [](Scenario& s) { s.camera.noise.jpeg_quality = 80; }},
-      {"lens_and_rectification", [](Scenario& s) { s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0; }},
+      {"sensor_noise", [](Scenario& s) { s.camera.effects.noise.read_std_dn = 1.0, s.camera.effects.noise.gain_e_per_dn = 25; }},
+      {"jpeg_80", [](Scenario& s) { s.camera.effects.noise.jpeg_quality = 80; }},
+      {"lens_and_rectification", [](Scenario& s) { s.camera.effects.distortion << -0.25, 0.08, 0.001, -0.0005, 0; }},
       {"lens_and_noise",
        [](Scenario& s) {
-         s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
-         s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25;
+         s.camera.effects.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
+         s.camera.effects.noise.read_std_dn = 1.0, s.camera.effects.noise.gain_e_per_dn = 25;
        }},
-      {"bayer", [](Scenario& s) { s.camera.bayer = BayerPattern::RGGB; }},
+      {"bayer", [](Scenario& s) { s.camera.effects.bayer = BayerPattern::RGGB; }},
       {"bayer_lens_and_noise",
        [](Scenario& s) {
-         s.camera.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
-         s.camera.noise.read_std_dn = 1.0, s.camera.noise.gain_e_per_dn = 25;
-         s.camera.bayer = BayerPattern::RGGB;
+         s.camera.effects.distortion << -0.25, 0.08, 0.001, -0.0005, 0;
+         s.camera.effects.noise.read_std_dn = 1.0, s.camera.effects.noise.gain_e_per_dn = 25;
+         s.camera.effects.bayer = BayerPattern::RGGB;
        }},
-      {"auto_exposure", [](Scenario& s) { s.camera.auto_exposure_target_dn = 110; }},
+      {"auto_exposure", [](Scenario& s) { s.camera.effects.auto_exposure_target_dn = 110; }},
       {"blur_30ms_4_renders", [](Scenario& s) { s.camera.exposure_s = 0.03, s.camera.blur_subframes = 4; }},
   };
   return effects;

@@ -32,6 +32,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   opt.on_columns = [&trace](const std::vector<std::string>& names) { trace.setExtraColumns(names); };
   opt.keep_trace = false;  // rows go to the file and the metrics as they come
   opt.controller = o.controller;
+  opt.detector = o.detector;
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
   const bool tty = isatty(STDERR_FILENO);
@@ -51,6 +52,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   trace.close();
   auto metrics = metrics_of_rows.finish(r, s);
   metrics["controller"] = o.controller_name;
+  metrics["detector"] = o.detector_name;
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {

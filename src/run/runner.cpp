@@ -124,6 +124,40 @@ EncoderParams encoderParams(const Scenario& s) {
   return ep;
 }
 
+// When the camera captures and its observations arrive, in physics steps.
+CameraSchedule cameraSchedule(const Scenario& s) {
+  CameraSchedule c;
+  c.timestep_s = s.timestep_s;
+  c.frame_every = std::max(1L, std::lround(1.0 / s.camera.rate_hz / s.timestep_s));
+  c.latency_steps = std::lround(s.camera.latency_s / s.timestep_s);
+  // Motion blur is rendered for images a detector looks at (ideal perception has none).
+  if (s.perception.mode == PerceptionMode::Aruco && s.camera.exposure_s > 0 && s.camera.blur_subframes >= 2) {
+    c.exposure_steps = std::max(1L, std::lround(s.camera.exposure_s / s.timestep_s));
+    // At most one render per physics step of the exposure (its first and last
+    // step included), so that the renders never outlast it into the next frame.
+    c.subframes = static_cast<int>(std::min<long>(s.camera.blur_subframes, c.exposure_steps + 1));
+  }
+  return c;
+}
+
+// The scenario's hide_marker events: a marker reported unseen in the images
+// stamped within [start_s, end_s).
+class EventMask {
+ public:
+  explicit EventMask(const std::vector<Event>& events) : events_(events) {}
+  void apply(Observations& ob, double stamp) const {
+    for (const Event& e : events_) {
+      if (e.type != EventType::HideMarker || stamp < e.start_s || stamp >= e.end_s) continue;
+      MarkerObservation& o = e.marker == EventMarker::Hand ? ob.hand : ob.object;
+      o.detected = false;
+      o.status = MarkerStatus::Lost;
+    }
+  }
+
+ private:
+  std::vector<Event> events_;
+};
+
 // The head pane's caption: the last recorded errors, none before the first cycle.
 std::string caption(double t, const std::vector<TraceRow>& trace) {
   char buf[160];
@@ -147,7 +181,9 @@ struct Rig {
         hand_site(requireId(world.model(), mjOBJ_SITE, handMarkerSpec(world.model()).site)),
         motors(world.robot(), s.motors),
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),
-        camera(world.model(), s, opt.pipelined_camera, opt.video),
+        camera(world.model(), s.camera, s.perception, cameraSchedule(s), s.seed, opt.detector, opt.pipelined_camera,
+               opt.video),
+        events(s.events),
         tracker(s.perception.hold_time_s),
         control(opt.controller ? opt.controller(model, controlParams(s, camera.believedIntrinsics()))
                                : std::make_unique<ServoController>(model, controlParams(s, camera.believedIntrinsics()))),
@@ -170,7 +206,9 @@ struct Rig {
   void filmFrame(const HeadCamera::Capture& cap, double t, const std::vector<TraceRow>& trace, StageTimes& st) {
     const auto tv = Clock::now();
     const bool jla_on = !trace.empty() && trace.back().jla.maxCoeff() > 0;
-    video->addFrame(*cap.image, cap.observations, camera.intrinsics(), caption(t, trace), world.data(),
+    Observations seen = cap.observations;
+    events.apply(seen, cap.stamp);
+    video->addFrame(*cap.image, seen, camera.intrinsics(), caption(t, trace), world.data(),
                     world.siteWorldPose(hand_site).translation(), jla_on);
     st.video += since(tv);
   }
@@ -180,6 +218,7 @@ struct Rig {
   MotorLoops motors;
   Encoders encoders;
   HeadCamera camera;
+  EventMask events;
   MarkerTracker tracker;
   std::unique_ptr<Controller> control;
   Recorder recorder;
@@ -319,8 +358,9 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
       const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, res.stages);
       if (rig.video && cap) rig.filmFrame(*cap, t, res.trace, res.stages);
     }
-    if (auto ob = rig.camera.arrived(k, res.stages)) {
-      latest = *ob;
+    if (auto a = rig.camera.arrived(k, res.stages)) {
+      latest = a->observations;
+      rig.events.apply(latest, a->stamp);
       have_new = true;
     }
 

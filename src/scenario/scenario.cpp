@@ -1,5 +1,7 @@
 #include "reemvs/scenario/scenario.hpp"
 
+#include "reemvs/core/schema.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -67,26 +69,6 @@ namespace {
 // Lists a scenario may hold: a file is written by hand or a script, not a log.
 constexpr size_t kMaxListEntries = 1000;
 
-// A numeric range, with the text that error messages quote.
-struct Range {
-  std::function<bool(double)> ok;
-  const char* text = "";
-};
-const Range kAny{nullptr, ""};
-const Range kPositive{[](double v) { return v > 0.0; }, "> 0"};
-const Range kNonNegative{[](double v) { return v >= 0.0; }, ">= 0"};
-const Range kProbability{[](double v) { return v >= 0.0 && v <= 1.0; }, "0..1"};
-// [lo, hi] (both included).  Every numeric key has a physically meaningful
-// range, stated beside it in scenarios/reference.yaml: beyond it a value is a
-// wrong file, not an experiment (1e308 seconds, a gain of 1e300).
-Range between(double lo, double hi, const char* text) {
-  return Range{[lo, hi](double v) { return v >= lo && v <= hi; }, text};
-}
-Range above(double lo, double hi, const char* text) {  // (lo, hi]
-  return Range{[lo, hi](double v) { return v > lo && v <= hi; }, text};
-}
-
-
 template <class A>
 void visitGain(A& a, GainParams& g) {
   const Range gain = above(0, 100, "0 < lambda <= 100 1/s");
@@ -116,16 +98,9 @@ void visitCamera(A& c, CameraConfig& cam) {
     f.boolean("reflections", cam.render.reflections);
     f.boolean("skybox", cam.render.skybox);
   });
-  c.vector("distortion", cam.distortion, between(-2, 2, "|k_i| <= 2"));
-  c.section("noise", [&](auto& n) {
-    n.number("read_std_dn", cam.noise.read_std_dn, between(0, 100, "0..100 DN"));
-    n.number("gain_e_per_dn", cam.noise.gain_e_per_dn, between(0, 1e6, "0 (no shot noise) or up to 1e6 e-/DN"));
-    n.integer("jpeg_quality", cam.noise.jpeg_quality, between(0, 100, "0 (raw) or 1..100"));
-  });
-  c.choice("bayer", cam.bayer);
+  visitSchema(c, cam.effects);  // perception/image_chain.hpp
   c.vector("mount_offset_m", cam.mount_offset_m, between(-0.1, 0.1, "|x| <= 0.1 m"));
   c.vector("mount_offset_deg", cam.mount_offset_deg, between(-10, 10, "|r_i| <= 10 deg"));
-  c.number("auto_exposure_target_dn", cam.auto_exposure_target_dn, between(0, 255, "0 (off) or up to 255 DN"));
 }
 
 // What the robot perceives with: the detector or ideal perception, the hand's

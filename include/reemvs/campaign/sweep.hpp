@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "reemvs/campaign/campaign.hpp"
-#include "reemvs/run/controller_plugin.hpp"
+#include "reemvs/run/plugins.hpp"
 
 namespace reemvs {
 
@@ -42,6 +42,7 @@ struct SweepOptions {
   // Every draw's controller (--controller PLUGIN.so), loaded once here; the
   // workers inherit it, and jobs.txt names the plugin's path.  Empty: built-in.
   std::optional<LoadedController> controller;
+  std::optional<LoadedDetector> detector;  // the same for --detector PLUGIN.so; empty: ArUco
   // Fault injection, for tests: run id -> "crash" (the worker aborts) or
   // "hang" (it never finishes).  The CLI fills it from REEMVS_SWEEP_FAULT.
   std::map<std::string, std::string> injected_faults;

@@ -40,13 +40,14 @@
 #include <opencv2/aruco.hpp>
 #include <optional>
 
+#include "reemvs/perception/detector.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/observation.hpp"
 #include "reemvs/sim/camera.hpp"
 
 namespace reemvs {
 
-class ArucoPerception {
+class ArucoPerception : public Detector {
  public:
   // Two IPPE solutions whose reprojection errors are within this ratio count as ambiguous.
   static constexpr double kAmbiguityRatio = 1.5;
@@ -66,10 +67,10 @@ class ArucoPerception {
 
   // Detect both markers in a BGR image taken at `stamp`.  A marker not found
   // (or partly outside, or occluded) comes back with detected = false.
-  Observations detect(const cv::Mat& bgr, double stamp);
+  Observations detect(const cv::Mat& bgr, double stamp) override;
 
   // Forget the previous estimates (the ambiguity memory and the search region).
-  void reset();
+  void reset() override;
   // Search first around where both markers were in the previous image (on by
   // default; the whole image when either is not found there).
   void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }

@@ -20,9 +20,12 @@ struct RunDirectoryOptions {
   bool quiet = false;     // nothing on stdout / stderr
   bool progress = true;   // the progress bar (on a terminal) or lines (otherwise), unless quiet
   bool force = false;     // clear a non-empty --out that holds no earlier run (RunDirectory)
-  // The run's controller (--controller PLUGIN.so: controller_plugin.hpp); empty: the built-in one.
+  // The run's controller (--controller PLUGIN.so: control/controller_plugin.hpp); empty: the built-in one.
   ControllerFactory controller;
   std::string controller_name = "built-in";  // metrics.json "controller"
+  // The run's detector (--detector PLUGIN.so: perception/detector_plugin.hpp); empty: ArUco.
+  DetectorFactory detector;
+  std::string detector_name = "aruco";       // metrics.json "detector"
 };
 
 // Runs s on `model` (compiled and checked against s) and writes `out`

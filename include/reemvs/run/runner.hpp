@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "reemvs/perception/detector.hpp"
 #include "reemvs/perception/observation.hpp"
 #include "reemvs/control/controller.hpp"
 #include "reemvs/run/recorder.hpp"
@@ -55,6 +56,8 @@ struct RunOptions {
   std::filesystem::path video_path;  // required with video
   // The controller of the run; empty: the built-in one (ServoController).
   ControllerFactory controller;
+  // The detector wherever an image is looked at; empty: ArUco (ArucoPerception).
+  DetectorFactory detector;
   // Each trace row as it is recorded (trace.csv streamed to disk), after
   // on_columns with the controller's own column names, once before the first row.
   std::function<void(const TraceRow&)> on_row;

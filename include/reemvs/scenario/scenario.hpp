@@ -14,6 +14,7 @@
 #include "reemvs/core/errors.hpp"
 #include "reemvs/control/task_params.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/image_chain.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/sensor.hpp"
@@ -31,18 +32,13 @@ struct CameraConfig {
   double exposure_s = 0.0;   // motion blur: the scene integrated over this (ArUco); 0: an instant
   int blur_subframes = 4;    // renders averaged over the exposure (>= 2 for blur)
   RenderFlags render{};
-  DistortionCoeffs distortion = DistortionCoeffs::Zero();  // the lens (k1, k2, p1, p2, k3); zero: a pinhole
-  SensorNoiseParams noise{};  // read and shot noise, JPEG transport; zero: an ideal sensor
-  // The sensor's colour filter: one sample per pixel through this Bayer tile,
-  // the noise on the samples, then demosaiced; none: three samples per pixel.
-  BayerPattern bayer = BayerPattern::None;
+  // The image formation between the render and the detector (lens, exposure,
+  // sensor, JPEG): keys camera.distortion, noise, bayer, auto_exposure_target_dn.
+  ImageEffectsConfig effects{};
   // The true camera's mounting against the kinematic model's, in the optical
   // frame (x right, y down, z forward): the robot believes the model's.
   Vec3 mount_offset_m = Vec3::Zero();
   Vec3 mount_offset_deg = Vec3::Zero();  // rotation vector (deg), optical frame
-  // Auto-exposure: each image scaled so that its mean is this (DN) before the
-  // sensor's noise, the gain limited to [1/4, 4]; 0: fixed exposure.
-  double auto_exposure_target_dn = 0.0;
 };
 
 // The scene's lighting against the model's (the MJCF's lights and headlight).

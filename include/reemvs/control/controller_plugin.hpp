@@ -7,7 +7,7 @@
 // installed package (find_package(reemvs): target reemvs::plugin) that
 // defines one C entry point, written by this macro:
 //
-//   #include <reemvs/run/controller_plugin.hpp>
+//   #include <reemvs/control/controller_plugin.hpp>
 //   class MyController : public reemvs::Controller {
 //    public:
 //     MyController(reemvs::ModelPtr nominal, const reemvs::ControlParams& params);
@@ -15,21 +15,21 @@
 //   };
 //   REEMVS_CONTROLLER_PLUGIN(MyController, "my_controller")
 //
-// The plugin does not link the reemvs library: the reemvs executable exports
-// it, and the plugin's calls into it (KinematicModel, the task laws) resolve
-// there.  A plugin built against another reemvs version or plugin ABI is
-// refused with a message saying which (exit 2), as is a file that is not one.
-#include <filesystem>
-#include <string>
-
-#include "reemvs/core/version.hpp"
+// This header needs only Eigen and reemvs's core and control headers (tested:
+// api.plugin_headers).  The plugin does not link the reemvs library: the
+// reemvs executable exports it, and the plugin's calls into it
+// (KinematicModel, the task laws) resolve there.  A plugin built against
+// another reemvs version or plugin ABI is refused with a message saying
+// which (exit 2), as is a file that is not one.
 #include "reemvs/control/controller.hpp"
+#include "reemvs/core/version.hpp"
 
 namespace reemvs {
 
-// Raised whenever Controller, ControlInput, ControlOutput, ControlParams or
-// ControllerPluginInfo change: a plugin built with another value is refused.
-inline constexpr int kControllerPluginAbi = 1;
+// Raised whenever Controller, ControlInput, ControlOutput, TraceColumns,
+// ControlParams or ControllerPluginInfo change: a plugin built with another
+// value is refused.
+inline constexpr int kControllerPluginAbi = 2;
 
 // What a plugin's entry point returns.
 struct ControllerPluginInfo {
@@ -51,17 +51,5 @@ inline constexpr const char* kControllerPluginSymbol = "reemvs_controller_plugin
         }};                                                                                               \
     return &info;                                                                                         \
   }
-
-struct LoadedController {
-  std::string name;              // the plugin's name
-  std::filesystem::path path;    // absolute
-  ControllerFactory factory;     // for RunOptions::controller
-};
-
-// Loads PLUGIN.so (kept loaded for the life of the process) and checks its
-// entry point, ABI and version.  Throws InputError naming --controller and the
-// file: no such file, not a loadable library (dlopen's message), no entry
-// point, another ABI or version.
-LoadedController loadControllerPlugin(const std::filesystem::path& so);
 
 }  // namespace reemvs
