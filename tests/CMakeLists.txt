@@ -103,6 +103,12 @@ add_test(NAME cli.debian_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} package)
 set_tests_properties(cli.debian_package PROPERTIES LABELS unit TIMEOUT 600)
 
+# The header a controller plugin includes needs only Eigen and reemvs's core
+# and control headers; such a plugin runs in the loop with a column of its own.
+add_test(NAME api.plugin_headers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(api.plugin_headers PROPERTIES LABELS unit TIMEOUT 300)
+
 # Every subcommand's --help names each option with its default; check takes --set as run does.
 add_test(NAME cli.help_complete COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_help.py $<TARGET_FILE:reemvs>)
 set_tests_properties(cli.help_complete PROPERTIES LABELS unit)

@@ -50,7 +50,9 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 first, last = float(rows[0]["true_err_t"]), float(rows[-1]["true_err_t"])
 print(f"plugin: true hand error {1e3 * first:.1f} mm -> {1e3 * last:.1f} mm over {rows[-1]['time']} s")
-sys.exit(0 if last < 0.5 * first else 1)
+peaks = [r["plain_peak_qdot"] for r in rows]
+print(f"plugin: its own column plain_peak_qdot in {sum(1 for p in peaks if p)} of {len(rows)} rows")
+sys.exit(0 if last < 0.5 * first and any(peaks) else 1)
 PY
   printf 'name: plugin_sweep\nbase: %s\nseed: 4\ndraws: 6\nset:\n  perception.mode: ideal\n  stop.duration_s: 3\nfactors:\n  goal_turn_deg: {uniform: [-5, 5]}\n' \
     "$P/share/reemvs/scenarios/pregrasp.yaml" > "$T/plugin_sweep.yaml"
@@ -59,6 +61,25 @@ PY
   "$P/bin/reemvs" report "$T/plugin_sweep" --no-plots > "$T/report.log" || fail "report: $(cat "$T/report.log")"
   grep -q "6 of 6 runs finished" "$T/report.log" || fail "sweep --controller: $(cat "$T/report.log")"
   [[ $(grep -l '"controller": "plain_pbvs"' "$T"/plugin_sweep/runs/*/out/metrics.json | wc -l) -eq 6 ]] || fail "a draw ran another controller"
+  # A detector of the user's, in a run and a 2-draw campaign (ArUco perception: it sees every image).
+  detector="$T/consumer/libsubpix_detector.so"
+  ( cd "$T/elsewhere" && "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --perception aruco --duration 3 \
+      --detector "$detector" --out detector_run > detector.log 2>&1 ) || [[ $? -eq 1 ]] || fail "run --detector: $(cat "$T/elsewhere/detector.log")"
+  D="$T/elsewhere/detector_run"
+  for f in metrics.json trace.csv plots/hand_error.png manifest.json; do [[ -s "$D/$f" ]] || fail "run --detector wrote no $f"; done
+  grep -q '"detector": "subpix_aruco"' "$D/metrics.json" || fail "metrics.json does not name the plugin's detector"
+  /usr/bin/python3 - "$D/trace.csv" <<'PY' || fail "the plugin's detector never saw both markers"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+seen = sum(int(r["both_visible"]) for r in rows)
+print(f"detector plugin: both markers seen in {seen} of {len(rows)} images")
+sys.exit(0 if seen > len(rows) // 2 else 1)
+PY
+  printf 'name: detector_sweep\nbase: %s\nseed: 4\ndraws: 2\nset:\n  perception.mode: aruco\n  stop.duration_s: 2\nfactors:\n  goal_turn_deg: {uniform: [-5, 5]}\n' \
+    "$P/share/reemvs/scenarios/pregrasp.yaml" > "$T/detector_sweep.yaml"
+  "$P/bin/reemvs" sweep "$T/detector_sweep.yaml" --out "$T/detector_sweep" --jobs 2 --quiet --detector "$detector" \
+    > "$T/dsweep.log" 2>&1 || fail "sweep --detector: $(cat "$T/dsweep.log")"
+  [[ $(grep -l '"detector": "subpix_aruco"' "$T"/detector_sweep/runs/*/out/metrics.json | wc -l) -eq 2 ]] || fail "a draw ran another detector"
   # Plugins that are not: another ABI, a file that is no library, no such file: exit 2, the reason named, nothing written.
   for bad in "$T/consumer/libwrong_abi.so" "$T/plugin_sweep.yaml" "$T/nothing.so"; do
     rc=0; "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --controller "$bad" --out "$T/bad_run" > "$T/bad.log" 2>&1 || rc=$?
@@ -67,7 +88,12 @@ PY
   done
   grep -q "ABI" <("$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --controller "$T/consumer/libwrong_abi.so" 2>&1) \
     || fail "a plugin of another ABI is not refused for its ABI"
-  echo "install: prefix complete, installed run and plots from $T/elsewhere, consumer built and run; plugin run, 6-draw plugin sweep, bad plugins refused"
+  for bad in "$T/consumer/libwrong_abi.so" "$plugin"; do  # another ABI; a controller plugin is no detector
+    rc=0; "$P/bin/reemvs" run "$P/share/reemvs/scenarios/pregrasp.yaml" --detector "$bad" --out "$T/bad_run" > "$T/bad.log" 2>&1 || rc=$?
+    [[ $rc -eq 2 && ! -e "$T/bad_run" ]] || fail "--detector $bad: exit $rc: $(cat "$T/bad.log")"
+    grep -q -- "--detector" "$T/bad.log" || fail "--detector $bad: the message does not name the option: $(cat "$T/bad.log")"
+  done
+  echo "install: prefix complete, installed run and plots from $T/elsewhere, consumer built and run; controller plugin run and 6-draw sweep, detector plugin run and 2-draw sweep, bad plugins refused"
 else
   ( cd "$BUILD" && cpack -G DEB -B "$T/pkg" > "$T/cpack.log" 2>&1 ) || fail "cpack: $(tail -20 "$T/cpack.log")"
   deb="$(ls "$T"/pkg/reemvs_*_amd64.deb)"

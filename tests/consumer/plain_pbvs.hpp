@@ -3,7 +3,10 @@
 // the gaze task: the user's own control law, shared by the program that runs
 // it (my_controller.cpp) and the plugin that reemvs runs (plain_pbvs_plugin.cpp).
 #include <Eigen/QR>
+#include <algorithm>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <reemvs/control/hand_task.hpp>
 #include <reemvs/control/controller.hpp>
@@ -33,8 +36,11 @@ class PlainPbvs : public reemvs::Controller {
     for (int i = 0; i < joints.size(); ++i) out.qdot[joints[i]] = qdot[i];
     out.e = err.e;
     out.hand_active = true;
+    out.columns.set("plain_peak_qdot", std::min(peak, p_.hand.params.max_velocity));  // a column of its own
     return out;
   }
+  // trace.csv gets a column for it.
+  std::vector<std::string> columns() const override { return {"plain_peak_qdot"}; }
 
  private:
   reemvs::ControlParams p_;

@@ -2,7 +2,7 @@
 //   reemvs run SCENARIO.yaml --controller libplain_pbvs.so
 //   reemvs sweep CAMPAIGN.yaml --controller libplain_pbvs.so
 // Built with find_package(reemvs) against reemvs::plugin (headers only).
-#include <reemvs/run/controller_plugin.hpp>
+#include <reemvs/control/controller_plugin.hpp>
 
 #include "plain_pbvs.hpp"
 

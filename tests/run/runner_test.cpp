@@ -12,6 +12,7 @@
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
 #include "reemvs/control/servo_controller.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
@@ -319,6 +320,95 @@ TEST(RunScenario, ControllersAreGivenTheBelievedIntrinsicsNotTheTrueOnes) {
   EXPECT_DOUBLE_EQ(given.fy, truth.fy * 1.05);
   EXPECT_DOUBLE_EQ(given.cx, truth.cx + 3);
   EXPECT_DOUBLE_EQ(given.cy, truth.cy - 2);
+}
+
+// A controller's own trace columns (Controller::columns()) follow the loop's
+// in trace.csv, an empty field in a cycle that sets none; a name that would
+// break the CSV or repeat a column is refused before the run.
+TEST(RunScenario, AControllersOwnColumnsFollowTheLoopsInTheTrace) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=ideal", "stop.duration_s=0.5"});
+  struct Counting : Controller {
+    explicit Counting(std::vector<std::string> names) : names_(std::move(names)) {}
+    int cycles = 0;
+    ControlOutput step(const ControlInput& in) override {
+      ControlOutput out;
+      out.qdot = VecX::Zero(in.joints.q().size());
+      if (++cycles % 2 == 0) out.columns.set("my_cycle", cycles);  // every other cycle only
+      return out;
+    }
+    std::vector<std::string> columns() const override { return names_; }
+    std::vector<std::string> names_;
+  };
+  RunOptions opt;
+  opt.controller = [](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> {
+    return std::make_unique<Counting>(std::vector<std::string>{"my_cycle"});
+  };
+  const RunResult r = runScenario(s, opt);
+  ASSERT_EQ(r.extra_columns, std::vector<std::string>{"my_cycle"});
+  const std::string header = traceCsvHeader(r.extra_columns);
+  EXPECT_EQ(header.substr(header.size() - std::string(",both_visible,my_cycle\n").size()), ",both_visible,my_cycle\n");
+  ASSERT_GE(r.trace.size(), 4u);
+  const std::string odd = traceCsvRow(r.trace[0]), even = traceCsvRow(r.trace[1]);
+  EXPECT_EQ(odd.substr(odd.size() - 2), ",\n");      // cycle 1 set nothing: an empty field
+  EXPECT_EQ(even.substr(even.size() - 3), ",2\n");   // cycle 2 set 2
+
+  for (const std::string bad : {"my,cycle", "time", "jla_torso_1", "", "dup"}) {
+    RunOptions o;
+    o.controller = [bad](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> {
+      return std::make_unique<Counting>(bad == "dup" ? std::vector<std::string>{"a", "a"} : std::vector<std::string>{bad});
+    };
+    EXPECT_THROW((void)runScenario(s, o), std::invalid_argument) << bad;
+  }
+}
+
+// A detector of the user's (RunOptions::detector) is made from the believed
+// intrinsics, sees every image, and replaces ArUco: a detector that is ArUco
+// gives the built-in run's trace byte for byte, one that finds nothing leaves
+// the robot without its markers.
+TEST(RunScenario, AUsersDetectorReplacesArucoAndIsGivenTheBelievedIntrinsics) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=aruco", "stop.duration_s=1", "perception.calibration.focal_scale=1.02"});
+  const ModelPtr model = loadModel(s.modelPath());
+  const int cam = mj_name2id(model.get(), mjOBJ_CAMERA, s.camera.name.c_str());
+  const CameraIntrinsics truth = intrinsicsFromModel(*model, cam, s.camera.width, s.camera.height);
+  struct Counted : Detector {
+    Counted(const DetectorParams& p, int& calls) : aruco(p.K, p.hand, p.object), calls_(calls) {}
+    Observations detect(const cv::Mat& bgr, double stamp) override {
+      ++calls_;
+      return aruco.detect(bgr, stamp);
+    }
+    void reset() override { aruco.reset(); }
+    ArucoPerception aruco;
+    int& calls_;
+  };
+  int calls = 0;
+  CameraIntrinsics given{};
+  RunOptions opt;
+  opt.detector = [&](const DetectorParams& p) -> std::unique_ptr<Detector> {
+    given = p.K;
+    return std::make_unique<Counted>(p, calls);
+  };
+  const RunResult mine = runScenario(model, s, opt);
+  const RunResult builtin = runScenario(model, s);
+  EXPECT_DOUBLE_EQ(given.fx, truth.fx * 1.02);
+  EXPECT_GT(mine.frames, 10);  // 25 Hz over 1 s
+  EXPECT_EQ(calls, mine.frames);
+  ASSERT_EQ(mine.trace.size(), builtin.trace.size());
+  for (size_t i = 0; i < mine.trace.size(); ++i) ASSERT_EQ(traceCsvRow(mine.trace[i]), traceCsvRow(builtin.trace[i])) << i;
+
+  struct Blind : Detector {
+    Observations detect(const cv::Mat&, double) override { return {}; }
+  };
+  RunOptions blind;
+  blind.detector = [](const DetectorParams&) -> std::unique_ptr<Detector> { return std::make_unique<Blind>(); };
+  const RunResult none = runScenario(model, s, blind);
+  EXPECT_EQ(none.status, RunStatus::Lost);
+  ASSERT_FALSE(none.trace.empty());
+  for (const TraceRow& row : none.trace) {
+    EXPECT_FALSE(row.both_visible);
+    EXPECT_FALSE(row.hand_active);
+  }
 }
 
 // A user's controller that fills only qdot (no avoidance activations) still
