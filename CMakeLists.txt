@@ -60,15 +60,24 @@ target_link_libraries(reemvs_lib PUBLIC
   PkgConfig::OSMESA PkgConfig::LIBAV Threads::Threads)
 add_library(reemvs::reemvs ALIAS reemvs_lib)
 
-# --- The CLI -------------------------------------------------------------
+# --- The application layer (src/app, include/reemvs/app; not installed):
+# what a process does and a library must not: run directories with their
+# exit codes, signal handling, sweeps of forked workers, the python plots,
+# loading plugins.  The CLI and the tests link it.
 file(GLOB REEMVS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-add_executable(reemvs ${REEMVS_APP_SOURCES})
+list(REMOVE_ITEM REEMVS_APP_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/app/main.cpp")
+add_library(reemvs_app STATIC ${REEMVS_APP_SOURCES})
+target_compile_options(reemvs_app PRIVATE ${REEMVS_WARNINGS})
+# The whole library with it, its symbols exported by the executable: a
+# plugin (--controller / --detector PLUGIN.so) calls into it without
+# linking a copy of its own.
+target_link_libraries(reemvs_app PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,reemvs_lib>" ${CMAKE_DL_LIBS})
+
+# --- The CLI -------------------------------------------------------------
+add_executable(reemvs src/app/main.cpp)
 target_compile_options(reemvs PRIVATE ${REEMVS_WARNINGS})
-# The whole library in the executable, its symbols exported: a controller
-# plugin (--controller PLUGIN.so, run/controller_plugin.hpp) calls into it
-# without linking a copy of its own.
 set_target_properties(reemvs PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(reemvs PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,reemvs_lib>" CLI11::CLI11)
+target_link_libraries(reemvs PRIVATE reemvs_app CLI11::CLI11)
 
 # --- What a controller plugin builds against (reemvs::plugin): the headers
 # and their dependencies' headers, no library (the executable has it).

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "reemvs/campaign/campaign.hpp"
-#include "reemvs/campaign/report.hpp"
+#include "reemvs/app/report.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/core/source_dir.hpp"

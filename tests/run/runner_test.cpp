@@ -14,7 +14,7 @@
 #include "reemvs/control/servo_controller.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/run/outputs.hpp"
-#include "reemvs/run/run_directory.hpp"
+#include "reemvs/app/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/camera.hpp"

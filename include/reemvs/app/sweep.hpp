@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "reemvs/campaign/campaign.hpp"
-#include "reemvs/run/plugins.hpp"
+#include "reemvs/app/plugins.hpp"
 
 namespace reemvs {
 

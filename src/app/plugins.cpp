@@ -1,4 +1,4 @@
-#include "reemvs/run/plugins.hpp"
+#include "reemvs/app/plugins.hpp"
 
 #include <dlfcn.h>
 

@@ -1,4 +1,4 @@
-#include "reemvs/campaign/report.hpp"
+#include "reemvs/app/report.hpp"
 
 #include <algorithm>
 #include <cmath>

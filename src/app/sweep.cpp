@@ -1,4 +1,4 @@
-#include "reemvs/campaign/sweep.hpp"
+#include "reemvs/app/sweep.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -17,12 +17,12 @@
 #include <sstream>
 #include <thread>
 
-#include "reemvs/campaign/report.hpp"
+#include "reemvs/app/report.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/file_read.hpp"
-#include "reemvs/core/interrupts.hpp"
+#include "reemvs/app/interrupts.hpp"
 #include "reemvs/run/outputs.hpp"
-#include "reemvs/run/run_directory.hpp"
+#include "reemvs/app/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/yaml_input.hpp"
 

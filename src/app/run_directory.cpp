@@ -1,4 +1,4 @@
-#include "reemvs/run/run_directory.hpp"
+#include "reemvs/app/run_directory.hpp"
 
 #include <unistd.h>
 
@@ -9,8 +9,8 @@
 
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
-#include "reemvs/core/interrupts.hpp"
-#include "reemvs/core/spawn.hpp"
+#include "reemvs/app/interrupts.hpp"
+#include "reemvs/app/spawn.hpp"
 #include "reemvs/run/outputs.hpp"
 
 namespace reemvs {

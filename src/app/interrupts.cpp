@@ -1,4 +1,4 @@
-#include "reemvs/core/interrupts.hpp"
+#include "reemvs/app/interrupts.hpp"
 
 #include <atomic>
 

@@ -1,4 +1,4 @@
-#include "reemvs/core/spawn.hpp"
+#include "reemvs/app/spawn.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
