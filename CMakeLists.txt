@@ -105,7 +105,59 @@ target_include_directories(reemvs_make_markers PRIVATE "${CMAKE_CURRENT_BINARY_D
 #   P/lib/libreemvs.a and P/lib/cmake/reemvs (find_package(reemvs): reemvs::reemvs).
 install(TARGETS reemvs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS reemvs_lib reemvs_plugin EXPORT reemvsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/reemvs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+# The installed API: what a program or a plugin needs (a scenario, a run,
+# a controller, a detector, observations, poses, the model and its
+# kinematics) and what those headers include; the kernels (noise, lens,
+# Bayer, occlusion, rendering), the world, the recorder, campaigns and the
+# application layer stay private.  cli.install_and_consumer compiles every
+# installed header alone against the prefix.
+set(REEMVS_PUBLIC_HEADERS
+  include/reemvs/control/acquisition.hpp
+  include/reemvs/control/controller.hpp
+  include/reemvs/control/controller_plugin.hpp
+  include/reemvs/control/gain.hpp
+  include/reemvs/control/gaze_task.hpp
+  include/reemvs/control/hand_task.hpp
+  include/reemvs/control/joint_limit_avoidance.hpp
+  include/reemvs/control/limit_guard.hpp
+  include/reemvs/control/linalg.hpp
+  include/reemvs/control/pbvs.hpp
+  include/reemvs/control/projectors.hpp
+  include/reemvs/control/servo_controller.hpp
+  include/reemvs/control/task_params.hpp
+  include/reemvs/control/velocity_scaling.hpp
+  include/reemvs/core/camera_intrinsics.hpp
+  include/reemvs/core/enum_names.hpp
+  include/reemvs/core/errors.hpp
+  include/reemvs/core/joints.hpp
+  include/reemvs/core/measured_joints.hpp
+  include/reemvs/core/model_ptr.hpp
+  include/reemvs/core/observations.hpp
+  include/reemvs/core/pose.hpp
+  include/reemvs/core/rng.hpp
+  include/reemvs/core/schema.hpp
+  include/reemvs/perception/aruco_perception.hpp
+  include/reemvs/perception/detector.hpp
+  include/reemvs/perception/detector_plugin.hpp
+  include/reemvs/perception/ideal_perception.hpp
+  include/reemvs/perception/image_chain.hpp
+  include/reemvs/perception/image_params.hpp
+  include/reemvs/perception/marker_layout.hpp
+  include/reemvs/perception/observation.hpp
+  include/reemvs/run/runner.hpp
+  include/reemvs/run/trace.hpp
+  include/reemvs/scenario/scenario.hpp
+  include/reemvs/sim/camera.hpp
+  include/reemvs/sim/encoder.hpp
+  include/reemvs/sim/kinematic_model.hpp
+  include/reemvs/sim/motor_loop.hpp
+  include/reemvs/sim/mujoco.hpp
+  include/reemvs/sim/render_flags.hpp
+  include/reemvs/sim/robot.hpp)
+foreach(h IN LISTS REEMVS_PUBLIC_HEADERS)
+  string(REGEX REPLACE "^include/(.*)/[^/]+$" "\\1" dir "${h}")
+  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
+endforeach()
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/generated/reemvs/core/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/reemvs/core)
 install(DIRECTORY models scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs)

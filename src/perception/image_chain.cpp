@@ -1,5 +1,9 @@
 #include "reemvs/perception/image_chain.hpp"
 
+#include "reemvs/perception/bayer.hpp"
+#include "reemvs/perception/lens.hpp"
+#include "reemvs/perception/sensor.hpp"
+
 namespace reemvs {
 
 namespace {

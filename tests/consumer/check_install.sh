@@ -23,6 +23,20 @@ if [[ "$WHAT" == install ]]; then
     [[ -e "$P/$f" ]] || fail "not installed: $f"
   done
   [[ ! -e "$P/include/reemvs/core/source_dir.hpp" ]] || fail "source_dir.hpp installed"
+  # The installed API: the kernels, the world, the recorder, campaigns and
+  # the application layer stay private; every installed header compiles
+  # alone against the prefix (a public header that included a private one
+  # would not).
+  for private in perception/sensor.hpp perception/lens.hpp perception/bayer.hpp sim/world.hpp sim/renderer.hpp \
+                 run/recorder.hpp app/run_directory.hpp campaign/campaign.hpp scenario/yaml_input.hpp; do
+    [[ ! -e "$P/include/reemvs/$private" ]] || fail "private header installed: $private"
+  done
+  ( cd "$P/include" && find reemvs -name '*.hpp' | sort ) > "$T/headers.txt"
+  xargs -P 2 -I{} sh -c 'printf "#include <%s>\n" "$1" | c++ -std=c++20 -fsyntax-only -x c++ - -I"$2/include" \
+      -isystem /usr/include/eigen3 -isystem /usr/include/opencv4 > /dev/null 2>&1 || echo "$1"' _ {} "$P" \
+    < "$T/headers.txt" > "$T/not_alone.txt"
+  [[ ! -s "$T/not_alone.txt" ]] || fail "installed headers that do not compile alone: $(cat "$T/not_alone.txt")"
+  echo "install: $(wc -l < "$T/headers.txt") headers installed, each compiles alone"
   # The installed binary knows no path into the source or build tree.
   if grep -aq -e "$SRC/" -e "$BUILD/" "$P/bin/reemvs"; then fail "bin/reemvs holds a path into $SRC or $BUILD"; fi
   mkdir -p "$T/elsewhere"

@@ -16,19 +16,11 @@
 #include <vector>
 
 #include "reemvs/core/enum_names.hpp"
+#include "reemvs/perception/image_params.hpp"
 
 namespace reemvs {
 
 struct NoiseFrame;  // sensor.hpp
-
-// The 2 x 2 tile, its top row then its bottom row, from the image's top-left pixel.
-enum class BayerPattern { None, RGGB, BGGR, GRBG, GBRG };
-inline constexpr EnumName<BayerPattern> kBayerPatternNames[] = {{BayerPattern::None, "none"},
-                                                                {BayerPattern::RGGB, "rggb"},
-                                                                {BayerPattern::BGGR, "bggr"},
-                                                                {BayerPattern::GRBG, "grbg"},
-                                                                {BayerPattern::GBRG, "gbrg"}};
-constexpr const auto& enumNames(BayerPattern) { return kBayerPatternNames; }
 
 // The BGR channel (0 blue, 1 green, 2 red) that pixel (row, col) samples; p not None.
 int bayerChannel(BayerPattern p, int row, int col);

@@ -27,9 +27,7 @@
 #include "reemvs/core/camera_intrinsics.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/core/schema.hpp"
-#include "reemvs/perception/bayer.hpp"
-#include "reemvs/perception/lens.hpp"
-#include "reemvs/perception/sensor.hpp"
+#include "reemvs/perception/image_params.hpp"
 
 namespace reemvs {
 

@@ -17,11 +17,9 @@
 #include "reemvs/core/pose.hpp"
 #include "reemvs/perception/bayer.hpp"
 #include "reemvs/sim/camera.hpp"
+#include "reemvs/perception/image_params.hpp"
 
 namespace reemvs {
-
-// (k1, k2, p1, p2, k3), OpenCV's order.
-using DistortionCoeffs = Eigen::Matrix<double, 5, 1>;
 
 class LensDistortion {
  public:

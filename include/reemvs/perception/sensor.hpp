@@ -27,14 +27,9 @@
 #include <vector>
 
 #include "reemvs/core/rng.hpp"
+#include "reemvs/perception/image_params.hpp"
 
 namespace reemvs {
-
-struct SensorNoiseParams {
-  double read_std_dn = 0.0;    // DN: read noise (0: none)
-  double gain_e_per_dn = 0.0;  // electrons per DN (0: no shot noise)
-  int jpeg_quality = 0;        // 1..100: JPEG at this quality; 0: raw
-};
 
 // One frame's noise as SensorNoise::addNoise draws it, for a pass that makes
 // the frame's samples itself (MosaicRemap, bayer.hpp): the noise of sample

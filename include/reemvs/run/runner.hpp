@@ -13,7 +13,7 @@
 #include "reemvs/perception/detector.hpp"
 #include "reemvs/perception/observation.hpp"
 #include "reemvs/control/controller.hpp"
-#include "reemvs/run/recorder.hpp"
+#include "reemvs/run/trace.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
 

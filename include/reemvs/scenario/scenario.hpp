@@ -15,12 +15,10 @@
 #include "reemvs/control/task_params.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/image_chain.hpp"
-#include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/marker_layout.hpp"
-#include "reemvs/perception/sensor.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
-#include "reemvs/sim/renderer.hpp"
+#include "reemvs/sim/render_flags.hpp"
 
 namespace reemvs {
 

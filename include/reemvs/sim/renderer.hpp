@@ -7,15 +7,9 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
+#include "reemvs/sim/render_flags.hpp"
 
 namespace reemvs {
-
-struct RenderFlags {
-  bool shadows = false;      // triples the cost with Mesa's software rasteriser
-  bool reflections = false;
-  bool skybox = false;
-  bool show_sites = false;
-};
 
 // An OSMesa context with its colour buffer, current on the creating thread.
 class OsmesaContext {
