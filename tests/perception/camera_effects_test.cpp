@@ -16,6 +16,7 @@
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/bayer.hpp"
+#include "reemvs/perception/image_chain.hpp"
 #include "reemvs/perception/lens.hpp"
 #include "reemvs/perception/sensor.hpp"
 
@@ -246,4 +247,56 @@ TEST(CameraEffects, DistortionSweep) {
       }
     }
   }
+}
+
+// The image chain (perception/image_chain.hpp) as data: the effects each
+// camera composes, in order, with the fusions it makes; and its image equal,
+// byte for byte, to the kernels applied by hand in that order.
+TEST(ImageChain, ComposesTheEffectsInOrderWithItsFusions) {
+  CameraIntrinsics K;
+  K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
+  const auto names = [&](const ImageEffectsConfig& c, const DistortionCoeffs& believed) {
+    return ImageChain(c, ImageChainSetup{K, K, believed, 7}).names();
+  };
+  using Names = std::vector<std::string>;
+  DistortionCoeffs barrel;
+  barrel << -0.25, 0.08, 0.001, -0.0005, 0;
+  ImageEffectsConfig c;
+  EXPECT_EQ(names(c, DistortionCoeffs::Zero()), Names{});  // an ideal pinhole: the render as it is
+  c.noise.read_std_dn = 2;
+  EXPECT_EQ(names(c, DistortionCoeffs::Zero()), Names{"sensor_noise"});
+  c.distortion = barrel;
+  EXPECT_EQ(names(c, barrel), (Names{"lens_and_rectification", "sensor_noise"}));
+  c.noise.jpeg_quality = 80;  // JPEG between the lens and the rectification keeps them apart
+  EXPECT_EQ(names(c, barrel), (Names{"lens", "sensor_noise", "jpeg", "rectification"}));
+  c.bayer = BayerPattern::RGGB;  // the samples straight through the lens, the noise on them
+  EXPECT_EQ(names(c, barrel), (Names{"bayer_sampling_with_noise", "demosaic", "jpeg", "rectification"}));
+  c.auto_exposure_target_dn = 110;  // the exposure comes between the samples and their noise
+  EXPECT_EQ(names(c, barrel), (Names{"bayer_sampling", "auto_exposure", "sensor_noise", "demosaic", "jpeg", "rectification"}));
+  c.distortion.setZero();
+  EXPECT_EQ(names(c, DistortionCoeffs::Zero()), (Names{"bayer_mosaic", "auto_exposure", "sensor_noise", "demosaic", "jpeg"}));
+
+  // The lens apart, noise, JPEG, rectification: the chain's image is the kernels' in that order.
+  cv::Mat scene(K.height, K.width, CV_8UC3);
+  Rng rng(3, 0);
+  for (int r = 0; r < scene.rows; ++r)
+    for (int col = 0; col < scene.cols; ++col)
+      scene.at<cv::Vec3b>(r, col) = cv::Vec3b(static_cast<uchar>(rng.uniform() * 255), static_cast<uchar>((r * 2) % 256),
+                                              static_cast<uchar>((col * 3) % 256));
+  ImageEffectsConfig apart;
+  apart.distortion = barrel;
+  apart.noise.read_std_dn = 2;
+  apart.noise.jpeg_quality = 80;
+  ImageChain chain(apart, ImageChainSetup{K, K, barrel, 7});
+  const cv::Mat by_chain = chain.apply(scene).clone();
+  const LensDistortion lens(K, barrel);
+  const Rectification rect(K, barrel);
+  SensorNoise sensor(apart.noise, 7);
+  cv::Mat a, b, c2, d;
+  lens.apply(scene, a);
+  sensor.addNoise(a, b);
+  sensor.compress(b, c2);
+  rect.apply(c2, d);
+  ASSERT_EQ(by_chain.size(), d.size());
+  EXPECT_EQ(cv::norm(by_chain, d, cv::NORM_INF), 0.0);
 }
