@@ -20,7 +20,10 @@ ServoController::ServoController(ModelPtr nominal, ControlParams params)
     : p_(std::move(params)),
       belief_(nominal, p_.hand_frame, p_.hand_marker_frame, p_.camera),
       past_(std::move(nominal), p_.hand_frame, p_.hand_marker_frame, p_.camera),
-      scan_(p_.robust) {}
+      scan_(p_.robust) {
+  for (int j = 0; j < belief_.robot().size(); ++j)
+    jla_columns_.push_back(std::string(kColumnJlaPrefix) + belief_.robot().joint(j).name);
+}
 
 Pose ServoController::cameraPoseAt(double t) {
   if (past_t_ == t) return past_wMc_;  // both markers of one image: the belief set once
@@ -158,8 +161,7 @@ void ServoController::recordColumns(ControlOutput& out) const {
   c.set(kColumnGazePxX, d_.gaze_e_px.x());
   c.set(kColumnGazePxY, d_.gaze_e_px.y());
   c.set(kColumnBlend, d_.blend);
-  const Robot& robot = belief_.robot();
-  for (int j = 0; j < d_.jla.size(); ++j) c.set(std::string(kColumnJlaPrefix) + robot.joint(j).name, d_.jla[j]);
+  for (int j = 0; j < d_.jla.size(); ++j) c.set(jla_columns_[static_cast<size_t>(j)], d_.jla[j]);
   c.set(kColumnHandScale, d_.hand_scale);
   c.set(kColumnGazeScale, d_.gaze_scale);
   c.set(kColumnGazeActive, d_.gaze_active ? 1 : 0);

@@ -62,6 +62,7 @@ class ServoController : public Controller {
 
   ControlParams p_;
   ServoDiagnostics d_;
+  std::vector<std::string> jla_columns_;  // kColumnJlaPrefix + each joint's name
   KinematicModel belief_;
   KinematicModel past_;  // the belief at an earlier image's readings (object memory)
   bool kinematic_goal_set_ = false;
