@@ -143,6 +143,7 @@ set(REEMVS_PUBLIC_HEADERS
   include/reemvs/perception/image_chain.hpp
   include/reemvs/perception/image_params.hpp
   include/reemvs/perception/marker_layout.hpp
+  include/reemvs/perception/markers.hpp
   include/reemvs/perception/observation.hpp
   include/reemvs/run/runner.hpp
   include/reemvs/run/trace.hpp

@@ -1,4 +1,4 @@
-# The gaze task drives the neck into its stop (issue 16, failure 1):
+# The gaze task drives the neck into its stop (failure 1 of the 2013 controller):
 # pregrasp with the can 6 cm further from the robot.  Without the limit
 # guard head_1 ends 0.6 mrad past its limit (the gaze task has no avoidance
 # and velocity scaling does not stop a joint at its limit):

@@ -1,4 +1,4 @@
-# The hand passes over the object marker (issue 16, failure 2): pregrasp with
+# The hand passes over the object marker (failure 2 of the 2013 controller): pregrasp with
 # the goal turned 20 deg about the can's axis (translation and rotation of
 # oMm* turned about the object marker's z), so that the hand crosses the lid
 # marker about 5 s in.  The 2013 controller stops for good once the marker

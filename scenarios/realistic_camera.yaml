@@ -1,5 +1,5 @@
 # pregrasp (the 2013 controller and hand marker) seen through a camera that
-# behaves like a real one (issue 17), with numbers close to a 2012 VGA robot
+# behaves like a real one with numbers close to a 2012 VGA robot
 # head camera; none was measured on REEM:
 #  - sensor: a 656 x 492 CCD of the Sony ICX424 class (REEM's resolution) at
 #    moderate gain for indoor light: about 25 electrons per 8-bit DN (full

@@ -1,4 +1,4 @@
-# Neither marker in view at the start (issue 16, failure 4): the 2013
+# Neither marker in view at the start (failure 4 of the 2013 controller): the 2013
 # initial_grasp_pose_step1 (reem13_parameters.md), hand low and to the side,
 # torso upright.  The 2013 controller never sees a marker and ends lost:
 #   reemvs run scenarios/start_step1.yaml --set robust.acquisition=false

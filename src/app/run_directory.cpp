@@ -52,7 +52,9 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   trace.close();
   auto metrics = metrics_of_rows.finish(r, s);
   metrics["controller"] = o.controller_name;
-  metrics["detector"] = o.detector_name;
+  // No detector looks at an image with ideal perception unless ArUco decides in its bands.
+  const bool detects = s.perception.mode == PerceptionMode::Aruco || !s.perception.ideal.aruco_bands.empty();
+  metrics["detector"] = detects ? o.detector_name : "none";
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {
@@ -85,12 +87,20 @@ int runToDirectory(const ModelPtr& model, const Scenario& s, const std::filesyst
                    const RunDirectoryOptions& o) {
   // Once the directory is marked INCOMPLETE, a failure to write a promised
   // file ends with kExitOutputsIncomplete (the mark stays); bad input before
-  // that is an InputError, with nothing written; any other error (a
-  // controller plugin's constructor that throws, say) propagates, the mark left.
+  // that is an InputError, with nothing written (bad input found once the
+  // run is set up, a plugin's bad trace column, say, takes back what was
+  // written: the directory held nothing else); any other error (a controller
+  // plugin's constructor that throws, say) propagates, the mark left.
   std::optional<RunDirectory> dir;
   try {
     dir.emplace(out, o.force);
     return runInto(*dir, model, s, o);
+  } catch (const InputError&) {
+    if (dir) {
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(out, ec)) std::filesystem::remove_all(entry.path(), ec);
+    }
+    throw;
   } catch (const OutputError& e) {
     if (!std::filesystem::exists(out / "INCOMPLETE")) throw;
     return outputsIncomplete(e, out, o);

@@ -32,7 +32,7 @@
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/image_chain.hpp"
 #include "reemvs/perception/occlusion.hpp"
-#include "reemvs/run/recorder.hpp"
+#include "reemvs/run/trace.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/renderer.hpp"
 #include "reemvs/sim/world.hpp"
@@ -77,6 +77,10 @@ class HeadCamera {
   const CameraIntrinsics& believedIntrinsics() const { return K_believed_; }
   int id() const { return cam_; }
   int frames() const { return frames_; }
+  // The image of the newest frame captured in the loop (through the image
+  // chain: what the detector saw), valid until the next capture; null when
+  // none was made in the loop (ideal perception without video, a pipelined camera).
+  const cv::Mat* lastImage() const { return last_.image; }
   // A frame is captured at step k.
   bool due(long k) const { return k % sch_.frame_every == 0; }
   // The camera needs the world's image at step k: a frame starts, or an exposure goes on.

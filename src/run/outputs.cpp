@@ -75,25 +75,37 @@ std::string traceCsvHeader(const std::vector<std::string>& extra_columns) {
   return o.str();
 }
 
-std::string traceCsvRow(const TraceRow& row) {
+namespace {
+// trace.csv's text of a row: 9 significant digits; an empty field for a
+// controller's column it did not set.
+struct CsvRowWriter {
   std::ostringstream o;
-  o.precision(9);
-  o << row.t;
-  for (int i = 0; i < 6; ++i) o << ',' << row.e[i];
-  o << ',' << row.e.norm() << ',' << row.gaze_e.x() << ',' << row.gaze_e.y() << ',' << row.gaze_e_px.x() << ','
-    << row.gaze_e_px.y();
-  for (int j = 0; j < row.q_true.size(); ++j) o << ',' << row.q_true[j] << ',' << row.q_meas[j] << ',' << row.qdot_cmd[j];
-  o << ',' << row.blend;
-  for (int j = 0; j < row.jla.size(); ++j) o << ',' << row.jla[j];
-  o << ',' << row.hand_scale << ',' << row.gaze_scale << ',' << toString(row.hand_status) << ','
-    << toString(row.object_status) << ',' << row.true_err_t << ',' << row.true_err_r << ',' << row.belief_offset_t << ','
-    << row.hand_margin_px << ',' << row.object_margin_px << ',' << (row.both_visible ? 1 : 0);
-  for (const double v : row.extra) {
-    o << ',';
-    if (!std::isnan(v)) o << v;
+  bool first = true;
+  void sep() {
+    if (!first) o << ',';
+    first = false;
   }
-  o << '\n';
-  return o.str();
+  void number(double x) {
+    sep();
+    o << x;
+  }
+  void optional(double x) {
+    sep();
+    if (!std::isnan(x)) o << x;
+  }
+  void text(const char* s) {
+    sep();
+    o << s;
+  }
+};
+}  // namespace
+
+std::string traceCsvRow(const TraceRow& row) {
+  CsvRowWriter w;
+  w.o.precision(9);
+  visitTraceRow(row, w);
+  w.o << '\n';
+  return w.o.str();
 }
 
 std::string traceCsv(const RunResult& r, const Scenario&) {
@@ -108,7 +120,10 @@ TraceWriter::TraceWriter(const std::filesystem::path& path, double flush_every_s
   if (!f_) throw OutputError("cannot write " + part_.string());
 }
 
-void TraceWriter::setExtraColumns(std::vector<std::string> names) { extra_ = std::move(names); }
+void TraceWriter::setExtraColumns(std::vector<std::string> names) {
+  extra_ = std::move(names);
+  if (f_ && !header_written_) writeHeader();  // at the loop's start: a run cut short then leaves a header
+}
 
 void TraceWriter::writeHeader() {
   header_written_ = true;

@@ -4,30 +4,40 @@
 #include <cctype>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
+
+#include "reemvs/core/errors.hpp"
 
 #include "reemvs/run/outputs.hpp"
 
 namespace reemvs {
 
-Recorder::Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal,
-                   std::vector<std::string> extra_columns)
+Recorder::Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal)
     : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height),
-      belief_(std::move(nominal)), extra_columns_(std::move(extra_columns)) {
+      belief_(std::move(nominal)) {
   for (int j = 0; j < belief_.robot().size(); ++j)
     jla_columns_.push_back(std::string(kColumnJlaPrefix) + belief_.robot().joint(j).name);
+}
+
+void Recorder::setExtraColumns(std::vector<std::string> names) {
   // A controller's own columns go into trace.csv's header as they are: a
   // name of letters, digits and '_', none of the loop's, none twice.
   std::string loop_header = "," + traceCsvHeader();
   loop_header.back() = ',';  // ",time,e_0,...,both_visible,"
-  for (size_t i = 0; i < extra_columns_.size(); ++i) {
-    const std::string& name = extra_columns_[i];
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
     const bool plain = !name.empty() && name.size() <= kMaxColumnNameLength &&
                        std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
-    if (!plain) throw std::invalid_argument("the controller's trace column '" + name + "' is not a name of letters, digits and '_' (at most " + std::to_string(kMaxColumnNameLength) + ")");
+    if (!plain) throw InputError("controller", "columns", 0, "the controller's trace column '" + name + "' is not a name of letters, digits and '_' (at most " + std::to_string(kMaxColumnNameLength) + ")");
     if (loop_header.find("," + name + ",") != std::string::npos ||
-        std::find(extra_columns_.begin(), extra_columns_.begin() + static_cast<long>(i), name) != extra_columns_.begin() + static_cast<long>(i))
-      throw std::invalid_argument("the controller's trace column '" + name + "' is already a column of trace.csv");
+        std::find(names.begin(), names.begin() + static_cast<long>(i), name) != names.begin() + static_cast<long>(i))
+      throw InputError("controller", "columns", 0, "the controller's trace column '" + name + "' is already a column of trace.csv");
+    for (const std::string_view known : {kColumnGazeActive, kColumnHandRemembered, kColumnObjectRemembered})
+      if (name == known)
+        throw InputError("controller", "columns", 0,
+                         "the controller's trace column '" + name + "' is a well-known name (set it, do not declare it)");
   }
+  extra_columns_ = std::move(names);
 }
 
 TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth) {

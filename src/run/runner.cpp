@@ -9,6 +9,7 @@
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/marker_tracker.hpp"
+#include "reemvs/run/recorder.hpp"
 #include "reemvs/control/servo_controller.hpp"
 #include "reemvs/sim/encoder.hpp"
 #include "reemvs/sim/motor_loop.hpp"
@@ -100,8 +101,9 @@ ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
   return m;
 }
 
-ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed) {
+ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed, const mjModel& m) {
   ControlParams p;
+  p.hand_marker_frame = handMarkerSpec(m).site;
   p.hand = s.hand;
   p.gaze = s.gaze;
   p.oMmstar = s.goal();
@@ -185,11 +187,8 @@ struct Rig {
                opt.video),
         events(s.events),
         tracker(s.perception.hold_time_s),
-        control(opt.controller ? opt.controller(model, controlParams(s, camera.believedIntrinsics()))
-                               : std::make_unique<ServoController>(model, controlParams(s, camera.believedIntrinsics()))),
         recorder(hand_site, requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(),
-                 s.camera.width, s.camera.height, model, control ? control->columns() : std::vector<std::string>{}) {
-    if (!control) throw std::invalid_argument("RunOptions::controller made no controller");
+                 s.camera.width, s.camera.height, model) {
     world.reset(s.initialQ());
     world.setObjectPose(s.objectPose());
     motors.startHolding(world.model(), world.data());
@@ -220,7 +219,6 @@ struct Rig {
   HeadCamera camera;
   EventMask events;
   MarkerTracker tracker;
-  std::unique_ptr<Controller> control;
   Recorder recorder;
   std::unique_ptr<VideoOut> video;
 };
@@ -323,86 +321,32 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
   return runScenario(model, s, opt);
 }
 
-RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions& opt) {
-  const auto wall0 = Clock::now();
-  RunResult res;
-  Rig rig(model, s, opt);
-  World& world = rig.world;
-  const int n = world.robot().size();
-  res.lower = world.robot().lower();
-  res.upper = world.robot().upper();
-  res.velocity_bounds = velocityBounds(s, n);
-  res.camera_pipelined = rig.camera.pipelined();
-  res.extra_columns = rig.recorder.extraColumns();
-  if (opt.on_columns) opt.on_columns(res.extra_columns);
+// The loop's state between two control cycles.
+struct Session::Impl {
+  Impl(const ModelPtr& model, const Scenario& scenario, const RunOptions& options)
+      : wall0(Clock::now()),
+        s(scenario),
+        opt(options),
+        rig(model, s, opt),
+        n(rig.world.robot().size()),
+        dt(s.timestep_s),
+        steps(std::lround(s.stop.duration_s / dt)),
+        // Controllers on each new image, or at their own rate on the last one (zero-order hold).
+        control_every(s.control.rate_hz > 0 ? std::max(1L, std::lround(1.0 / s.control.rate_hz / dt)) : 0),
+        q_true(rig.world.trueJointPositions()),
+        q_meas(rig.encoders.read(q_true, 0.0)),
+        qdot_cmd(VecX::Zero(n)),
+        stop(s),
+        params(controlParams(s, rig.camera.believedIntrinsics(), *model)) {
+    res.lower = rig.world.robot().lower();
+    res.upper = rig.world.robot().upper();
+    res.velocity_bounds = velocityBounds(s, n);
+    res.camera_pipelined = rig.camera.pipelined();
+  }
 
-  const double dt = s.timestep_s;
-  const long steps = std::lround(s.stop.duration_s / dt);
-  // Controllers on each new image, or at their own rate on the last one (zero-order hold).
-  const long control_every = s.control.rate_hz > 0 ? std::max(1L, std::lround(1.0 / s.control.rate_hz / dt)) : 0;
-  Observations latest;  // of the newest image that has arrived
-  bool have_new = false;
-  VecX q_true = world.trueJointPositions();
-  MeasuredJoints q_meas = rig.encoders.read(q_true, 0.0);
-  VecX qdot_cmd = VecX::Zero(n);
-  StopRules stop(s);
-  double last_progress = -1;
-
-  const auto loop0 = Clock::now();
-  res.setup_time_s = since(wall0);
-  for (long k = 0; k <= steps; ++k) {
-    const double t = k * dt;
-    // --- camera and perception: frame k's image now, its observations after the latency
-    if (rig.camera.wantsImage(k)) {
-      world.syncPositions();  // the image is of the current joint positions
-      const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, res.stages);
-      if (rig.video && cap) rig.filmFrame(*cap, t, res.trace, res.stages);
-    }
-    if (auto a = rig.camera.arrived(k, res.stages)) {
-      latest = a->observations;
-      rig.events.apply(latest, a->stamp);
-      have_new = true;
-    }
-
-    // --- encoders (every step: the motor loops read them)
-    world.robot().jointPositions(world.data(), q_true);
-    rig.encoders.read(q_true, t, q_meas);
-
-    // --- control cycle: only what the robot has goes in
-    if (control_every > 0 ? (k % control_every == 0) : have_new) {
-      const auto tc = Clock::now();
-      const ControlInput in{t, q_meas, rig.tracker.update(have_new ? &latest : nullptr, t), have_new};
-      have_new = false;
-      ControlOutput out;
-      try {
-        out = rig.control->step(in);
-      } catch (const std::exception& e) {
-        out = ControlOutput{};  // a controller that throws (a user's) stops the robot like a fault
-        out.fault = std::string("the controller threw: ") + e.what();
-      }
-      const bool bad = out.fault || out.qdot.size() != n || !out.qdot.allFinite();
-      if (bad) {
-        // A fault, or a command no joint may be sent (a controller of the user's): stop the robot.
-        res.status = RunStatus::Fault;
-        res.message = out.fault ? *out.fault : "the controller's command is not finite or not one per joint; robot stopped";
-        qdot_cmd.setZero();
-        break;
-      }
-      qdot_cmd = out.qdot;
-      res.stages.control += since(tc);
-      const auto tr = Clock::now();
-      if (!opt.keep_trace) res.trace.clear();  // the latest row only (its storage reused)
-      res.trace.push_back(rig.recorder.row(in, out, q_true, world));
-      if (opt.on_row) opt.on_row(res.trace.back());
-      res.stages.recording += since(tr);
-      if (stop.update(res.trace.back(), out.acquiring, res)) break;
-      if (opt.progress && (last_progress < 0 || t - last_progress >= 0.5)) {
-        last_progress = t;
-        opt.progress(t, s.stop.duration_s, out.e.norm(), t / std::max(since(wall0), 1e-9));
-      }
-    }
-
-    // --- motor loops and physics
+  // Motor loops and physics for step k (time t); false when the run ends there.
+  bool stepPhysics(double t) {
+    World& world = rig.world;
     const auto tm = Clock::now();
     rig.motors.update(qdot_cmd, q_meas.q(), dt, world.model(), world.data());
     res.stages.motors += since(tm);
@@ -412,29 +356,176 @@ RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions
     if (fault) {
       res.status = RunStatus::Fault;
       res.message = *fault;
-      break;
+      return false;
     }
     res.sim_time_s = t;
     if (opt.interrupt && opt.interrupt->load() != 0) {
       res.status = RunStatus::Interrupted;
       res.message = "interrupted by signal " + std::to_string(opt.interrupt->load());
-      break;
+      return false;
+    }
+    ++k;
+    return true;
+  }
+
+  Clock::time_point wall0, loop0, tc;
+  Scenario s;
+  RunOptions opt;
+  Rig rig;
+  int n;
+  double dt;
+  long steps, control_every;
+  long k = 0;
+  Observations latest;  // of the newest image that has arrived
+  bool have_new = false;
+  VecX q_true;
+  MeasuredJoints q_meas;
+  VecX qdot_cmd;
+  StopRules stop;
+  ControlParams params;
+  RunResult res;
+  ControlInput in;  // the cycle next() gave, until apply()
+  bool started = false, pending = false, ended = false, finished = false;
+  double last_progress = -1;
+};
+
+Session::Session(const ModelPtr& model, const Scenario& s, const RunOptions& opt)
+    : impl_(std::make_unique<Impl>(model, s, opt)) {}
+Session::~Session() = default;
+
+const ControlParams& Session::params() const { return impl_->params; }
+
+void Session::setExtraColumns(std::vector<std::string> names) {
+  if (impl_->started) throw std::logic_error("Session::setExtraColumns after the first cycle");
+  impl_->rig.recorder.setExtraColumns(std::move(names));
+}
+
+bool Session::next(ControlInput& in) {
+  Impl& m = *impl_;
+  if (m.pending) throw std::logic_error("Session::next before apply() of the last cycle");
+  if (m.ended) return false;
+  if (!m.started) {
+    m.started = true;
+    m.res.extra_columns = m.rig.recorder.extraColumns();
+    if (m.opt.on_columns) m.opt.on_columns(m.res.extra_columns);
+    m.loop0 = Clock::now();
+    m.res.setup_time_s = since(m.wall0);
+  }
+  Rig& rig = m.rig;
+  World& world = rig.world;
+  while (m.k <= m.steps) {
+    const long k = m.k;
+    const double t = static_cast<double>(k) * m.dt;
+    // --- camera and perception: frame k's image now, its observations after the latency
+    if (rig.camera.wantsImage(k)) {
+      world.syncPositions();  // the image is of the current joint positions
+      const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, m.res.stages);
+      if (rig.video && cap) rig.filmFrame(*cap, t, m.res.trace, m.res.stages);
+    }
+    if (auto a = rig.camera.arrived(k, m.res.stages)) {
+      m.latest = a->observations;
+      rig.events.apply(m.latest, a->stamp);
+      m.have_new = true;
+    }
+    // --- encoders (every step: the motor loops read them)
+    world.robot().jointPositions(world.data(), m.q_true);
+    rig.encoders.read(m.q_true, t, m.q_meas);
+    // --- control cycle: only what the robot has goes in
+    if (m.control_every > 0 ? (k % m.control_every == 0) : m.have_new) {
+      m.tc = Clock::now();
+      m.in = ControlInput{t, m.q_meas, rig.tracker.update(m.have_new ? &m.latest : nullptr, t), m.have_new};
+      m.have_new = false;
+      m.pending = true;
+      in = m.in;
+      return true;
+    }
+    if (!m.stepPhysics(t)) {
+      m.ended = true;
+      return false;
     }
   }
+  m.ended = true;
+  return false;
+}
+
+void Session::apply(const ControlOutput& out) {
+  Impl& m = *impl_;
+  if (!m.pending) throw std::logic_error("Session::apply without a cycle from next()");
+  m.pending = false;
+  RunResult& res = m.res;
+  const double t = m.in.t;
+  const bool bad = out.fault || out.qdot.size() != m.n || !out.qdot.allFinite();
+  if (bad) {
+    // A fault, or a command no joint may be sent (a controller of the user's): stop the robot.
+    res.status = RunStatus::Fault;
+    res.message = out.fault ? *out.fault : "the controller's command is not finite or not one per joint; robot stopped";
+    m.qdot_cmd.setZero();
+    m.ended = true;
+    return;
+  }
+  m.qdot_cmd = out.qdot;
+  res.stages.control += since(m.tc);
+  const auto tr = Clock::now();
+  if (!m.opt.keep_trace) res.trace.clear();  // the latest row only (its storage reused)
+  res.trace.push_back(m.rig.recorder.row(m.in, out, m.q_true, m.rig.world));
+  if (m.opt.on_row) m.opt.on_row(res.trace.back());
+  res.stages.recording += since(tr);
+  if (m.stop.update(res.trace.back(), out.acquiring, res)) {
+    m.ended = true;
+    return;
+  }
+  if (m.opt.progress && (m.last_progress < 0 || t - m.last_progress >= 0.5)) {
+    m.last_progress = t;
+    m.opt.progress(t, m.s.stop.duration_s, out.e.norm(), t / std::max(since(m.wall0), 1e-9));
+  }
+  if (!m.stepPhysics(t)) m.ended = true;
+}
+
+bool Session::ended() const { return impl_->ended; }
+
+const cv::Mat* Session::lastImage() const { return impl_->rig.camera.lastImage(); }
+
+RunResult Session::finish() {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("Session::finish called twice");
+  m.finished = true;
+  m.ended = true;
+  if (!m.started) m.loop0 = Clock::now();
+  RunResult& res = m.res;
   if (res.status == RunStatus::Timeout && endedLost(res.trace)) {
     res.status = RunStatus::Lost;
     res.message = "a marker was lost at the end of the run";
   }
-  res.frames = rig.camera.frames();
-  rig.camera.finish(res.stages);
-  if (rig.video) {
-    rig.video->finish();
-    res.stages.video_external = rig.video->externalSeconds();
-    res.stages.video_encode = rig.video->encodeSeconds();
+  res.frames = m.rig.camera.frames();
+  m.rig.camera.finish(res.stages);
+  if (m.rig.video) {
+    m.rig.video->finish();
+    res.stages.video_external = m.rig.video->externalSeconds();
+    res.stages.video_encode = m.rig.video->encodeSeconds();
   }
-  res.loop_time_s = since(loop0);
-  res.wall_time_s = since(wall0);
-  return res;
+  res.loop_time_s = since(m.loop0);
+  res.wall_time_s = since(m.wall0);
+  return std::move(res);
+}
+
+RunResult runScenario(const ModelPtr& model, const Scenario& s, const RunOptions& opt) {
+  Session session(model, s, opt);
+  std::unique_ptr<Controller> control =
+      opt.controller ? opt.controller(model, session.params()) : std::make_unique<ServoController>(model, session.params());
+  if (!control) throw std::invalid_argument("RunOptions::controller made no controller");
+  session.setExtraColumns(control->columns());
+  ControlInput in;
+  while (session.next(in)) {
+    ControlOutput out;
+    try {
+      out = control->step(in);
+    } catch (const std::exception& e) {
+      out = ControlOutput{};  // a controller that throws (a user's) stops the robot like a fault
+      out.fault = std::string("the controller threw: ") + e.what();
+    }
+    session.apply(out);
+  }
+  return session.finish();
 }
 
 }  // namespace reemvs

@@ -1,6 +1,6 @@
 // Campaign files (campaign/campaign.hpp): strict reading, deterministic draws,
 // samples that follow their distributions, derived factors; the report's
-// classification and interval (campaign/report.hpp).
+// classification and interval (app/report.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The control cycle as stages (run/control_cycle.hpp, runner.cpp): the
+// The control cycle as stages (control/controller.hpp, runner.cpp): the
 // controllers' belief looks through the camera the images come from, and the
 // cycle commands nothing while a marker is lost.
 #include <gtest/gtest.h>
@@ -67,7 +67,8 @@ TEST(RunScenario, TheBeliefLooksThroughTheCameraTheImagesComeFrom) {
   // The cycle's belief: the scenario's camera, not the model's first.
   World w(model);
   const ServoController cycle(model, controlParams(s, intrinsicsFromModel(*model, requireId(*model, mjOBJ_CAMERA, s.camera.name),
-                                                                        s.camera.width, s.camera.height)));
+                                                                        s.camera.width, s.camera.height),
+                                                     *model));
   EXPECT_EQ(cycle.belief().camera(), requireId(*model, mjOBJ_CAMERA, "head_camera_right"));
   // And closed: the open loop reaches the goal only if both agree.
   const RunResult r = runScenario(model, s);
@@ -112,7 +113,7 @@ Observations withLost(Observations o, MarkerObservation Observations::*which) {
 TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBothAreSeen) {
   const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const StartView v = startView(s);
-  ControlParams cp = controlParams(s, v.K);
+  ControlParams cp = controlParams(s, v.K, *v.model);
   cp.robust = paperBehaviour();
   ServoController cycle(v.model, cp);
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
@@ -143,7 +144,7 @@ TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBo
 TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
   const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const StartView v = startView(s);
-  ServoController cycle(v.model, controlParams(s, v.K));  // the defaults: every robust switch on
+  ServoController cycle(v.model, controlParams(s, v.K, *v.model));  // the defaults: every robust switch on
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
   const JointSet neck = JointSet::neck();
   const auto neckSpeed = [&](const ControlOutput& o) { return Vec2(o.qdot[neck[0]], o.qdot[neck[1]]).norm(); };
@@ -176,7 +177,7 @@ TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
 TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
   const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const StartView v = startView(s);
-  ServoController cycle(v.model, controlParams(s, v.K));
+  ServoController cycle(v.model, controlParams(s, v.K, *v.model));
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
   const ControlOutput out = cycle.step(ControlInput{0.0, q, withLost(withLost(v.seen, &Observations::hand),
                                                                           &Observations::object), true});
@@ -353,12 +354,12 @@ TEST(RunScenario, AControllersOwnColumnsFollowTheLoopsInTheTrace) {
   EXPECT_EQ(odd.substr(odd.size() - 2), ",\n");      // cycle 1 set nothing: an empty field
   EXPECT_EQ(even.substr(even.size() - 3), ",2\n");   // cycle 2 set 2
 
-  for (const std::string bad : {"my,cycle", "time", "jla_torso_1", "", "dup"}) {
+  for (const std::string bad : {"my,cycle", "time", "jla_torso_1", "", "dup", "gaze_active"}) {
     RunOptions o;
     o.controller = [bad](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> {
       return std::make_unique<Counting>(bad == "dup" ? std::vector<std::string>{"a", "a"} : std::vector<std::string>{bad});
     };
-    EXPECT_THROW((void)runScenario(s, o), std::invalid_argument) << bad;
+    EXPECT_THROW((void)runScenario(s, o), InputError) << bad;
   }
 }
 

@@ -101,7 +101,7 @@ TEST(Model, MarkersInsideTheImageAtStartPose) {
   const int cam = requireId(*m, mjOBJ_CAMERA, "head_camera");
   const CameraIntrinsics K = intrinsicsFromModel(*m, cam, 656, 492);
   const Pose wMc = opticalCameraPose(w.data(), cam);
-  // Issue 3: at least 20 px margin at initial_grasp_pose_step2.
+  // The start must show both markers: at least 20 px margin at initial_grasp_pose_step2.
   constexpr double kMinMarginPx = 20.0;
   for (const auto& spec : {handMarkerSpec(*m), objectMarkerSpec(*m)}) {
     const Pose cMx = wMc.inverse() * w.siteWorldPose(requireId(*m, mjOBJ_SITE, spec.site));
@@ -150,7 +150,7 @@ TEST(MotorLoops, HoldStillAtStartPoseForTenSeconds) {
   MotorLoops motors(w.robot(), MotorLoopParams{});
   motors.startHolding(w.model(), w.data());
   Encoders enc(18, {}, Rng(1));
-  // Issue 4: no joint drifts more than 1e-3 rad in 10 s at zero command.
+  // The motor loops hold still: no joint drifts more than 1e-3 rad in 10 s at zero command.
   constexpr double kMaxDrift = 1e-3;
   double worst = 0;
   for (int k = 0; k < 10000; ++k) {

@@ -12,7 +12,7 @@
 // are made only by the encoders, observations only by perception.
 //
 // This header includes only Eigen and reemvs's core and control-parameter
-// headers (no MuJoCo, no OpenCV: tested by ControllerHeader.IncludesOnlyEigenAndReemvs),
+// headers (no MuJoCo, no OpenCV: tested by api.plugin_headers),
 // so that a plugin of your own compiles against it alone; a controller that
 // wants the robot's kinematics includes sim/kinematic_model.hpp too.
 #include <functional>

@@ -27,8 +27,10 @@
 namespace reemvs {
 
 // Raised whenever Controller, ControlInput, ControlOutput, TraceColumns,
-// ControlParams or ControllerPluginInfo change: a plugin built with another
-// value is refused.
+// ControlParams (with the task and robust parameter structs it holds), the
+// observation types or ControllerPluginInfo change: a plugin built with
+// another value is refused.  Between releases the version check (kVersion)
+// refuses any other build.
 inline constexpr int kControllerPluginAbi = 2;
 
 // What a plugin's entry point returns.

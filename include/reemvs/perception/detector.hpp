@@ -17,7 +17,7 @@
 
 #include "reemvs/core/camera_intrinsics.hpp"
 #include "reemvs/core/observations.hpp"
-#include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/perception/markers.hpp"
 
 namespace reemvs {
 

@@ -18,7 +18,7 @@
 //
 // To add an effect: its kernel (a file of its own), its config field and
 // schema line in ImageEffectsConfig below, and its place in the list that
-// composeImageChain (image_chain.cpp) builds.
+// the ImageChain constructor (image_chain.cpp) builds.
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>

@@ -19,6 +19,38 @@ std::string traceCsv(const RunResult& r, const Scenario& s);
 std::string traceCsvHeader(const std::vector<std::string>& extra_columns = {});
 std::string traceCsvRow(const TraceRow& row);
 
+// The values of one trace row in trace.csv's column order (traceCsvHeader),
+// the one definition of that order: v.number(x) for a number, v.text(s) for
+// a marker status, v.optional(x) for a controller's own column (NaN: not set).  trace.csv and the Python package's arrays both walk it.
+template <class V>
+void visitTraceRow(const TraceRow& row, V& v) {
+  v.number(row.t);
+  for (int i = 0; i < 6; ++i) v.number(row.e[i]);
+  v.number(row.e.norm());
+  v.number(row.gaze_e.x());
+  v.number(row.gaze_e.y());
+  v.number(row.gaze_e_px.x());
+  v.number(row.gaze_e_px.y());
+  for (int j = 0; j < row.q_true.size(); ++j) {
+    v.number(row.q_true[j]);
+    v.number(row.q_meas[j]);
+    v.number(row.qdot_cmd[j]);
+  }
+  v.number(row.blend);
+  for (int j = 0; j < row.jla.size(); ++j) v.number(row.jla[j]);
+  v.number(row.hand_scale);
+  v.number(row.gaze_scale);
+  v.text(toString(row.hand_status));
+  v.text(toString(row.object_status));
+  v.number(row.true_err_t);
+  v.number(row.true_err_r);
+  v.number(row.belief_offset_t);
+  v.number(row.hand_margin_px);
+  v.number(row.object_margin_px);
+  v.number(row.both_visible ? 1.0 : 0.0);
+  for (const double x : row.extra) v.optional(x);
+}
+
 // trace.csv written as the run goes: rows to trace.csv.part, flushed at least
 // every `flush_every_s` of simulated time, renamed to trace.csv by close().
 // What a run cut short by a signal recorded is on disk.

@@ -21,9 +21,11 @@ class Recorder {
   // goal oMm* and the image size, to score and describe each cycle; the
   // nominal model, for the calibration error (where the robot believes its
   // hand marker is, whatever the controller).
-  // extra_columns: the controller's own (Controller::columns()).
-  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal,
-           std::vector<std::string> extra_columns = {});
+  Recorder(int hand_site, int object_site, const Pose& oMmstar, int width, int height, ModelPtr nominal);
+  // The controller's own columns (Controller::columns()), before the first
+  // row.  Throws InputError (key "columns") for a name that is not letters,
+  // digits and '_', that is already a column, or a well-known name (controller.hpp).
+  void setExtraColumns(std::vector<std::string> names);
 
   // The row of one cycle: what the controllers had and did, and the truth.
   TraceRow row(const ControlInput& in, const ControlOutput& out, const VecX& q_true, const World& truth);

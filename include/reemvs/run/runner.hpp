@@ -7,6 +7,7 @@
 // readings, observations and the nominal kinematic model.
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -74,8 +75,49 @@ struct RunOptions {
 
 // A controller's parameters from the scenario: its controller sections, the
 // goal, the camera's name and `believed` intrinsics (HeadCamera's, with the
-// scenario's calibration error), the hand frames of the model's marker layout.
-ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed);
+// scenario's calibration error), the hand-marker frame of the model's marker
+// layout (marker_layout.hpp) in the nominal model `m`.
+ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed, const mjModel& m);
+
+// The closed loop one control cycle at a time, for a caller that owns the
+// controller's side (a Python session, a bridge to another middleware, a
+// learning loop): runScenario is this with a Controller, so the same inputs
+// and commands give the same trace byte for byte.
+//
+//   Session session(model, s);
+//   ControlInput in;
+//   while (session.next(in)) session.apply(myLaw(in, session.params()));
+//   RunResult r = session.finish();
+class Session {
+ public:
+  // The rig of s on `model` (compiled and checked against s), the world at
+  // its start.  opt.controller is not used: the caller is the controller.
+  Session(const ModelPtr& model, const Scenario& s, const RunOptions& opt = {});
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  // What a controller of this run is given (the believed intrinsics, ...).
+  const ControlParams& params() const;
+  // The controller's own trace columns, before the first next().
+  void setExtraColumns(std::vector<std::string> names);
+  // Steps the world to the next control cycle and gives its input; false
+  // once the run has ended (converged, lost, a fault, the duration, a signal).
+  bool next(ControlInput& in);
+  // The output for the cycle next() gave: checked (a fault or a command
+  // that is not finite or not one per joint ends the run, the robot
+  // stopped), recorded, the stop rules applied, sent to the motors; the
+  // world then steps on.
+  void apply(const ControlOutput& out);
+  bool ended() const;
+  // The newest head-camera image made in the loop (HeadCamera::lastImage), or null.
+  const cv::Mat* lastImage() const;
+  // Ends the run (status timeout when cut short before its end) and gives its result; once.
+  RunResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Runs s on `model`, compiled from s.modelPath() and checked against s
 // (checkScenarioAgainstModel) by the caller: a sweep or a benchmark compiles
