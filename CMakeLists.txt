@@ -99,6 +99,10 @@ target_compile_options(reemvs_make_markers PRIVATE ${REEMVS_WARNINGS})
 target_link_libraries(reemvs_make_markers PRIVATE reemvs_lib)
 target_include_directories(reemvs_make_markers PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated_build")
 
+# --- The Python package (python/): import reemvs -------------------------
+set_target_properties(reemvs_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_subdirectory(python)
+
 # --- Install: cmake --install build --prefix P --------------------------------
 #   P/bin/reemvs; P/share/reemvs/{models,scenarios,tools/plot_*.py} (found by
 #   the binary relative to itself, core/data_dir.hpp); P/include/reemvs;

@@ -109,6 +109,22 @@ add_test(NAME api.plugin_headers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(api.plugin_headers PROPERTIES LABELS unit TIMEOUT 300)
 
+# The Python package (python/): pytest over the bindings, and each example
+# of examples/python run as a user would.
+add_library(test_plain_pbvs MODULE ${CMAKE_CURRENT_SOURCE_DIR}/consumer/plain_pbvs_plugin.cpp)
+target_link_libraries(test_plain_pbvs PRIVATE reemvs_plugin)
+set(REEMVS_PYTHON_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "REEMVS_DATA_DIR=${CMAKE_SOURCE_DIR}"
+    "REEMVS_TEST_PLAIN_PBVS=$<TARGET_FILE:test_plain_pbvs>")
+add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(python.pytest PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT "${REEMVS_PYTHON_ENV}")
+foreach(example plain_pbvs opencv_detector)
+  add_test(NAME python.example_${example} COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/examples/python/${example}.py)
+  set_tests_properties(python.example_${example} PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${REEMVS_PYTHON_ENV}")
+endforeach()
+add_test(NAME python.example_sweep_compare
+         COMMAND bash -c "d=$(mktemp -d) && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/examples/python/sweep_compare.py $d/c && test -s $d/c/compare.png; rc=$?; rm -rf $d; exit $rc")
+set_tests_properties(python.example_sweep_compare PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${REEMVS_PYTHON_ENV}")
+
 # Every subcommand's --help names each option with its default; check takes --set as run does.
 add_test(NAME cli.help_complete COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_help.py $<TARGET_FILE:reemvs>)
 set_tests_properties(cli.help_complete PROPERTIES LABELS unit)

@@ -417,15 +417,28 @@ bool Session::next(ControlInput& in) {
     const long k = m.k;
     const double t = static_cast<double>(k) * m.dt;
     // --- camera and perception: frame k's image now, its observations after the latency
-    if (rig.camera.wantsImage(k)) {
-      world.syncPositions();  // the image is of the current joint positions
-      const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, m.res.stages);
-      if (rig.video && cap) rig.filmFrame(*cap, t, m.res.trace, m.res.stages);
-    }
-    if (auto a = rig.camera.arrived(k, m.res.stages)) {
-      m.latest = a->observations;
-      rig.events.apply(m.latest, a->stamp);
-      m.have_new = true;
+    try {
+      if (rig.camera.wantsImage(k)) {
+        world.syncPositions();  // the image is of the current joint positions
+        const HeadCamera::Capture* cap = rig.camera.capture(k, t, world, m.res.stages);
+        if (rig.video && cap) rig.filmFrame(*cap, t, m.res.trace, m.res.stages);
+      }
+      if (auto a = rig.camera.arrived(k, m.res.stages)) {
+        m.latest = a->observations;
+        rig.events.apply(m.latest, a->stamp);
+        m.have_new = true;
+      }
+    } catch (const OutputError&) {
+      throw;  // the video could not be written: the run directory's business (exit 3), not the robot's
+    } catch (const std::filesystem::filesystem_error&) {
+      throw;
+    } catch (const std::exception& e) {
+      // A detector that throws (a user's) stops the robot like a fault: no command is sent after it.
+      m.res.status = RunStatus::Fault;
+      m.res.message = std::string("perception failed: ") + e.what();
+      m.qdot_cmd.setZero();
+      m.ended = true;
+      return false;
     }
     // --- encoders (every step: the motor loops read them)
     world.robot().jointPositions(world.data(), m.q_true);
