@@ -6,7 +6,7 @@
 # LeakSanitizer on any leak except those inside Mesa's OSMesa / llvmpipe
 # (tools/lsan.supp: the GL driver's own per-process state, no reemvs frame).
 # tools/test.sh runs this in CI (CI=true) or with REEMVS_SANITIZERS=1.  Every
-# test but installing, packaging and the trace hashes (below).
+# test but installing, packaging, the trace hashes and Python (below).
 set -euo pipefail
 REEMVS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$REEMVS_ROOT/tools/deps.sh"
@@ -24,5 +24,7 @@ cd "$B"
 # sanitized static library needs the sanitizer's runtime on its own link line,
 # which the exported target does not carry (they run in the plain pass); and
 # the trace hashes, which are a Release build's (another optimisation may
-# round otherwise).
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.trace_hashes' "$@"
+# round otherwise); and the Python package's tests: a sanitized extension
+# module loads only into a python3 started with the sanitizer's runtime
+# preloaded, which would then report the interpreter's own allocations.
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.trace_hashes|python\.' "$@"

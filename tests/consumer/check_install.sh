@@ -47,6 +47,22 @@ if [[ "$WHAT" == install ]]; then
   done
   [[ ! -e "$T/elsewhere/run/INCOMPLETE" ]] || fail "installed run left INCOMPLETE"
   grep -q "model: $P/share/reemvs/models/scene_pregrasp.xml" "$T/elsewhere/run/scenario.resolved.yaml" || fail "model not from the prefix"
+  # The Python package from the prefix: found there, its data from the prefix, no path into the trees.
+  PYDIR="$P/lib/python3/dist-packages"
+  [[ -f "$PYDIR/reemvs/__init__.py" ]] || fail "the Python package is not installed: $(ls -R "$P/lib" | head)"
+  if grep -aq -e "$SRC/" -e "$BUILD/" "$PYDIR"/reemvs/_reemvs*.so; then fail "the Python module holds a path into $SRC or $BUILD"; fi
+  ( cd "$T/elsewhere" && env -u REEMVS_DATA_DIR PYTHONPATH="$PYDIR" /usr/bin/python3 - "$P" > python.log 2>&1 <<'PY' ) \
+    || fail "import reemvs from the prefix: $(cat "$T/elsewhere/python.log")"
+import os, sys
+import reemvs
+prefix = os.path.realpath(sys.argv[1])
+assert os.path.realpath(reemvs.__file__).startswith(prefix), reemvs.__file__
+assert os.path.realpath(os.environ["REEMVS_DATA_DIR"]).startswith(prefix), os.environ["REEMVS_DATA_DIR"]
+r = reemvs.run(reemvs.data_path("scenarios/pregrasp.yaml"), perception="ideal", duration=1)
+assert r.status == "timeout" and len(r.trace["time"]) > 20, r
+print(f"python: installed reemvs {reemvs.__version__} ran {len(r.trace['time'])} cycles, data from {os.environ['REEMVS_DATA_DIR']}")
+PY
+  cat "$T/elsewhere/python.log"
   # A program of the user's, with its own controller.
   cmake -S "$SRC/tests/consumer" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release > "$T/consumer.log"
   cmake --build "$T/consumer" -j 2 >> "$T/consumer.log" 2>&1 || fail "consumer build: $(tail -20 "$T/consumer.log")"
@@ -115,7 +131,7 @@ else
   dpkg-deb -c "$deb" > "$T/files"
   for f in ./usr/bin/reemvs ./usr/share/reemvs/models/scene_pregrasp.xml ./usr/share/reemvs/scenarios/pregrasp.yaml \
            ./usr/share/reemvs/tools/plot_run.py ./usr/include/reemvs/run/runner.hpp ./usr/lib/libreemvs.a \
-           ./usr/lib/cmake/reemvs/reemvsConfig.cmake; do
+           ./usr/lib/cmake/reemvs/reemvsConfig.cmake ./usr/lib/python3/dist-packages/reemvs/__init__.py; do
     grep -q " $f\$" "$T/files" || fail "$f not in the package"
   done
   depends="$(dpkg-deb -f "$deb" Depends)"
