@@ -252,7 +252,7 @@ class Session:
             sess.step(reemvs.ControlOutput(my_law(inp)))
         result = sess.finish()
 
-    observe(image=False) gives the next cycle's input (what a controller
+    reset() starts again from the scenario's start; observe(image=False) gives the next cycle's input (what a controller
     gets; with image=True also .image, the newest head-camera frame or None);
     step(output) applies a ControlOutput (or an array of joint velocities) and
     steps the world on; False once the run has ended.  The same commands give
@@ -260,7 +260,12 @@ class Session:
 
     def __init__(self, scenario, perception=None, set=None, duration=None, seed=None, detector=None):
         self._s = _scenario(scenario, set, perception, duration, seed)
-        self._impl = _reemvs.Session(self._s, detector)
+        self._detector = detector
+        self.reset()
+
+    def reset(self):
+        """Back to the scenario's start: a fresh world, the same seeds (the same commands give the same trace)."""
+        self._impl = _reemvs.Session(self._s, self._detector)
         self.params = self._impl.params()
         self.kinematics = self._impl.kinematics()
 

@@ -92,6 +92,12 @@ def test_a_session_reproduces_run_byte_for_byte():
         sess.step(stepped_law.step(inp))
     stepped = sess.finish()
     assert stepped.status == ran.status
+    sess.reset()  # the start again, the same seeds: the same law gives the same trace
+    law_again = PlainPbvs()
+    law_again.setup(sess.params, sess.kinematics)
+    while (inp := sess.observe()) is not None:
+        sess.step(law_again.step(inp))
+    assert np.array_equal(sess.finish().trace["e_norm"], stepped.trace["e_norm"])
     for name, a in ran.trace.items():
         if name == "plain_peak_qdot":
             continue  # the session's controller declared no columns
