@@ -189,7 +189,7 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy, python3-yaml")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libmujoco-dev, libqhull-dev, libeigen3-dev, libopencv-dev, libopencv-contrib-dev, libyaml-cpp-dev, nlohmann-json3-dev, libosmesa6-dev, libavformat-dev, libavcodec-dev, libavutil-dev, parallel, slurm-client")
 include(CPack)
 

@@ -109,6 +109,12 @@ add_test(NAME api.plugin_headers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(api.plugin_headers PROPERTIES LABELS unit TIMEOUT 300)
 
+# The run's plots draw what happened: the scenario's JLA zone, a colour per
+# joint, gaps where no error was measured.
+add_test(NAME cli.plots_honest
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_plots.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.plots_honest PROPERTIES LABELS unit TIMEOUT 300)
+
 # The Python package (python/): pytest over the bindings, and each example
 # of examples/python run as a user would.
 add_library(test_plain_pbvs MODULE ${CMAKE_CURRENT_SOURCE_DIR}/consumer/plain_pbvs_plugin.cpp)

@@ -16,6 +16,7 @@ REEMVS_PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy   # plots
+  python3-yaml                        # the plots read scenario.resolved.yaml
   python3-dev pybind11-dev python3-pytest python3-opencv  # the Python package (python/), its tests and examples
   ffmpeg                              # ffprobe for the video test
   parallel                            # GNU parallel: the campaign test runs jobs.txt with it
