@@ -97,26 +97,68 @@ def main():
     save(fig, out / "time_to_converge.png", 110)
     plt.close(fig)
 
+    per_factor(summary, name, out / "per_factor.png")
+
+
+# A bin with fewer finished runs than this is greyed: its 95 % Wilson interval
+# is wider than +-0.3 whatever its rate (at n = 10 and a rate of 0.5 it spans
+# 0.24-0.76), too wide to compare bins by.
+MIN_RUNS_PER_BIN = 10
+
+# Units of the campaign's factors, by suffix (the scenario's and the derived
+# factors' naming: scenarios/campaigns/README.md).
+UNITS = (("_deg", "deg"), ("_rad", "rad"), ("_m", "m"), ("_s", "s"), ("_hz", "Hz"), ("_dn", "DN"), ("_px", "px"))
+
+
+def factor_label(key):
+    for suffix, unit in UNITS:
+        if key.endswith(suffix):
+            return f"{key} ({unit})"
+    return key
+
+
+def per_factor(summary, name, path):
+    """Success rate per factor bin: each bar labelled successes / runs; an empty
+    bin drawn as such (hatched, 0/0), never as a rate of 0; bins with fewer than
+    MIN_RUNS_PER_BIN runs greyed.  Returns what was drawn, for tests."""
     factors = summary.get("per_factor", {})
     n = max(1, len(factors))
-    cols = 3
-    fig, axes = plt.subplots(math.ceil(n / cols), cols, figsize=(12, 3 * math.ceil(n / cols)), squeeze=False)
+    cols = min(3, n)
+    rows_ = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows_, cols, figsize=(max(7.5, 4.2 * cols), 3.2 * rows_ + 1.0), squeeze=False)
+    drawn = {}
     for ax, (k, bins) in zip(axes.flat, factors.items()):
-        labels = [b["value"] if "value" in b else f"{b['lo']:.3g}..{b['hi']:.3g}" for b in bins]
-        rate = [b["rate"] for b in bins]
-        lo = [max(0.0, b["rate"] - b["wilson95"][0]) for b in bins]
-        hi = [max(0.0, b["wilson95"][1] - b["rate"]) for b in bins]
-        ax.bar(range(len(bins)), rate, yerr=[lo, hi], color="tab:green", capsize=3)
+        labels = [str(b["value"]) if "value" in b else f"{b['lo']:.3g}..{b['hi']:.3g}" for b in bins]
+        kinds = []
+        for i, b in enumerate(bins):
+            runs = b.get("runs", 0)
+            if runs == 0:
+                ax.bar(i, 1.0, color="none", edgecolor="0.6", hatch="//", lw=0.8)
+                ax.text(i, 0.5, "no runs", ha="center", va="center", fontsize=7, color="0.4", rotation=90)
+                kinds.append("empty")
+                continue
+            few = runs < MIN_RUNS_PER_BIN
+            lo = max(0.0, b["rate"] - b["wilson95"][0])
+            hi = max(0.0, b["wilson95"][1] - b["rate"])
+            ax.bar(i, b["rate"], yerr=[[lo], [hi]], color="0.75" if few else "tab:green", capsize=3)
+            ax.text(i, min(1.0, b["wilson95"][1]) + 0.02, f"{b['successes']}/{runs}", ha="center", fontsize=7)
+            kinds.append("few" if few else "ok")
         ax.set_xticks(range(len(bins)))
         ax.set_xticklabels(labels, rotation=30, fontsize=7)
-        ax.set_ylim(0, 1.05)
-        ax.set_title(k, fontsize=9)
+        ax.set_ylim(0, 1.12)
+        ax.set_ylabel("success rate", fontsize=8)
+        ax.set_xlabel(factor_label(k), fontsize=8)
+        drawn[k] = kinds
     for ax in list(axes.flat)[len(factors):]:
         ax.axis("off")
-    fig.suptitle(f"{name}: success rate per factor bin (95 % Wilson intervals)")
-    fig.tight_layout()
-    save(fig, out / "per_factor.png", 100)
+    finished = summary.get("finished", 0)
+    note = (f"{finished} finished runs; grey: fewer than {MIN_RUNS_PER_BIN} runs in the bin\n"
+            f"(an interval too wide to compare bins by); hatched: no runs")
+    fig.suptitle(f"{name}: success rate per factor bin (95 % Wilson intervals)\n{note}", fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 0.86))
+    save(fig, path, 100)
     plt.close(fig)
+    return drawn
 
 
 if __name__ == "__main__":

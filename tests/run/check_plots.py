@@ -43,3 +43,19 @@ with tempfile.TemporaryDirectory() as tmp:
         assert os.path.getsize(os.path.join(run, "plots", p)) > 10000, p
     print(f"plots: rho {drawn['jla']['rho']} on {len(drawn['jla']['joints'])} joints, {len(colours)} colours, "
           f"{drawn['unmeasured_cycles']} unmeasured cycles drawn as gaps")
+
+# tools/plot_campaign.py's per-factor bins: an empty bin drawn as empty (never
+# as a rate of 0 of n), a bin with too few runs greyed, the others as rates.
+import plot_campaign  # noqa: E402
+
+bins = [{"lo": 0, "hi": 1, "runs": 0, "successes": 0, "rate": 0.0, "wilson95": [0.0, 1.0]},
+        {"lo": 1, "hi": 2, "runs": 3, "successes": 1, "rate": 1 / 3, "wilson95": [0.06, 0.79]},
+        {"lo": 2, "hi": 3, "runs": 12, "successes": 9, "rate": 0.75, "wilson95": [0.47, 0.91]}]
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "per_factor.png")
+    kinds = plot_campaign.per_factor({"per_factor": {"can_yaw_deg": bins}, "finished": 15}, "synthetic",
+                                     plot_campaign.pathlib.Path(path))
+    assert kinds == {"can_yaw_deg": ["empty", "few", "ok"]}, kinds
+    assert os.path.getsize(path) > 10000
+    assert plot_campaign.factor_label("can_yaw_deg") == "can_yaw_deg (deg)"
+print("plots: per-factor bins empty / few / ok drawn apart, factor units labelled")
