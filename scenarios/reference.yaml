@@ -5,7 +5,7 @@
 # (_deg, _hz, _px).  Unknown keys, wrong types, out-of-range values and unknown
 # joint names are errors (file, key path and line; exit code 2).
 name: reference                    # default: the file name without .yaml; one directory name: letters, digits, _ - . (<= 100)
-model: ../models/scene_pregrasp.xml  # MJCF scene, relative to this file
+model: ../models/scene_pregrasp.xml  # MJCF scene, relative to this file; left out, the data directory's scene is used when this one is not there
 timestep_s: 0.001                  # physics and motor-loop period, 1e-5 <= dt <= 0.01 s
 seed: 1                            # every random source derives from it (integer 0..2^64-1)
 
@@ -33,10 +33,10 @@ initial_q:
   arm_left_7: 0
 
 object:                            # the can (mocap body "object"); its frame is the lid centre, z up
-  position: [0.38, -0.05, 1.08]    # m, in the world (robot base) frame, |x_i| <= 10
+  position: [0.38, -0.05, 1.08]    # m, world (robot base) frame: x forward, y to the robot's left, z up; |x_i| <= 10
   yaw_deg: 35                      # rotation about the vertical, |yaw| <= 3600; the marker's axes turn with it
 
-goal:                              # oMm*: the hand marker's goal pose in the object marker frame (2013)
+goal:                              # oMm*: the hand marker's goal pose in the object marker frame (2013): it turns with the can
   translation: [0.133628108411115, -0.0664458944781502, 0.0383148987995896]   # m, |x_i| <= 2
   quaternion_xyzw: [-0.655569879633558, 0.0111028802485602, 0.0444558360360455, 0.7537430182826]  # |q_i| <= 10, normalised
 
@@ -84,7 +84,7 @@ perception:
     translation_noise_std: 0       # 0..1 m, per axis
     rotation_noise_std: 0          # 0..1 rad, per axis of a rotation vector
     dropout_probability: 0         # 0..1, per marker and image
-    occlusion: true                # scene geometry in front of a marker hides it (rays to 9 points of it)
+    occlusion: true                # scene geometry in front of a marker hides it (rays to 25 points of it: centre, corners, border modules)
     max_incidence_deg: 78          # 0 < deg <= 90; seen further from its normal: missing (ArUco's limit on the rig)
     min_width_px: 12               # 0..1000 px; foreshortened width below this: missing (ArUco's limit on the rig)
     missed_bands: []               # where ArUco misses a marker in this scene although the rules above pass it:

@@ -109,6 +109,11 @@ add_test(NAME api.plugin_headers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(api.plugin_headers PROPERTIES LABELS unit TIMEOUT 300)
 
+# The run says what it runs and how it ended.
+add_test(NAME cli.run_header
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_header.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.run_header PROPERTIES LABELS unit TIMEOUT 300)
+
 # The run's plots draw what happened: the scenario's JLA zone, a colour per
 # joint, gaps where no error was measured.
 add_test(NAME cli.plots_honest

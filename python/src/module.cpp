@@ -380,7 +380,7 @@ py::dict resultToPython(const RunResult& r, const Scenario& s, const std::string
 class PySession {
  public:
   PySession(const Scenario& s, const py::object& detector) : s_(s) {
-    model_ = loadModel(s.modelPath());
+    model_ = loadScenarioModel(s);
     checkScenarioAgainstModel(s, *model_);
     RunOptions opt;
     std::string name;
@@ -463,7 +463,7 @@ PYBIND11_MODULE(_reemvs, m) {
     return loadScenario(path, overrides);
   });
   m.def("check", [](const Scenario& s) {
-    checkScenarioAgainstModel(s, *loadModel(s.modelPath()));
+    checkScenarioAgainstModel(s, *loadScenarioModel(s));
   });
 
   py::class_<PyKinematics, std::shared_ptr<PyKinematics>>(m, "Kinematics")
@@ -487,7 +487,7 @@ PYBIND11_MODULE(_reemvs, m) {
 
   m.def("run", [](const Scenario& s, const py::object& controller, const py::object& detector, const std::string& out,
                   bool video, bool plots) {
-    const ModelPtr model = loadModel(s.modelPath());
+    const ModelPtr model = loadScenarioModel(s);
     checkScenarioAgainstModel(s, *model, video);
     std::string cname = "built-in", dname = "aruco";
     if (out.empty()) {

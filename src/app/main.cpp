@@ -72,7 +72,7 @@ int runCommand(RunArgs a) {
   const reemvs::Scenario s = reemvs::loadScenario(a.file, a.sets);
   if (a.out.empty()) a.out = "runs/" + s.name;
   // Compiled and checked once, before anything is written.
-  const reemvs::ModelPtr model = reemvs::loadModel(s.modelPath());
+  const reemvs::ModelPtr model = reemvs::loadScenarioModel(s);
   reemvs::checkScenarioAgainstModel(s, *model, a.video);
   reemvs::RunDirectoryOptions o;
   if (!a.controller.empty()) {
@@ -129,7 +129,7 @@ struct CheckArgs {
 
 int checkCommand(const CheckArgs& a) {
   const auto s = reemvs::loadScenario(a.file, a.sets);
-  reemvs::checkScenarioAgainstModel(s, *reemvs::loadModel(s.modelPath()));
+  reemvs::checkScenarioAgainstModel(s, *reemvs::loadScenarioModel(s));
   std::cout << a.file << ": ok (" << s.name << ")\n";
   return 0;
 }

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -16,6 +18,69 @@
 namespace reemvs {
 
 namespace {
+
+// Which controller behaviour a scenario runs: the robust default, the
+// paper's (every robust switch off), or the switches that differ.
+std::string behaviour(const Scenario& s) {
+  const RobustParams d{}, paper = paperBehaviour(), &r = s.robust;
+  const auto switches = [](const RobustParams& p) {
+    return std::vector<bool>{p.limit_guard.enabled, p.object_memory, p.hand_memory, p.acquisition};
+  };
+  if (switches(r) == switches(d)) return "robust (the defaults: limit guard, object and hand memory, acquisition)";
+  if (switches(r) == switches(paper)) return "the paper's (2013: every robust switch off)";
+  std::string out = "robust with";
+  const char* names[] = {"limit guard", "object memory", "hand memory", "acquisition"};
+  const auto on = switches(r);
+  for (size_t i = 0; i < on.size(); ++i) out += std::string(i ? ", " : " ") + names[i] + (on[i] ? " on" : " off");
+  return out;
+}
+
+// The camera effects a scenario turns on (camera.*, perception.calibration).
+std::string cameraEffects(const Scenario& s) {
+  const CameraConfig& c = s.camera;
+  std::vector<std::string> on;
+  if (c.effects.distortion.norm() > 0) on.emplace_back("lens distortion");
+  if (c.effects.bayer != BayerPattern::None) on.emplace_back(std::string("Bayer ") + nameOf(c.effects.bayer));
+  if (c.effects.noise.read_std_dn > 0 || c.effects.noise.gain_e_per_dn > 0) on.emplace_back("sensor noise");
+  if (c.effects.noise.jpeg_quality > 0) on.emplace_back("JPEG " + std::to_string(c.effects.noise.jpeg_quality));
+  if (c.effects.auto_exposure_target_dn > 0) on.emplace_back("auto-exposure");
+  if (c.exposure_s > 0) on.emplace_back("motion blur");
+  if (c.latency_s > 0) on.emplace_back("latency " + std::to_string(static_cast<int>(std::lround(1000 * c.latency_s))) + " ms");
+  const CalibrationError& k = s.perception.calibration;
+  if (k.focal_scale != 1 || k.principal_offset_px.norm() > 0 || k.distortion_offset.norm() > 0) on.emplace_back("calibration error");
+  if (c.mount_offset_m.norm() > 0 || c.mount_offset_deg.norm() > 0) on.emplace_back("mounting offset");
+  if (on.empty()) return "none (an ideal pinhole)";
+  std::string out;
+  for (const auto& e : on) out += (out.empty() ? "" : ", ") + e;
+  return out;
+}
+
+// What ran, before it runs: the header of `reemvs run`.
+void printHeader(const Scenario& s, const RunDirectoryOptions& o) {
+  std::printf("reemvs run: scenario %s (%s), model %s\n", s.name.c_str(), s.file.string().c_str(),
+              s.modelPath().lexically_normal().string().c_str());
+  std::printf("  perception %s, detector %s; controller %s, %s\n", toString(s.perception.mode),
+              s.perception.mode == PerceptionMode::Aruco ? o.detector_name.c_str() : "none (ideal perception)",
+              o.controller_name.c_str(), o.controller_name == "built-in" ? behaviour(s).c_str() : "(a plugin)");
+  std::printf("  camera effects: %s; seed %llu, %g s at most\n", cameraEffects(s).c_str(),
+              static_cast<unsigned long long>(s.seed), s.stop.duration_s);
+  std::fflush(stdout);
+}
+
+// The markers' losses, for the last line: "hand lost twice (first at 7.20 s, 1.3 s in all)".
+std::string markerEvents(const nlohmann::json& m) {
+  std::string out;
+  for (const char* k : {"hand", "object"}) {
+    const nlohmann::json& e = m["marker_events"][k];
+    const int n = e["lost_count"].get<int>();
+    if (n == 0) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s%s marker lost %d time%s (first at %.2f s, %.2f s in all)", out.empty() ? "" : "; ",
+                  k, n, n == 1 ? "" : "s", e["first_lost_s"].get<double>(), e["lost_s"].get<double>());
+    out += buf;
+  }
+  return out.empty() ? "no marker lost" : out;
+}
 
 // The run and its files, into a directory already marked INCOMPLETE.
 int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const RunDirectoryOptions& o) {
@@ -36,6 +101,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
   const bool tty = isatty(STDERR_FILENO);
+  if (!o.quiet) printHeader(s, o);
   if (!o.quiet && o.progress) {
     opt.progress = [tty](double t, double T, double en, double rtf) {
       if (tty) {
@@ -66,10 +132,14 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   }
   dir.commit();  // every promised file is complete (an interrupted run's, for the time it ran)
   if (!o.quiet) {
-    std::printf("status %s  true error %.2f mm %.3f deg  vision error %.2f mm  rtf %.2f\n",
-                metrics["status"].get<std::string>().c_str(), 1000 * metrics["final_true_error_t_m"].get<double>(),
+    const nlohmann::json& ttc = metrics["time_to_converge_s"];
+    char when[32] = "";
+    if (ttc.is_number()) std::snprintf(when, sizeof when, " at %.2f s", ttc.get<double>());
+    std::printf("status %s%s  true error %.2f mm %.3f deg  vision error %.2f mm  rtf %.2f\n",
+                metrics["status"].get<std::string>().c_str(), when, 1000 * metrics["final_true_error_t_m"].get<double>(),
                 metrics["final_true_error_r_rad"].get<double>() * 180 / M_PI,
                 1000 * metrics["final_vision_error_t_m"].get<double>(), metrics["real_time_factor"].get<double>());
+    std::printf("%s\n", markerEvents(metrics).c_str());
     if (!r.message.empty()) std::printf("%s\n", r.message.c_str());
     std::printf("outputs in %s\n", dir.path().string().c_str());
   }

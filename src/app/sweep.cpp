@@ -343,7 +343,7 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   for (size_t i = 0; i < draws.size(); ++i) {
     const Scenario s = drawScenario(c, draws[i], opt.sets);
     auto it = models.find(s.modelPath());
-    if (it == models.end()) it = models.emplace(s.modelPath(), loadModel(s.modelPath())).first;
+    if (it == models.end()) it = models.emplace(s.modelPath(), loadScenarioModel(s)).first;
     const bool textures = textures_checked.emplace(s.modelPath(), static_cast<int>(s.perception.hand_markers)).second;
     checkScenarioAgainstModel(s, *it->second, false, textures);
     model_of.push_back(s.modelPath());

@@ -1,5 +1,7 @@
 #include "reemvs/campaign/campaign.hpp"
 
+#include "reemvs/core/data_dir.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -290,12 +292,19 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
       c.name = v.text();
       if (!goodName(c.name)) v.fail("'" + c.name + "' is not one safe directory name (" + name_rule + ")");
     } else if (k == "base") {
-      c.base = std::filesystem::path(v.text());
+      const std::filesystem::path given(v.text());
+      c.base = given;
       if (c.base.is_relative()) c.base = file.parent_path() / c.base;
       c.base = std::filesystem::absolute(c.base).lexically_normal();
       std::error_code ec;
+      // A relative base that is not there (a campaign file copied out of the
+      // tree, base: ../pregrasp.yaml): the shipped scenario of that name.
+      const std::filesystem::path shipped = dataDir() / "scenarios" / given.filename();
+      if (given.is_relative() && !std::filesystem::exists(c.base, ec) && std::filesystem::is_regular_file(shipped, ec))
+        c.base = shipped.lexically_normal();
       if (!std::filesystem::is_regular_file(c.base, ec))
-        v.fail("base scenario not found: " + c.base.string() + (ec ? " (" + ec.message() + ")" : ""));
+        v.fail("base scenario not found: " + c.base.string() + (ec ? " (" + ec.message() + ")" : "") +
+               " (relative to the campaign file; nor is there a shipped scenario " + shipped.string() + ")");
       have_base = true;
     } else if (k == "seed") {
       try {

@@ -173,6 +173,13 @@ struct MetricsAccumulator::Sums {
   int rises = 0, pairs = 0;
   double prev_norm = 0;
   DecayFit norm_fit, comp_fit[6];
+  // Per marker (hand, object): losses (a cycle lost after one that was not),
+  // the first one's time, and the time spent lost.
+  struct Losses {
+    bool was_lost = false;
+    int count = 0;
+    double first = -1, total = 0;
+  } losses[2];
 };
 
 MetricsAccumulator::MetricsAccumulator() : sums_(std::make_unique<Sums>()) {}
@@ -194,6 +201,17 @@ void MetricsAccumulator::add(const TraceRow& row) {
   }
   // JLA's active time: each interval from a row with JLA acting to the next row.
   if (a.prev_jla) a.jla_time += row.t - a.prev_t;
+  const MarkerStatus status[2] = {row.hand_status, row.object_status};
+  for (int k = 0; k < 2; ++k) {
+    Sums::Losses& l = a.losses[k];
+    if (l.was_lost && a.frames > 0) l.total += row.t - a.prev_t;
+    const bool lost = status[k] == MarkerStatus::Lost;
+    if (lost && !l.was_lost) {
+      ++l.count;
+      if (l.first < 0) l.first = row.t;
+    }
+    l.was_lost = lost;
+  }
   a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
   a.prev_t = row.t;
   ++a.frames;
@@ -224,6 +242,12 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["message"] = r.message;
   j["scenario"] = s.name;
   j["perception"] = toString(s.perception.mode);
+  // Each marker's losses (a cycle lost after one that was not), the first's time and the time spent lost.
+  for (int k = 0; k < 2; ++k) {
+    const Sums::Losses& l = a.losses[k];
+    j["marker_events"][k == 0 ? "hand" : "object"] = {
+        {"lost_count", l.count}, {"first_lost_s", l.first >= 0 ? json(l.first) : json(nullptr)}, {"lost_s", l.total}};
+  }
   j["seed"] = s.seed;
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
   j["final_vision_error_t_m"] = a.have_hand ? a.last_hand_et : 0.0;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -66,6 +67,17 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video, 
       throw s.errorAt("model", "plate '" + spec.plate_geom + "' shows " +
                                    (shown < 0 ? std::string("no marker") : "marker " + std::to_string(shown)) +
                                    ", not marker " + std::to_string(spec.id) + " (" + s.modelPath().string() + ")");
+}
+
+ModelPtr loadScenarioModel(const Scenario& s) {
+  try {
+    return loadModel(s.modelPath());
+  } catch (const ModelError& e) {
+    throw s.errorAt("model", std::string(e.what()) + " (resolved from '" + s.model.string() + "'" +
+                                 (s.model.is_absolute() ? std::string() : " next to " + s.file.parent_path().string()) +
+                                 "; set model: to an MJCF file, e.g. " +
+                                 (dataDir() / "models" / "scene_pregrasp.xml").string() + ")");
+  }
 }
 
 ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
@@ -316,7 +328,7 @@ bool endedLost(const std::vector<TraceRow>& trace) {
 }  // namespace
 
 RunResult runScenario(const Scenario& s, const RunOptions& opt) {
-  const ModelPtr model = loadModel(s.modelPath());
+  const ModelPtr model = loadScenarioModel(s);
   checkScenarioAgainstModel(s, *model);
   return runScenario(model, s, opt);
 }

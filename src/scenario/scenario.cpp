@@ -5,12 +5,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
 
+#include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/scenario/yaml_input.hpp"
 
@@ -26,7 +28,14 @@ std::map<std::string, double> initialGraspPoseStep2() {
 
 std::filesystem::path Scenario::modelPath() const {
   if (model.is_absolute()) return model;
-  return (file.empty() ? std::filesystem::current_path() : file.parent_path()) / model;
+  const std::filesystem::path here = (file.empty() ? std::filesystem::current_path() : file.parent_path()) / model;
+  const bool defaulted = model == kDefaultModel && !key_lines.count("model") && !key_overrides.count("model");
+  std::error_code ec;
+  if (defaulted && !std::filesystem::exists(here, ec)) {
+    const std::filesystem::path shipped = dataDir() / "models" / model.filename();
+    if (std::filesystem::exists(shipped, ec)) return shipped;
+  }
+  return here;
 }
 
 Pose Scenario::goal() const {
@@ -439,7 +448,9 @@ class Reader {
     if (!node_ || !node_.IsMap()) return;
     for (auto it = node_.begin(); it != node_.end(); ++it) {
       const std::string k = it->first.as<std::string>();
-      if (!used_.count(k)) fail(keyPath(k), it->first, "unknown key");
+      if (used_.count(k)) continue;
+      const std::string near = nearestName(k, std::vector<std::string>(used_.begin(), used_.end()));
+      fail(keyPath(k), it->first, near.empty() ? "unknown key" : "unknown key (did you mean '" + near + "'?)");
     }
   }
 
@@ -461,11 +472,19 @@ class Reader {
   std::set<std::string> used_;
 };
 
+// The shortest decimal text that reads back as exactly v (0.03, not
+// yaml-cpp's 0.029999999999999999): the resolved YAML is for people too.
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 // --- Writer: the resolved YAML, every key, in schema order.
 class Writer {
  public:
   explicit Writer(YAML::Emitter& y) : y_(y) {}
-  void number(const char* key, double v, const Range&) { y_ << YAML::Key << key << YAML::Value << v; }
+  void number(const char* key, double v, const Range&) { y_ << YAML::Key << key << YAML::Value << shortest(v); }
   void integer(const char* key, int v, const Range&) { y_ << YAML::Key << key << YAML::Value << v; }
   void seed(const char* key, std::uint64_t v) { y_ << YAML::Key << key << YAML::Value << v; }
   void boolean(const char* key, bool v) { y_ << YAML::Key << key << YAML::Value << v; }
@@ -482,7 +501,7 @@ class Writer {
   template <int N>
   void vector(const char* key, const Eigen::Matrix<double, N, 1>& v, const Range&) {
     y_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (int i = 0; i < N; ++i) y_ << v[i];
+    for (int i = 0; i < N; ++i) y_ << shortest(v[i]);
     y_ << YAML::EndSeq;
   }
   void jointMap(const char* key, const std::map<std::string, double>& v, const Range&, bool every_joint) {
@@ -490,10 +509,10 @@ class Writer {
     if (every_joint) {
       for (auto n : kReemJointNames) {
         const auto it = v.find(std::string(n));
-        y_ << YAML::Key << std::string(n) << YAML::Value << (it == v.end() ? 0.0 : it->second);
+        y_ << YAML::Key << std::string(n) << YAML::Value << shortest(it == v.end() ? 0.0 : it->second);
       }
     } else {
-      for (const auto& [k, x] : v) y_ << YAML::Key << k << YAML::Value << x;
+      for (const auto& [k, x] : v) y_ << YAML::Key << k << YAML::Value << shortest(x);
     }
     y_ << YAML::EndMap;
   }

@@ -98,4 +98,28 @@ YAML::Node parseOneDocument(const std::string& text, const std::string& fname) {
   return root;
 }
 
+std::string nearestName(const std::string& name, const std::vector<std::string>& known) {
+  // Levenshtein distance, one row at a time.
+  const auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      size_t diag = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j) {
+        const size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  const size_t limit = std::min(kMaxSuggestionDistance, std::max<size_t>(1, name.size() / 3));
+  std::string best;
+  size_t best_d = limit + 1;
+  for (const std::string& k : known)
+    if (const size_t d = distance(name, k); d < best_d) best_d = d, best = k;
+  return best;
+}
+
 }  // namespace reemvs

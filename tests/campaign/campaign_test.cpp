@@ -2,6 +2,7 @@
 // samples that follow their distributions, derived factors; the report's
 // classification and interval (app/report.hpp).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <set>
@@ -216,4 +217,25 @@ TEST(Campaign, ShippedCampaignsAreValidInEveryDraw) {
     for (const Draw& d : draws) EXPECT_NO_THROW(drawScenario(c, d)) << e.path() << " draw " << d.id;
   }
   EXPECT_GE(files, 2);
+}
+
+// A campaign copied out of the tree keeps naming its base relatively
+// (base: ../pregrasp.yaml): the shipped scenario of that name is used; one
+// that exists nowhere is reported at base with both places looked in.
+TEST(Campaign, ARelativeBaseOutOfTheTreeIsTheShippedScenario) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("reemvs_base_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "mine");
+  const Campaign c = parseCampaign("name: copied\nbase: ../pregrasp.yaml\ndraws: 2\nfactors:\n  object.yaw_deg: {uniform: [0, 10]}\n",
+                                   dir / "mine" / "c.yaml");
+  EXPECT_EQ(c.base.filename(), "pregrasp.yaml");
+  EXPECT_TRUE(std::filesystem::is_regular_file(c.base)) << c.base;
+  EXPECT_NE(c.base.parent_path(), (dir / "mine" / "..").lexically_normal());
+  try {
+    (void)parseCampaign("name: copied\nbase: ../nothing_like_it.yaml\ndraws: 2\n", dir / "mine" / "c.yaml");
+    FAIL() << "a base that exists nowhere was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "base");
+    EXPECT_NE(std::string(e.what()).find("shipped scenario"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <set>
 
 #include "reemvs/core/errors.hpp"
@@ -10,6 +13,7 @@
 #include "reemvs/scenario/scenario.hpp"
 
 using namespace reemvs;
+namespace fs = std::filesystem;
 
 namespace {
 std::filesystem::path fakeFile() { return std::filesystem::path(kSourceDir) / "scenarios" / "test.yaml"; }
@@ -181,4 +185,50 @@ TEST(Scenario, InvalidOverridesNameTheArgument) {
   EXPECT_NE(overrideError({"hand.lambda=0.3", "gaze.feed_forward=arm"}).find("--set gaze.feed_forward=arm"),
             std::string::npos);
   EXPECT_NE(overrideError({"name.x=1"}).find("not a mapping"), std::string::npos);
+}
+
+TEST(Scenario, AnUnknownKeySuggestsTheNearestKnownOne) {
+  const auto error = [](const std::string& yaml) {
+    try {
+      (void)parseScenario(yaml, fs::path(kSourceDir) / "scenarios" / "x.yaml");
+    } catch (const InputError& e) {
+      return std::make_pair(std::string(e.what()), e.line());
+    }
+    return std::make_pair(std::string(), 0);
+  };
+  const auto [typo, line] = error("name: x\nhand:\n  lamda: 0.3\n");
+  EXPECT_NE(typo.find("key 'hand.lamda': unknown key (did you mean 'lambda'?)"), std::string::npos) << typo;
+  EXPECT_EQ(line, 3);
+  const auto [far, far_line] = error("name: x\ncamera:\n  zzzzzzzz: 1\n");
+  EXPECT_NE(far.find("unknown key"), std::string::npos) << far;
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;  // nothing near: no guess
+}
+
+TEST(Scenario, TheResolvedYamlPrintsEachNumberAsItsShortestExactText) {
+  const Scenario s = parseScenario("name: x\nhand:\n  lambda: 0.3\nobject:\n  position: [0.38, -0.05, 1.08]\n",
+                                   fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const std::string y = toYaml(s);
+  EXPECT_NE(y.find("lambda: 0.3\n"), std::string::npos);
+  EXPECT_NE(y.find("position: [0.38, -0.05, 1.08]"), std::string::npos);
+  EXPECT_EQ(y.find("0.29999999999999999"), std::string::npos);
+  // Exact: the text reads back to the same doubles (ResolvedYamlReadsBackToTheSameScenario for every key).
+  EXPECT_EQ(parseScenario(y, s.file).hand.params.gain.lambda, 0.3);
+}
+
+TEST(Scenario, ADefaultModelIsTheDataDirectorysFromAScenarioElsewhere) {
+  const fs::path dir = fs::temp_directory_path() / ("reemvs_model_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const Scenario s = parseScenario("name: elsewhere\n", dir / "mine.yaml");
+  EXPECT_TRUE(fs::exists(s.modelPath())) << s.modelPath();
+  EXPECT_EQ(s.modelPath().filename(), "scene_pregrasp.xml");
+  // A model the scenario names is taken as named: not found is reported at its key, with the path.
+  try {
+    (void)parseScenario("name: elsewhere\nmodel: ../models/scene_pregrasp.xml\n", dir / "mine.yaml");
+    FAIL() << "a named model that does not exist was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "model");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find((dir / "../models/scene_pregrasp.xml").string()), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }

@@ -137,6 +137,11 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt = {});
 // model and the hand-marker choice alone: a sweep decodes them once).
 void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video = false, bool check_textures = true);
 
+// The scenario's model, compiled.  A model that cannot be read or compiled
+// is an InputError at the scenario's `model` key, with the resolved path and
+// how to name another.
+ModelPtr loadScenarioModel(const Scenario& s);
+
 // The true world's model of a run: a copy of the compiled one at the
 // scenario's timestep, with the hand marker set shown in set mode and the
 // head camera moved by camera.mount_offset_m / mount_offset_deg (the robot's

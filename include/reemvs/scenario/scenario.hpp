@@ -102,10 +102,15 @@ struct StopConfig {
 // The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).
 std::map<std::string, double> initialGraspPoseStep2();
 
+inline constexpr const char* kDefaultModel = "../models/scene_pregrasp.xml";
+
 struct Scenario {
   std::filesystem::path file;  // where it was read from (for messages and relative paths)
   std::string name;
-  std::filesystem::path model = "../models/scene_pregrasp.xml";  // relative to the scenario file
+  // Relative to the scenario file.  Left at this default by a scenario outside
+  // the tree it ships in, the data directory's models/ (core/data_dir.hpp,
+  // REEMVS_DATA_DIR) is used instead when the relative one does not exist.
+  std::filesystem::path model = kDefaultModel;
   double timestep_s = 0.001;
   std::map<std::string, double> initial_q = initialGraspPoseStep2();  // rad
   Vec3 object_position{0.38, -0.05, 1.08};  // m, lid centre in the world

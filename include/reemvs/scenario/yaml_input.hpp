@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace reemvs {
 
@@ -27,6 +28,12 @@ inline constexpr size_t kMaxNameLength = 100;
 // A name is one safe path component: letters, digits, '_', '-', '.', not "." or "..".
 bool safeName(const std::string& s);
 bool validUtf8(const std::string& s);
+
+// For "unknown key 'lamda' (did you mean 'lambda'?)": the name of `known`
+// nearest to `name` by edit distance, if it is within a third of the name's
+// length (at least 1, at most kMaxSuggestionDistance edits); empty otherwise.
+inline constexpr size_t kMaxSuggestionDistance = 3;
+std::string nearestName(const std::string& name, const std::vector<std::string>& known);
 
 // CR LF and lone CR turned into LF (YAML 1.2's line breaks: the line numbers
 // of errors then count lines as an editor does).
