@@ -37,7 +37,7 @@ def test_bad_input_names_file_key_and_line(tmp_path):
 def test_a_scenario_resolves_and_checks():
     s = reemvs.load_scenario(PREGRASP, set={"hand.lambda": 0.3, "initial_q": {"arm_right_1": 0.3}}, perception="ideal")
     y = s.resolved_yaml()
-    assert "lambda: 0.29999999999999999" in y and "mode: ideal" in y
+    assert "lambda: 0.3\n" in y and "mode: ideal" in y
     reemvs.check(s)
 
 
