@@ -105,8 +105,16 @@ set_tests_properties(cli.debian_package PROPERTIES LABELS unit TIMEOUT 600)
 
 # The header a controller plugin includes needs only Eigen and reemvs's core
 # and control headers; such a plugin runs in the loop with a column of its own.
+# The plugins are built with the sanitizers when reemvs is: Eigen allocates
+# otherwise under AddressSanitizer (no glibc-aligned malloc), and a vector
+# made in the plugin is freed in the executable.
+set(REEMVS_PLUGIN_TEST_FLAGS "")
+if(REEMVS_SANITIZE)
+  set(REEMVS_PLUGIN_TEST_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME api.plugin_headers
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/check_plugin_headers.sh ${CMAKE_CXX_COMPILER} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} "${REEMVS_PLUGIN_TEST_FLAGS}")
 set_tests_properties(api.plugin_headers PROPERTIES LABELS unit TIMEOUT 300)
 
 # The run says what it runs and how it ended.

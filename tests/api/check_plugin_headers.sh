@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# check_plugin_headers.sh CXX BUILD_DIR SOURCE_DIR
+# check_plugin_headers.sh CXX BUILD_DIR SOURCE_DIR [EXTRA_FLAGS]
 # The header a controller plugin includes (control/controller_plugin.hpp)
 # compiles with only Eigen and reemvs's core and control headers on the
 # include path: the plugin in minimal_controller_plugin.cpp is compiled
@@ -10,14 +10,14 @@
 # core and reemvs's core and perception interface headers, no MuJoCo and no
 # ArUco; it runs in the loop and sees nothing.
 set -euo pipefail
-CXX="$1"; BUILD="$2"; SRC="$3"
+CXX="$1"; BUILD="$2"; SRC="$3"; EXTRA=(${4:-})  # EXTRA: the sanitizers, when reemvs is built with them
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 fail() { echo "check_plugin_headers: $*" >&2; exit 1; }
 mkdir -p "$T/include/reemvs"
 cp -r "$SRC/include/reemvs/core" "$SRC/include/reemvs/control" "$T/include/reemvs/"
 cp "$BUILD/generated/reemvs/core/version.hpp" "$T/include/reemvs/core/"
-"$CXX" -std=c++20 -O1 -fPIC -shared -H -isystem /usr/include/eigen3 -I "$T/include" \
+"$CXX" -std=c++20 -O1 -fPIC -shared -H "${EXTRA[@]}" -isystem /usr/include/eigen3 -I "$T/include" \
   "$SRC/tests/api/minimal_controller_plugin.cpp" -o "$T/libhold_still.so" 2> "$T/headers.txt" \
   || fail "the plugin does not compile with only Eigen and reemvs's core and control headers: $(grep -v '^\.' "$T/headers.txt" | head -20)"
 if grep -E '^\.+ .*(mujoco|opencv|yaml-cpp|nlohmann)' "$T/headers.txt"; then
@@ -41,7 +41,7 @@ PY
 mkdir -p "$T/dinclude/reemvs/perception"
 cp -r "$T/include/reemvs/core" "$T/dinclude/reemvs/"
 for h in detector.hpp detector_plugin.hpp markers.hpp; do cp "$SRC/include/reemvs/perception/$h" "$T/dinclude/reemvs/perception/"; done
-"$CXX" -std=c++20 -O1 -fPIC -shared -H -isystem /usr/include/eigen3 -isystem /usr/include/opencv4 -I "$T/dinclude" \
+"$CXX" -std=c++20 -O1 -fPIC -shared -H "${EXTRA[@]}" -isystem /usr/include/eigen3 -isystem /usr/include/opencv4 -I "$T/dinclude" \
   "$SRC/tests/api/minimal_detector_plugin.cpp" -o "$T/libblind.so" 2> "$T/dheaders.txt" \
   || fail "the detector plugin does not compile with only Eigen, OpenCV core and reemvs's interface headers: $(grep -v '^\.' "$T/dheaders.txt" | head -20)"
 if grep -E '^\.+ .*(mujoco|aruco|yaml-cpp|nlohmann)' "$T/dheaders.txt"; then

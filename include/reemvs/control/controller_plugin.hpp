@@ -20,7 +20,9 @@
 // reemvs executable exports it, and the plugin's calls into it
 // (KinematicModel, the task laws) resolve there.  A plugin built against
 // another reemvs version or plugin ABI is refused with a message saying
-// which (exit 2), as is a file that is not one.
+// which (exit 2), as is a file that is not one.  Build it with the flags
+// that change Eigen's allocation as reemvs was built (-march, the
+// sanitizers): vectors cross between the plugin and the executable.
 #include "reemvs/control/controller.hpp"
 #include "reemvs/core/version.hpp"
 
