@@ -70,12 +70,25 @@ def measured(rows):
     return [float(r["e_norm"]) != 0.0 for r in rows]
 
 
+def spans(t, values):
+    """(start, end, value) of each run of equal consecutive values, a cycle lasting to
+    the next one's time (the last as long as the one before it): one patch per run,
+    not per cycle, so that a long run's plot stays cheap."""
+    out = []
+    for i, v in enumerate(values):
+        end = t[i + 1] if i + 1 < len(t) else t[i] + (t[i] - t[i - 1] if i else 0.04)
+        if out and out[-1][2] == v:
+            out[-1][1] = end
+        else:
+            out.append([t[i], end, v])
+    return out
+
+
 def status_bands(ax, t, rows):
     """Two bands under an error plot: the hand and the object marker's status per cycle."""
     for y, key in ((1, "hand_marker"), (0, "object_marker")):
-        for i in range(len(t)):
-            t1 = t[i + 1] if i + 1 < len(t) else t[i] + (t[i] - t[i - 1] if i else 0.04)
-            ax.axvspan(t[i], t1, ymin=y / 2 + 0.05, ymax=y / 2 + 0.45, color=STATUS_COLOURS.get(rows[i][key], "k"), lw=0)
+        for t0, t1, status in spans(t, [r[key] for r in rows]):
+            ax.axvspan(t0, t1, ymin=y / 2 + 0.05, ymax=y / 2 + 0.45, color=STATUS_COLOURS.get(status, "k"), lw=0)
     ax.set_yticks([0.25, 0.75])
     ax.set_yticklabels(["object", "hand"], fontsize=8)
     ax.set_ylim(0, 1)
@@ -179,9 +192,9 @@ def main(run_dir):
     a.axhspan(0.0, rho, color="orange", alpha=0.15, label=f"JLA zone (hand.jla.rho = {rho:g})")
     a.axhspan(1.0 - rho, 1.0, color="orange", alpha=0.15)
     active = [max(float(r[f"jla_{j}"]) for j in joints) > 0 for r in rows]
-    for i in range(len(t) - 1):
-        if active[i]:
-            a.axvspan(t[i], t[i + 1], color="0.5", alpha=0.12, lw=0)
+    for t0, t1, on in spans(t, active[:-1] + [False]):  # each cycle to the next; the last cycle not shaded
+        if on:
+            a.axvspan(t0, t1, color="0.5", alpha=0.12, lw=0)
     a.set_title(f"{title}: joint positions in their ranges (true); grey: JLA acting", fontsize=10)
     a.set_ylabel("(q - q_min) / (q_max - q_min)")
     z.set_title("joints JLA does not act on (the neck: its limit guard only)", fontsize=9)

@@ -56,7 +56,9 @@ JointSet jointSetOf(const std::vector<int>& indices) {
 
 // An object with attributes (types.SimpleNamespace) from keyword values.
 py::object ns(const py::dict& d) {
-  static py::object make = py::module_::import("types").attr("SimpleNamespace");
+  // Kept for the process's life, never released: a static py::object would be
+  // destroyed after the interpreter has finalised.
+  static const py::handle make = py::object(py::module_::import("types").attr("SimpleNamespace")).release();
   return make(**d);
 }
 Mat4 toMatrix(const Pose& p) { return p.matrix(); }
@@ -310,57 +312,50 @@ void chooseDetector(const py::object& d, DetectorFactory& f, std::string& name) 
   name = "python:" + py::str(d.get_type().attr("__name__")).cast<std::string>();
 }
 
-// The trace as columns: name -> numpy array (numbers) or list of str (marker status).
+// The trace as columns, in visitTraceRow's order: a number column's values,
+// or a text column's (the marker statuses).
 struct ColumnCollector {
-  std::vector<std::vector<double>>* numbers;
-  std::vector<std::vector<std::string>>* texts;
-  std::vector<int>* kinds;  // per column: 0 number, 1 text (filled on the first row)
-  size_t col = 0, n_number = 0, n_text = 0;
-  bool first;
-  void number(double x) { put(x, 0); }
-  void optional(double x) { put(x, 0); }
-  void text(const char* s) {
-    if (first) kinds->push_back(1), texts->emplace_back();
-    (*texts)[n_text++].push_back(s);
-    ++col;
+  std::vector<std::vector<double>> numbers;
+  std::vector<std::vector<std::string>> texts;
+  size_t col = 0;  // the next column of the row being visited
+  void grow() {
+    if (col == numbers.size()) numbers.emplace_back(), texts.emplace_back();
   }
-  void put(double x, int) {
-    if (first) kinds->push_back(0), numbers->emplace_back();
-    (*numbers)[n_number++].push_back(x);
-    ++col;
+  void number(double x) {
+    grow();
+    numbers[col++].push_back(x);
+  }
+  void optional(double x) { number(x); }
+  void text(const char* s) {
+    grow();
+    texts[col++].emplace_back(s);
   }
 };
 
+// name -> numpy array (numbers) or list of str (marker statuses).
 py::dict traceToPython(const std::vector<TraceRow>& rows, const std::vector<std::string>& extra) {
   std::vector<std::string> names;
-  {
-    std::string h = traceCsvHeader(extra);
-    h.pop_back();
-    std::stringstream ss(h);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  std::vector<std::vector<double>> numbers;
-  std::vector<std::vector<std::string>> texts;
-  std::vector<int> kinds;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    ColumnCollector c{&numbers, &texts, &kinds, 0, 0, 0, i == 0};
-    visitTraceRow(rows[i], c);
+  std::string h = traceCsvHeader(extra);
+  h.pop_back();
+  std::stringstream ss(h);
+  for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  ColumnCollector c;
+  for (const TraceRow& row : rows) {
+    c.col = 0;
+    visitTraceRow(row, c);
   }
   py::dict out;
-  size_t ni = 0, ti = 0;
-  for (size_t k = 0; k < kinds.size() && k < names.size(); ++k) {
-    if (kinds[k] == 0) {
-      const auto& v = numbers[ni++];
-      py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-      std::copy(v.begin(), v.end(), a.mutable_data());
-      out[py::str(names[k])] = a;
-    } else {
-      out[py::str(names[k])] = texts[ti++];
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (k < c.texts.size() && !c.texts[k].empty()) {
+      out[py::str(names[k])] = c.texts[k];
+      continue;
     }
+    const std::vector<double> none;
+    const std::vector<double>& v = k < c.numbers.size() ? c.numbers[k] : none;
+    py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    out[py::str(names[k])] = a;
   }
-  if (rows.empty())
-    for (const std::string& n : names) out[py::str(n)] = py::array_t<double>(0);
   return out;
 }
 
@@ -494,9 +489,8 @@ PYBIND11_MODULE(_reemvs, m) {
       RunOptions opt;
       chooseController(controller, opt.controller, cname);
       chooseDetector(detector, opt.detector, dname);
-      const bool detects = s.perception.mode == PerceptionMode::Aruco || !s.perception.ideal.aruco_bands.empty();
       const RunResult r = runScenario(model, s, opt);
-      return resultToPython(r, s, cname, detects ? dname : "none");
+      return resultToPython(r, s, cname, s.perception.looksAtImages() ? dname : "none");
     }
     RunDirectoryOptions o;
     chooseController(controller, o.controller, o.controller_name);

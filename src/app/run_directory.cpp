@@ -60,7 +60,7 @@ void printHeader(const Scenario& s, const RunDirectoryOptions& o) {
   std::printf("reemvs run: scenario %s (%s), model %s\n", s.name.c_str(), s.file.string().c_str(),
               s.modelPath().lexically_normal().string().c_str());
   std::printf("  perception %s, detector %s; controller %s, %s\n", toString(s.perception.mode),
-              s.perception.mode == PerceptionMode::Aruco ? o.detector_name.c_str() : "none (ideal perception)",
+              s.perception.looksAtImages() ? o.detector_name.c_str() : "none (ideal perception)",
               o.controller_name.c_str(), o.controller_name == "built-in" ? behaviour(s).c_str() : "(a plugin)");
   std::printf("  camera effects: %s; seed %llu, %g s at most\n", cameraEffects(s).c_str(),
               static_cast<unsigned long long>(s.seed), s.stop.duration_s);
@@ -118,9 +118,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   trace.close();
   auto metrics = metrics_of_rows.finish(r, s);
   metrics["controller"] = o.controller_name;
-  // No detector looks at an image with ideal perception unless ArUco decides in its bands.
-  const bool detects = s.perception.mode == PerceptionMode::Aruco || !s.perception.ideal.aruco_bands.empty();
-  metrics["detector"] = detects ? o.detector_name : "none";
+  metrics["detector"] = s.perception.looksAtImages() ? o.detector_name : "none";
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {

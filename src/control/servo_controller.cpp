@@ -22,7 +22,7 @@ ServoController::ServoController(ModelPtr nominal, ControlParams params)
       past_(std::move(nominal), p_.hand_frame, p_.hand_marker_frame, p_.camera),
       scan_(p_.robust) {
   for (int j = 0; j < belief_.robot().size(); ++j)
-    jla_columns_.push_back(std::string(kColumnJlaPrefix) + belief_.robot().joint(j).name);
+    jla_columns_.push_back(jlaColumn(belief_.robot().joint(j).name));
 }
 
 Pose ServoController::cameraPoseAt(double t) {

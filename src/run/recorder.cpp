@@ -16,7 +16,7 @@ Recorder::Recorder(int hand_site, int object_site, const Pose& oMmstar, int widt
     : hand_site_(hand_site), object_site_(object_site), oMmstar_(oMmstar), width_(width), height_(height),
       belief_(std::move(nominal)) {
   for (int j = 0; j < belief_.robot().size(); ++j)
-    jla_columns_.push_back(std::string(kColumnJlaPrefix) + belief_.robot().joint(j).name);
+    jla_columns_.push_back(jlaColumn(belief_.robot().joint(j).name));
 }
 
 void Recorder::setExtraColumns(std::vector<std::string> names) {

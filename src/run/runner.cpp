@@ -356,7 +356,7 @@ struct Session::Impl {
     res.camera_pipelined = rig.camera.pipelined();
   }
 
-  // Motor loops and physics for step k (time t); false when the run ends there.
+  // Motor loops and physics for step k (time t); false (and ended) when the run ends there.
   bool stepPhysics(double t) {
     World& world = rig.world;
     const auto tm = Clock::now();
@@ -368,12 +368,14 @@ struct Session::Impl {
     if (fault) {
       res.status = RunStatus::Fault;
       res.message = *fault;
+      ended = true;
       return false;
     }
     res.sim_time_s = t;
     if (opt.interrupt && opt.interrupt->load() != 0) {
       res.status = RunStatus::Interrupted;
       res.message = "interrupted by signal " + std::to_string(opt.interrupt->load());
+      ended = true;
       return false;
     }
     ++k;
@@ -464,10 +466,7 @@ bool Session::next(ControlInput& in) {
       in = m.in;
       return true;
     }
-    if (!m.stepPhysics(t)) {
-      m.ended = true;
-      return false;
-    }
+    if (!m.stepPhysics(t)) return false;
   }
   m.ended = true;
   return false;
@@ -503,7 +502,7 @@ void Session::apply(const ControlOutput& out) {
     m.last_progress = t;
     m.opt.progress(t, m.s.stop.duration_s, out.e.norm(), t / std::max(since(m.wall0), 1e-9));
   }
-  if (!m.stepPhysics(t)) m.ended = true;
+  m.stepPhysics(t);
 }
 
 bool Session::ended() const { return impl_->ended; }

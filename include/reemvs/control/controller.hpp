@@ -80,6 +80,8 @@ inline constexpr std::string_view kColumnGazeX = "gaze_x", kColumnGazeY = "gaze_
                                   kColumnGazeScale = "gaze_scale", kColumnJlaPrefix = "jla_",
                                   kColumnGazeActive = "gaze_active", kColumnHandRemembered = "hand_remembered",
                                   kColumnObjectRemembered = "object_remembered";
+// JLA's column of a joint: "jla_arm_right_4".
+inline std::string jlaColumn(std::string_view joint) { return std::string(kColumnJlaPrefix).append(joint); }
 
 struct ControlOutput {
   VecX qdot;                         // rad/s, all joints (zero where no task commands)

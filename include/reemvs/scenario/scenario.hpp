@@ -60,6 +60,9 @@ struct PerceptionConfig {
   IdealPerceptionParams ideal{};
   double hold_time_s = 1.0;  // 2013: a marker older than 1 s counts as lost
   CalibrationError calibration{};
+  // A detector looks at images: every frame with ArUco perception, the
+  // frames in ArUco's bands with ideal perception.
+  bool looksAtImages() const { return mode == PerceptionMode::Aruco || !ideal.aruco_bands.empty(); }
 };
 
 // Largest encoder bias accepted (rad), by the scenario and by a campaign's
