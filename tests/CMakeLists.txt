@@ -147,6 +147,9 @@ set_tests_properties(python.example_sweep_compare PROPERTIES LABELS unit TIMEOUT
 # Every subcommand's --help names each option with its default; check takes --set as run does.
 add_test(NAME cli.help_complete COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_help.py $<TARGET_FILE:reemvs>)
 set_tests_properties(cli.help_complete PROPERTIES LABELS unit)
+add_test(NAME cli.readme_trace_columns
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_readme_columns.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR}/README.md)
+set_tests_properties(cli.readme_trace_columns PROPERTIES LABELS unit)
 add_test(NAME cli.check_takes_set
          COMMAND bash -c "s=${CMAKE_SOURCE_DIR}/scenarios/pregrasp.yaml; $<TARGET_FILE:reemvs> check $s --set hand.lambda=0.3 && $<TARGET_FILE:reemvs> check $s --set hand.lambda=-1 2> /dev/null; test $? -eq 2")
 set_tests_properties(cli.check_takes_set PROPERTIES LABELS unit)

@@ -14,8 +14,9 @@ joints.png       joint positions normalised to their ranges; the JLA zones
                  cycles where JLA acts shaded grey
 velocities.png   commanded joint velocities with their bounds
 
-A cycle without a measured hand error (the controller did not run its hand
-task: a marker lost, still acquiring) is recorded with e = 0 in trace.csv;
+A quantity a cycle did not measure (the hand error when the controller did
+not run its hand task: a marker lost, still acquiring; the gaze error when
+the gaze task did not run) is an empty field in trace.csv (`reemvs columns`);
 it is drawn as a gap, never as convergence.  One colour per joint, the same
 in every plot.
 """
@@ -65,9 +66,14 @@ def jla_zones(scenario):
     return rho, list(joints) if hand.get("enabled", True) else []
 
 
+def value(field):
+    """A trace.csv field as a number: NaN for an empty one (not measured that cycle)."""
+    return float(field) if field != "" else math.nan
+
+
 def measured(rows):
-    """Per cycle: whether the hand error was measured (e_norm exactly 0 means it was not)."""
-    return [float(r["e_norm"]) != 0.0 for r in rows]
+    """Per cycle: whether the hand error was measured (e_norm not empty)."""
+    return [r["e_norm"] != "" for r in rows]
 
 
 def spans(t, values):
@@ -110,8 +116,8 @@ def main(run_dir):
         return 1
     t = [float(r["time"]) for r in rows]
     ok = measured(rows)
-    col = lambda k: [float(r[k]) for r in rows]  # noqa: E731
-    gapped = lambda k: [float(r[k]) if m else math.nan for r, m in zip(rows, ok)]  # noqa: E731
+    col = lambda k: [value(r[k]) for r in rows]  # noqa: E731
+    gapped = lambda k: [value(r[k]) if m else math.nan for r, m in zip(rows, ok)]  # noqa: E731
     out = os.path.join(run_dir, "plots")
     os.makedirs(out, exist_ok=True)
     metrics = {}

@@ -321,12 +321,13 @@ struct ColumnCollector {
   void grow() {
     if (col == numbers.size()) numbers.emplace_back(), texts.emplace_back();
   }
-  void number(double x) {
+  void number(const TraceColumn&, double x) {
     grow();
     numbers[col++].push_back(x);
   }
-  void optional(double x) { number(x); }
-  void text(const char* s) {
+  void joint(const TraceColumn& c, std::string_view, double x) { number(c, x); }
+  void extra(size_t, double x) { number({}, x); }
+  void text(const TraceColumn&, const char* s) {
     grow();
     texts[col++].emplace_back(s);
   }

@@ -7,6 +7,7 @@
 //                [--emit-jobs]
 //   reemvs report DIR [--no-plots] [--against OTHER]
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
+//   reemvs columns [--markdown]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input,
 // 3 outputs incomplete (the run directory stays marked INCOMPLETE), 130 / 143 interrupted.
 //
@@ -320,6 +321,29 @@ CLI::App* declareCalibrate(CLI::App& app, CalibrateArgs& a) {
   return calibrate;
 }
 
+struct ColumnsArgs {
+  bool markdown = false;
+};
+
+// reemvs columns: trace.csv's columns, from their one definition (visitTraceRow).
+int columnsCommand(const ColumnsArgs& a) {
+  if (a.markdown) {
+    std::cout << reemvs::traceColumnMarkdown();
+    return 0;
+  }
+  for (const auto& c : reemvs::traceColumnTable())
+    std::printf("%-18s %-7s %s\n", c.name.c_str(), c.unit.c_str(), c.meaning.c_str());
+  std::printf("(then a controller's own columns, when it declares some: empty where it set none)\n");
+  return 0;
+}
+
+CLI::App* declareColumns(CLI::App& app, ColumnsArgs& a) {
+  auto* columns = app.add_subcommand("columns", "list trace.csv's columns: name, unit, meaning");
+  columns->footer("An empty field in trace.csv is a quantity that cycle did not measure.");
+  columns->add_flag("--markdown", a.markdown, "as a Markdown table, as the README holds it (default: plain text)");
+  return columns;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -333,6 +357,7 @@ int main(int argc, char** argv) {
   SweepArgs sweep;
   ReportArgs report;
   CalibrateArgs calibrate;
+  ColumnsArgs columns;
   // Each subcommand and what it does; the one parsed runs.
   const std::pair<CLI::App*, std::function<int()>> commands[] = {
       {declareRun(app, run), [&] { return runCommand(run); }},
@@ -341,6 +366,7 @@ int main(int argc, char** argv) {
       {declareSweep(app, sweep), [&] { return sweepCommand(sweep); }},
       {declareReport(app, report), [&] { return reportCommand(report); }},
       {declareCalibrate(app, calibrate), [&] { return calibrateCommand(calibrate); }},
+      {declareColumns(app, columns), [&] { return columnsCommand(columns); }},
   };
   try {
     app.parse(argc, argv);

@@ -60,24 +60,30 @@ void injectOutputByteLimit(long long bytes) {
   g_output_limit.store(bytes);
 }
 
-std::string traceCsvHeader(const std::vector<std::string>& extra_columns) {
-  std::ostringstream o;
-  o << "time";
-  for (int i = 0; i < 6; ++i) o << ",e_" << i;
-  o << ",e_norm,gaze_x,gaze_y,gaze_px_x,gaze_px_y";
-  for (auto j : kReemJointNames) o << ",q_true_" << j << ",q_meas_" << j << ",qdot_cmd_" << j;
-  o << ",blend";
-  for (auto j : kReemJointNames) o << ",jla_" << j;
-  o << ",hand_scale,gaze_scale,hand_marker,object_marker,true_err_t,true_err_r,belief_offset_t,hand_margin_px,object_margin_px,"
-       "both_visible";
-  for (const std::string& c : extra_columns) o << ',' << c;
-  o << '\n';
-  return o.str();
+namespace {
+// A row of the robot's size, to walk the columns without a run.
+TraceRow columnsRow() {
+  TraceRow row;
+  const Eigen::Index n = static_cast<Eigen::Index>(kReemJointNames.size());
+  row.q_true = row.q_meas = row.qdot_cmd = row.jla = VecX::Zero(n);
+  return row;
 }
 
-namespace {
+// The header's names, in visitTraceRow's order.
+struct HeaderWriter {
+  std::string out;
+  void add(std::string_view name, std::string_view suffix = {}) {
+    if (!out.empty()) out += ',';
+    out.append(name).append(suffix);
+  }
+  void number(const TraceColumn& c, double) { add(c.name); }
+  void joint(const TraceColumn& c, std::string_view j, double) { add(c.name, j); }
+  void text(const TraceColumn& c, const char*) { add(c.name); }
+  void extra(size_t, double) {}
+};
+
 // trace.csv's text of a row: 9 significant digits; an empty field for a
-// controller's column it did not set.
+// quantity not measured (NaN) and for a controller's column it did not set.
 struct CsvRowWriter {
   std::ostringstream o;
   bool first = true;
@@ -85,20 +91,56 @@ struct CsvRowWriter {
     if (!first) o << ',';
     first = false;
   }
-  void number(double x) {
-    sep();
-    o << x;
-  }
-  void optional(double x) {
+  void number(const TraceColumn&, double x) {
     sep();
     if (!std::isnan(x)) o << x;
   }
-  void text(const char* s) {
+  void joint(const TraceColumn& c, std::string_view, double x) { number(c, x); }
+  void text(const TraceColumn&, const char* s) {
     sep();
     o << s;
   }
+  void extra(size_t, double x) {
+    sep();
+    if (!std::isnan(x)) o << x;
+  }
+};
+
+// The column table: each name once (a joint's columns as PREFIX<joint>).
+struct DocWriter {
+  std::vector<TraceColumnDoc> rows;
+  void add(const TraceColumn& c, const std::string& name) {
+    for (const auto& r : rows)
+      if (r.name == name) return;
+    rows.push_back({name, c.unit, c.meaning});
+  }
+  void number(const TraceColumn& c, double) { add(c, c.name); }
+  void joint(const TraceColumn& c, std::string_view, double) { add(c, std::string(c.name) + "<joint>"); }
+  void text(const TraceColumn& c, const char*) { add(c, c.name); }
+  void extra(size_t, double) {}
 };
 }  // namespace
+
+std::string traceCsvHeader(const std::vector<std::string>& extra_columns) {
+  HeaderWriter h;
+  const TraceRow row = columnsRow();
+  visitTraceRow(row, h);
+  for (const std::string& c : extra_columns) h.add(c);
+  return h.out + '\n';
+}
+
+std::vector<TraceColumnDoc> traceColumnTable() {
+  DocWriter d;
+  const TraceRow row = columnsRow();
+  visitTraceRow(row, d);
+  return d.rows;
+}
+
+std::string traceColumnMarkdown() {
+  std::string out = "| column | unit | meaning |\n|---|---|---|\n";
+  for (const auto& r : traceColumnTable()) out += "| `" + r.name + "` | " + r.unit + " | " + r.meaning + " |\n";
+  return out;
+}
 
 std::string traceCsvRow(const TraceRow& row) {
   CsvRowWriter w;

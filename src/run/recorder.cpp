@@ -58,8 +58,10 @@ TraceRow Recorder::row(const ControlInput& in, const ControlOutput& out, const V
   row.hand_status = c.get(kColumnHandRemembered).value_or(0) > 0 ? MarkerStatus::Remembered : hand.status;
   row.object_status = c.get(kColumnObjectRemembered).value_or(0) > 0 ? MarkerStatus::Remembered : object.status;
   row.both_visible = in.fresh_image && hand.detected && object.detected;
-  row.hand_margin_px = hand.detected ? borderMargin(hand.corners, width_, height_) : -1;
-  row.object_margin_px = object.detected ? borderMargin(object.corners, width_, height_) : -1;
+  row.hand_seen = hand.detected;
+  row.object_seen = object.detected;
+  row.hand_margin_px = hand.detected ? borderMargin(hand.corners, width_, height_) : 0.0;
+  row.object_margin_px = object.detected ? borderMargin(object.corners, width_, height_) : 0.0;
   row.e = out.e;
   row.hand_active = out.hand_active;
   row.blend = c.get(kColumnBlend).value_or(0.0);

@@ -11,8 +11,10 @@ REEMVS = sys.argv[1]
 EXPECTED = {"run": ["--set", "--out", "--video", "--perception", "--duration", "--seed", "--quiet", "--no-plots", "--force"],
             "check": ["--set"],
             "bench": ["--duration", "--repeat", "--json", "--set"],
-            "sweep": ["--out", "--jobs", "--perception", "--set", "--emit-jobs", "--raster-threads", "--quiet"],
-            "report": ["--no-plots", "--against"]}
+            "sweep": ["--out", "--jobs", "--perception", "--set", "--seed", "--emit-jobs", "--raster-threads", "--quiet"],
+            "report": ["--no-plots", "--against"],
+            "calibrate-ideal": ["--period", "--out"],
+            "columns": ["--markdown"]}
 for sub, options in EXPECTED.items():
     text = subprocess.run([REEMVS, sub, "--help"], capture_output=True, text=True, check=True).stdout
     # Option entries: a line starting with the flag, the description on it or on the next line.

@@ -78,8 +78,16 @@ def main():
         for r in rows:
             check(r["hand_marker"] in ("fresh", "held", "lost") and r["object_marker"] in ("fresh", "held", "lost"),
                   f"bad marker status at t={r['time']}")
-            norm = math.sqrt(sum(float(r[f"e_{i}"]) ** 2 for i in range(6)))
-            check(abs(norm - float(r["e_norm"])) <= 1e-6 * max(1, norm), f"e_norm inconsistent at t={r['time']}")
+            # A cycle without a hand error leaves e_* and e_norm all empty (not measured), never 0.
+            empty = [r[f"e_{i}"] == "" for i in range(6)] + [r["e_norm"] == ""]
+            check(all(empty) or not any(empty), f"e_* partly empty at t={r['time']}")
+            if not any(empty):
+                norm = math.sqrt(sum(float(r[f"e_{i}"]) ** 2 for i in range(6)))
+                check(abs(norm - float(r["e_norm"])) <= 1e-6 * max(1, norm), f"e_norm inconsistent at t={r['time']}")
+            for k in ("hand", "object"):  # a margin only for a marker detected in the last image
+                if r[f"{k}_marker"] in ("fresh", "lost"):
+                    check((r[f"{k}_margin_px"] == "") == (r[f"{k}_marker"] == "lost"),
+                          f"{k}_margin_px empty iff the marker was not detected, at t={r['time']}")
 
         # --- metrics.json
         with open(os.path.join(out, "metrics.json")) as f:
@@ -110,7 +118,8 @@ def main():
         margin = min(2 * min(float(r[f"q_true_{j}"]) - limits[j][0], limits[j][1] - float(r[f"q_true_{j}"])) /
                      (limits[j][1] - limits[j][0]) for r in rows for j in JOINTS)
         check(abs(margin - m["min_joint_limit_margin"]) <= 1e-6, "min_joint_limit_margin disagrees with the trace")
-        gaze_peak = max(math.hypot(float(r["gaze_px_x"]), float(r["gaze_px_y"])) for r in rows)
+        gaze_peak = max((math.hypot(float(r["gaze_px_x"]), float(r["gaze_px_y"])) for r in rows if r["gaze_px_x"] != ""),
+                        default=0.0)
         check(close(gaze_peak, m["gaze_peak_error_px"]), "gaze_peak_error_px disagrees with the trace")
         check(close(float(rows[-1]["true_err_t"]), m["final_true_error_t_m"]), "final_true_error_t_m disagrees")
         check(close(m["sim_time_s"] / m["wall_time_s"], m["real_time_factor"]), "real_time_factor != sim/wall")

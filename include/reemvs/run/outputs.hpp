@@ -6,8 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <limits>
 #include <memory>
 
+#include "reemvs/core/joints.hpp"
 #include "reemvs/run/runner.hpp"
 
 namespace reemvs {
@@ -19,37 +21,87 @@ std::string traceCsv(const RunResult& r, const Scenario& s);
 std::string traceCsvHeader(const std::vector<std::string>& extra_columns = {});
 std::string traceCsvRow(const TraceRow& row);
 
-// The values of one trace row in trace.csv's column order (traceCsvHeader),
-// the one definition of that order: v.number(x) for a number, v.text(s) for
-// a marker status, v.optional(x) for a controller's own column (NaN: not set).  trace.csv and the Python package's arrays both walk it.
+// One column of trace.csv: its name (a joint's columns: this prefix and the
+// joint's name, "q_true_arm_right_4"), its unit and what it holds.  The table
+// of columns in the README and the HTML report is made from these
+// (traceColumnTable, `reemvs columns`).
+struct TraceColumn {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+
+// A quantity a cycle did not measure (the hand error when the hand task did
+// not run, the gaze error when the gaze task did not, a marker's margin when
+// it was not detected) is NaN: an empty field in trace.csv, a gap in a plot.
+inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
+// The values of one trace row in trace.csv's column order, the one definition
+// of that order and of each column's name, unit and meaning:
+//   v.number(column, x)            a number (NaN: not measured this cycle)
+//   v.joint(column, joint, x)      a joint's number (column.name is a prefix)
+//   v.text(column, s)              a marker status
+//   v.extra(name, x)               a controller's own column (NaN: not set)
+// trace.csv, its header, the column table and the Python package's arrays all walk it.
 template <class V>
 void visitTraceRow(const TraceRow& row, V& v) {
-  v.number(row.t);
-  for (int i = 0; i < 6; ++i) v.number(row.e[i]);
-  v.number(row.e.norm());
-  v.number(row.gaze_e.x());
-  v.number(row.gaze_e.y());
-  v.number(row.gaze_e_px.x());
-  v.number(row.gaze_e_px.y());
+  static constexpr TraceColumn kE[6] = {
+      {"e_0", "m", "hand error of the controller (eq. 6): translation x; empty where the hand task did not run"},
+      {"e_1", "m", "hand error: translation y"},
+      {"e_2", "m", "hand error: translation z"},
+      {"e_3", "rad", "hand error: rotation theta-u x"},
+      {"e_4", "rad", "hand error: rotation theta-u y"},
+      {"e_5", "rad", "hand error: rotation theta-u z"}};
+  const bool hand = row.hand_active, gaze = row.gaze_active;
+  v.number({"time", "s", "simulated time of the control cycle"}, row.t);
+  for (int i = 0; i < 6; ++i) v.number(kE[i], hand ? row.e[i] : kNotMeasured);
+  v.number({"e_norm", "m, rad", "||e|| over its six components (metres and radians together, as eq. 4 takes it)"},
+           hand ? row.e.norm() : kNotMeasured);
+  v.number({"gaze_x", "1", "gaze error (eq. 11): the hand-object midpoint in normalised image coordinates, x; empty where the gaze task did not run"},
+           gaze ? row.gaze_e.x() : kNotMeasured);
+  v.number({"gaze_y", "1", "gaze error, normalised: y"}, gaze ? row.gaze_e.y() : kNotMeasured);
+  v.number({"gaze_px_x", "px", "gaze error in pixels: x"}, gaze ? row.gaze_e_px.x() : kNotMeasured);
+  v.number({"gaze_px_y", "px", "gaze error in pixels: y"}, gaze ? row.gaze_e_px.y() : kNotMeasured);
   for (int j = 0; j < row.q_true.size(); ++j) {
-    v.number(row.q_true[j]);
-    v.number(row.q_meas[j]);
-    v.number(row.qdot_cmd[j]);
+    const std::string_view name = kReemJointNames[static_cast<size_t>(j)];
+    v.joint({"q_true_", "rad", "the joint's true position (the simulator's; the controller never reads it)"}, name,
+            row.q_true[j]);
+    v.joint({"q_meas_", "rad", "the joint's encoder reading (with its bias and quantisation)"}, name, row.q_meas[j]);
+    v.joint({"qdot_cmd_", "rad/s", "the joint velocity commanded"}, name, row.qdot_cmd[j]);
   }
-  v.number(row.blend);
-  for (int j = 0; j < row.jla.size(); ++j) v.number(row.jla[j]);
-  v.number(row.hand_scale);
-  v.number(row.gaze_scale);
-  v.text(toString(row.hand_status));
-  v.text(toString(row.object_status));
-  v.number(row.true_err_t);
-  v.number(row.true_err_r);
-  v.number(row.belief_offset_t);
-  v.number(row.hand_margin_px);
-  v.number(row.object_margin_px);
-  v.number(row.both_visible ? 1.0 : 0.0);
-  for (const double x : row.extra) v.optional(x);
+  v.number({"blend", "1", "lbar(||e||) of eq. 4: the hand task's gain blend, 0-1"}, row.blend);
+  for (int j = 0; j < row.jla.size(); ++j)
+    v.joint({"jla_", "1", "joint-limit avoidance's activation lambda_l on the joint (the paper's ref. [14]): 0 in "
+                          "the safe zone, rising through the transition zone, 1 in the critical zone"},
+            kReemJointNames[static_cast<size_t>(j)], row.jla[j]);
+  v.number({"hand_scale", "1", "the hand command's velocity-scaling factor (1: not scaled)"}, row.hand_scale);
+  v.number({"gaze_scale", "1", "the gaze command's velocity-scaling factor (1: not scaled)"}, row.gaze_scale);
+  v.text({"hand_marker", "status", "the hand marker: fresh (detected in the latest image), held (the last detection, "
+                                   "within the hold time), remembered (the controller acts on its memory), lost"},
+         toString(row.hand_status));
+  v.text({"object_marker", "status", "the object marker, the same four states"}, toString(row.object_status));
+  v.number({"true_err_t", "m", "the hand's true distance from its goal (ground truth, never read by the controller)"},
+           row.true_err_t);
+  v.number({"true_err_r", "rad", "the hand's true rotation from its goal"}, row.true_err_r);
+  v.number({"belief_offset_t", "m", "|believed - true| hand-marker position: the calibration error the robot sees"},
+           row.belief_offset_t);
+  v.number({"hand_margin_px", "px", "the detected hand marker's nearest corner to the image border; empty: not "
+                                    "detected in the last image"},
+           row.hand_seen ? row.hand_margin_px : kNotMeasured);
+  v.number({"object_margin_px", "px", "the same for the object marker"},
+           row.object_seen ? row.object_margin_px : kNotMeasured);
+  v.number({"both_visible", "0/1", "both markers detected in this cycle's image"}, row.both_visible ? 1.0 : 0.0);
+  for (size_t k = 0; k < row.extra.size(); ++k) v.extra(k, row.extra[k]);
 }
+
+// trace.csv's columns as a table: a joint's columns once, as "q_true_<joint>";
+// the controller's own columns are not in it (they are the controller's).
+struct TraceColumnDoc {
+  std::string name, unit, meaning;
+};
+std::vector<TraceColumnDoc> traceColumnTable();
+// The table as Markdown (name | unit | meaning), as the README holds it.
+std::string traceColumnMarkdown();
 
 // trace.csv written as the run goes: rows to trace.csv.part, flushed at least
 // every `flush_every_s` of simulated time, renamed to trace.csv by close().

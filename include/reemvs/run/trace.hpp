@@ -23,7 +23,10 @@ struct TraceRow {
   MarkerStatus hand_status = MarkerStatus::Lost, object_status = MarkerStatus::Lost;
   double true_err_t = 0, true_err_r = 0;  // ground truth hand error against the goal
   double belief_offset_t = 0;     // m, |believed - true| hand-marker position (calibration error seen by the robot)
-  double hand_margin_px = 0, object_margin_px = 0;  // from the last detection (negative: not seen)
+  // Whether each marker was detected in the last image, and then its corners'
+  // nearest distance to the image border (px).
+  bool hand_seen = false, object_seen = false;
+  double hand_margin_px = 0, object_margin_px = 0;
   bool both_visible = false;      // both markers detected in this cycle's image
   // The controller's own columns (Controller::columns()), in its order; NaN
   // where it set none this cycle.
