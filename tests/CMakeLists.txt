@@ -147,6 +147,10 @@ set_tests_properties(python.example_sweep_compare PROPERTIES LABELS unit TIMEOUT
 # Every subcommand's --help names each option with its default; check takes --set as run does.
 add_test(NAME cli.help_complete COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_help.py $<TARGET_FILE:reemvs>)
 set_tests_properties(cli.help_complete PROPERTIES LABELS unit)
+# Each failed draw's cause in report's table, failures.csv and pages; the failed draws' plots and reruns with video.
+add_test(NAME cli.failure_causes
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_failures.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.failure_causes PROPERTIES LABELS unit TIMEOUT 600)
 add_test(NAME cli.readme_trace_columns
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_readme_columns.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(cli.readme_trace_columns PROPERTIES LABELS unit)

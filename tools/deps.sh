@@ -22,6 +22,12 @@ REEMVS_PACKAGES=(
   parallel                            # GNU parallel: the campaign test runs jobs.txt with it
   slurm-wlm munge                     # a single-node Slurm for the campaign test (tools/slurm_local.sh)
 )
+# What only the tests need: tools/test.sh sets REEMVS_TEST_DEPS=1 before sourcing this.
+if [[ "${REEMVS_TEST_DEPS:-0}" == 1 ]]; then
+  REEMVS_PACKAGES+=(
+    chromium                          # the HTML reports loaded in a real browser (tests/run/check_html.py)
+  )
+fi
 
 reemvs_missing_packages() {
   local p missing=()

@@ -2,7 +2,7 @@
 """Plots of one reemvs run, from DIR/trace.csv, DIR/metrics.json and
 DIR/scenario.resolved.yaml, into DIR/plots/.
 
-  tools/plot_run.py DIR
+  tools/plot_run.py DIR [--out PLOTS_DIR]   (default PLOTS_DIR: DIR/plots)
 
 hand_error.png   hand error components (translation m, rotation rad, apart) and
                  their norms against time (paper Fig. 7, 9a), with the
@@ -108,7 +108,7 @@ def mark_convergence(ax, metrics):
         ax.axvline(t, color="k", ls=":", lw=1.2, label=f"converged at {t:.2f} s")
 
 
-def main(run_dir):
+def main(run_dir, out=None):
     with open(os.path.join(run_dir, "trace.csv")) as f:
         rows = list(csv.DictReader(f))
     if not rows:
@@ -118,7 +118,7 @@ def main(run_dir):
     ok = measured(rows)
     col = lambda k: [value(r[k]) for r in rows]  # noqa: E731
     gapped = lambda k: [value(r[k]) if m else math.nan for r, m in zip(rows, ok)]  # noqa: E731
-    out = os.path.join(run_dir, "plots")
+    out = out or os.path.join(run_dir, "plots")
     os.makedirs(out, exist_ok=True)
     metrics = {}
     try:
@@ -235,7 +235,10 @@ def main(run_dir):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    if len(args) == 3 and args[1] == "--out":
+        sys.exit(main(args[0], args[2]))
+    if len(args) != 1:
         print(__doc__, file=sys.stderr)
         sys.exit(2)
-    sys.exit(main(sys.argv[1]))
+    sys.exit(main(args[0]))

@@ -6,6 +6,7 @@
 # with AddressSanitizer + UBSan (tools/sanitize.sh, build-asan/).
 set -euo pipefail
 REEMVS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export REEMVS_TEST_DEPS=1  # chromium too, for the HTML report's browser test
 source "$REEMVS_ROOT/tools/build.sh"
 cd "$REEMVS_ROOT/build"
 ctest --output-on-failure -j 2 "$@"

@@ -295,8 +295,9 @@ def sweep(campaign, out, jobs=2, controller=None, force=False):
 
 def report(out):
     """The campaign's report (`reemvs report OUT --no-plots`): writes
-    summary.json and summary.csv and returns the summary as a dict, with
-    "table", the text `reemvs report` prints."""
+    summary.json, summary.csv, failures.csv and index.html and returns the
+    summary as a dict (its "draws" and "failures" per draw, "failures_by_cause"),
+    with "table", the text `reemvs report` prints."""
     r = _reemvs.report(os.fspath(out))
     summary = json.loads(r["summary_json"])
     summary["table"] = r["table"]

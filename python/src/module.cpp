@@ -539,9 +539,10 @@ PYBIND11_MODULE(_reemvs, m) {
     return d;
   });
   m.def("report", [](const std::string& dir) {
-    const CampaignReport rep = reportCampaign(dir);
-    writeFileAtomic(std::filesystem::path(dir) / "summary.json", rep.summary.dump(2) + "\n");
-    writeFileAtomic(std::filesystem::path(dir) / "summary.csv", rep.csv);
+    ReportOptions ro;
+    ro.plots = false;
+    ro.quiet = true;
+    const CampaignReport rep = writeCampaignReport(dir, ro).report;
     py::dict d;
     d["summary_json"] = rep.summary.dump();
     d["table"] = rep.table;

@@ -5,7 +5,7 @@
 //   reemvs bench [SCENARIO.yaml] [--set KEY=VALUE ...] [--duration S] [--repeat N] [--json FILE] [--camera-effects]
 //   reemvs sweep CAMPAIGN.yaml [--out DIR] [--jobs N] [--perception aruco|ideal] [--set KEY=VALUE ...] [--seed N]
 //                [--emit-jobs]
-//   reemvs report DIR [--no-plots] [--against OTHER]
+//   reemvs report DIR [--no-plots] [--video-failures] [--against OTHER]
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
 //   reemvs columns [--markdown]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input,
@@ -243,33 +243,36 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
 
 struct ReportArgs {
   std::string dir, against;
-  bool no_plots = false;
+  bool no_plots = false, video_failures = false;
 };
 
-// reemvs report: summary files, the table, the comparison and the plots.
+// reemvs report: summary files, the table, the comparison, the plots and the page.
 int reportCommand(const ReportArgs& a) {
-  const reemvs::CampaignReport rep = reemvs::reportCampaign(a.dir);
-  reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "summary.json", rep.summary.dump(2) + "\n");
-  reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "summary.csv", rep.csv);
-  std::cout << rep.table;
+  reemvs::ReportOptions ro;
+  ro.plots = !a.no_plots;
+  ro.video_failures = a.video_failures;
+  ro.executable = std::filesystem::canonical("/proc/self/exe");
+  const reemvs::WrittenReport w = reemvs::writeCampaignReport(a.dir, ro);
+  std::cout << w.report.table;
   if (!a.against.empty()) {
     const reemvs::CampaignComparison cmp = reemvs::compareCampaigns(a.dir, a.against);
     reemvs::writeFileAtomic(std::filesystem::path(a.dir) / "agreement.json", cmp.json.dump(2) + "\n");
     std::cout << "against " << a.against << ": " << cmp.table;
   }
-  if (!a.no_plots) {
-    if (reemvs::runProgram({reemvs::kPython, (reemvs::dataDir() / "tools" / "plot_campaign.py").string(), a.dir}) != 0)
-      std::fprintf(stderr, "reemvs: plots failed (tools/plot_campaign.py)\n");
-    else std::cout << "plots in " << a.dir << "/plots\n";
-  }
+  if (!a.no_plots) std::cout << "plots in " << a.dir << "/plots, failed draws' plots in " << a.dir << "/failed\n";
+  std::cout << "page: " << (std::filesystem::path(a.dir) / "index.html").string() << "\n";
   return 0;
 }
 
 CLI::App* declareReport(CLI::App& app, ReportArgs& a) {
   auto* report = app.add_subcommand("report", "aggregate a campaign directory's finished runs");
-  report->footer("Writes DIR/summary.json, DIR/summary.csv and DIR/plots/; prints the table.");
+  report->footer("Writes DIR/summary.json, DIR/summary.csv, DIR/failures.csv, DIR/plots/, DIR/failed/<id>/plots/ and "
+                 "DIR/index.html (open it in a browser); prints the table.");
   report->add_option("dir", a.dir, "campaign directory (the --out of reemvs sweep)")->required();
-  report->add_flag("--no-plots", a.no_plots, "skip DIR/plots/ (tools/plot_campaign.py; default: plots written)");
+  report->add_flag("--no-plots", a.no_plots,
+                   "skip DIR/plots/ and the failed draws' plots (tools/plot_campaign.py, plot_run.py; default: drawn)");
+  report->add_flag("--video-failures", a.video_failures,
+                   "also run each failed draw again with video, into DIR/failed/<id>/video/ (default: off)");
   report->add_option("--against", a.against,
                      "OTHER: the same campaign run another way (e.g. --perception ideal): outcome agreement per draw, "
                      "written to DIR/agreement.json (default: none)");

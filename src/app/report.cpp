@@ -8,6 +8,10 @@
 #include <set>
 #include <sstream>
 
+#include "reemvs/app/html_report.hpp"
+#include "reemvs/app/run_directory.hpp"
+#include "reemvs/app/spawn.hpp"
+#include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/run/outputs.hpp"
 
@@ -17,6 +21,9 @@ namespace {
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
 // Numeric factors are reported in this many equal-width bins over their drawn range.
 constexpr int kFactorBins = 4;
+// The table names at most this many draws per cause, and lists at most this
+// many failed draws (failures.csv and summary.json have them all).
+constexpr size_t kIdsShown = 12, kFailuresShown = 20;
 
 // A JSON file the project wrote is far smaller; beyond this it is not one.
 constexpr std::uintmax_t kMaxJsonBytes = 64 << 20;
@@ -237,6 +244,33 @@ static std::string summaryTable(const nlohmann::ordered_json& s) {
                   er["p95"].get<double>() * 180 / M_PI);
     t << line;
   }
+  if (!s["failures_by_cause"].empty()) {
+    t << "failures by cause (failures.csv has every failed draw):\n";
+    for (const auto& g : s["failures_by_cause"]) {
+      std::string ids;
+      size_t shown = 0;
+      for (const auto& id : g["ids"]) {
+        if (shown) ids.push_back(' ');
+        if (shown++ == kIdsShown) {
+          ids.append("...");
+          break;
+        }
+        ids.append(id.get<std::string>());
+      }
+      std::snprintf(line, sizeof line, "  %-40s %3d  (%s)\n", g["cause"].get<std::string>().c_str(), g["count"].get<int>(),
+                    ids.c_str());
+      t << line;
+    }
+    size_t shown = 0;
+    for (const auto& f : s["failures"]) {
+      if (shown++ == kFailuresShown) {
+        t << "  ... (" << s["failures"].size() - kFailuresShown << " more in failures.csv)\n";
+        break;
+      }
+      t << "  " << f["id"].get<std::string>() << " " << f["outcome"].get<std::string>() << ": "
+        << f["detail"].get<std::string>() << "\n";
+    }
+  }
   t << "success rate per factor bin (successes / finished runs):\n";
   for (const auto& [k, bins] : s["per_factor"].items()) {
     t << "  " << k << ":";
@@ -283,6 +317,69 @@ nlohmann::json readCampaignJson(const std::filesystem::path& dir, SuccessCriteri
 }
 }  // namespace
 
+nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
+  nlohmann::ordered_json f;
+  f["id"] = r.id;
+  f["outcome"] = nameOf(r.outcome);
+  const nlohmann::json& m = r.metrics;
+  const nlohmann::json none;
+  const nlohmann::json& failure = m.is_object() && m.contains("failure") && m["failure"].is_object() ? m["failure"] : none;
+  char buf[320];
+  switch (r.outcome) {
+    case Outcome::Success:
+    case Outcome::Missing:
+    case Outcome::Interrupted:
+    case Outcome::Incomplete:
+      return nullptr;
+    case Outcome::Crash:
+    case Outcome::Hung:
+      f["cause"] = nameOf(r.outcome);
+      f["detail"] = r.detail;
+      break;
+    case Outcome::JointLimit: {
+      const std::string joint = m.value("min_joint_limit_margin_joint", std::string("?"));
+      f["cause"] = "joint_limit:" + joint;
+      f["joint"] = joint;
+      std::snprintf(buf, sizeof buf, "converged, but %s reached its limit in truth (margin %.4f of its half-range)",
+                    joint.c_str(), number(m, "min_joint_limit_margin"));
+      f["detail"] = buf;
+      break;
+    }
+    case Outcome::VelocityBound:
+      f["cause"] = "velocity_bound";
+      std::snprintf(buf, sizeof buf, "converged, but a command exceeded its velocity bound (peak ratio %.3f)",
+                    number(m, "peak_velocity_ratio"));
+      f["detail"] = buf;
+      break;
+    case Outcome::Inaccurate:
+      f["cause"] = "inaccurate";
+      std::snprintf(buf, sizeof buf,
+                    "converged on its own error, %.2f mm / %.3f deg from the goal in truth (a success needs %g mm / %g deg)",
+                    1e3 * number(m, "final_true_error_t_m"), number(m, "final_true_error_r_rad") * 180 / M_PI,
+                    1e3 * c.true_error_t_m, c.true_error_r_deg);
+      f["detail"] = buf;
+      break;
+    case Outcome::Timeout:
+    case Outcome::Lost:
+    case Outcome::Fault:
+      if (failure.is_object()) {
+        f["cause"] = failure.value("cause", nameOf(r.outcome));
+        f["detail"] = failure.value("detail", "");
+        for (const char* k : {"marker", "lost_at_s", "lost_for_s"})
+          if (failure.contains(k) && !failure[k].is_null()) f[k] = failure[k];
+        if (failure.contains("sight") && failure["sight"].is_object() && failure["sight"]["occluder"].is_string())
+          f["occluder"] = failure["sight"]["occluder"];
+        const auto& zone = failure.contains("joints_in_avoidance_zone_at_end") ? failure["joints_in_avoidance_zone_at_end"] : none;
+        if (zone.is_array() && !zone.empty()) f["joint"] = zone[0];
+      } else {  // metrics written before failures were named
+        f["cause"] = nameOf(r.outcome);
+        f["detail"] = m.is_object() ? m.value("message", "") : "";
+      }
+      break;
+  }
+  return f;
+}
+
 CampaignReport reportCampaign(const std::filesystem::path& dir) {
   SuccessCriteria crit;
   const nlohmann::json c = readCampaignJson(dir, crit);
@@ -297,6 +394,10 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
                                "markers_visible_fraction", "gaze_peak_error_px",    "sim_time_s"};
 
   std::vector<RunRecord> records;
+  nlohmann::ordered_json failures = nlohmann::ordered_json::array(), draws = nlohmann::ordered_json::array();
+  std::map<std::string, std::vector<std::string>> by_cause;  // cause -> ids
+  std::ostringstream fcsv;
+  fcsv << "id,outcome,cause,marker,lost_at_s,lost_for_s,occluder,joint,detail\n";
   std::map<Outcome, int> counts;
   int finished = 0, successes = 0;
   nlohmann::ordered_json unfinished = nlohmann::ordered_json::array();
@@ -328,6 +429,19 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
     const bool joint_named = r.metrics.is_object() && r.metrics.contains("min_joint_limit_margin_joint") &&
                              r.metrics["min_joint_limit_margin_joint"].is_string();
     csv << ',' << (joint_named ? csvField(r.metrics["min_joint_limit_margin_joint"].get<std::string>()) : "") << '\n';
+    nlohmann::ordered_json draw = {{"id", r.id}, {"outcome", nameOf(r.outcome)}, {"values", run["values"]}};
+    for (const char* k : {"time_to_converge_s", "final_true_error_t_m", "final_true_error_r_rad"})
+      draw[k] = r.metrics.is_object() && r.metrics.contains(k) ? r.metrics[k] : nlohmann::json(nullptr);
+    if (nlohmann::ordered_json f = failureOf(r, crit); !f.is_null()) {
+      draw["cause"] = f["cause"];
+      const auto text = [&f](const char* k) { return f.contains(k) ? csvField(valueText(f[k])) : std::string(); };
+      fcsv << r.id << ',' << text("outcome") << ',' << text("cause") << ',' << text("marker") << ',' << text("lost_at_s")
+           << ',' << text("lost_for_s") << ',' << text("occluder") << ',' << text("joint") << ',' << text("detail") << '\n';
+      by_cause[f["cause"].get<std::string>()].push_back(r.id);
+      f["values"] = run["values"];
+      failures.push_back(std::move(f));
+    }
+    draws.push_back(std::move(draw));
     records.push_back(std::move(r));
   }
 
@@ -352,8 +466,68 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   s["run_wall_time_s"] = {{"sum", wall}, {"setup_sum", setup}, {"setup_share", wall > 0 ? setup / wall : 0.0}};
 
   s["per_factor"] = perFactorBins(c, records, columns);
+  // Every failed draw with its cause, and the causes by count (most first).
+  std::vector<std::pair<std::string, std::vector<std::string>>> causes(by_cause.begin(), by_cause.end());
+  std::stable_sort(causes.begin(), causes.end(), [](const auto& x, const auto& y) { return x.second.size() > y.second.size(); });
+  nlohmann::ordered_json grouped = nlohmann::ordered_json::array();
+  for (const auto& [cause, ids] : causes) grouped.push_back({{"cause", cause}, {"count", ids.size()}, {"ids", ids}});
+  s["failures_by_cause"] = grouped;
+  s["failures"] = failures;
+  s["draws"] = draws;  // every draw: its outcome, failure cause, factor values and final figures
 
-  return {s, csv.str(), summaryTable(s)};
+  return {s, csv.str(), summaryTable(s), fcsv.str()};
+}
+
+namespace {
+bool sameBytes(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  if (!fa || !fb) return false;
+  std::istreambuf_iterator<char> ea, eb;
+  return std::equal(std::istreambuf_iterator<char>(fa), ea, std::istreambuf_iterator<char>(fb), eb);
+}
+}  // namespace
+
+WrittenReport writeCampaignReport(const std::filesystem::path& dir, const ReportOptions& o) {
+  namespace fs = std::filesystem;
+  WrittenReport w{reportCampaign(dir), {}};
+  const CampaignReport& rep = w.report;
+  writeFileAtomic(dir / "summary.json", rep.summary.dump(2) + "\n");
+  writeFileAtomic(dir / "summary.csv", rep.csv);
+  writeFileAtomic(dir / "failures.csv", rep.failures_csv);
+  const auto note = [&](const std::string& n) {
+    w.notes.push_back(n);
+    if (!o.quiet) std::fprintf(stderr, "reemvs report: %s\n", n.c_str());
+  };
+  const std::string python = kPython;
+  if (o.plots && runProgram({python, (dataDir() / "tools" / "plot_campaign.py").string(), dir.string()}) != 0)
+    note("plots failed (tools/plot_campaign.py)");
+  for (const auto& f : rep.summary["failures"]) {
+    const std::string id = f["id"].get<std::string>();
+    const fs::path run = dir / "runs" / id / "out", failed = dir / "failed" / id;
+    if (!fs::exists(run / "trace.csv")) continue;  // a crash or a hang: no trace to draw
+    if (o.plots) {
+      std::error_code ec;
+      fs::create_directories(failed, ec);
+      if (runProgram({python, (dataDir() / "tools" / "plot_run.py").string(), run.string(), "--out", (failed / "plots").string()}) != 0)
+        note("draw " + id + ": plots failed (tools/plot_run.py)");
+    }
+    if (!o.video_failures) continue;
+    const nlohmann::json m = readJson(run / "metrics.json");
+    const std::string controller = m.is_object() ? m.value("controller", "") : "", detector = m.is_object() ? m.value("detector", "") : "";
+    if (controller != "built-in" || (detector != "aruco" && detector != "none")) {
+      note("draw " + id + ": not rerun with video (it ran a plugin: " + controller + ", " + detector + ")");
+      continue;
+    }
+    const int rc = runProgram({o.executable.string(), "run", (run / "scenario.resolved.yaml").string(), "--video", "--out",
+                               (failed / "video").string(), "--quiet"});
+    if (rc != 0 && rc != 1) {
+      note("draw " + id + ": the rerun with video failed (exit " + std::to_string(rc) + ")");
+    } else if (!sameBytes(run / "trace.csv", failed / "video" / "trace.csv")) {
+      note("draw " + id + ": the rerun's trace differs from the draw's (the video's run is not the same run)");
+    }
+  }
+  writeFileAtomic(dir / "index.html", campaignPageHtml(dir, rep.summary));
+  return w;
 }
 
 CampaignComparison compareCampaigns(const std::filesystem::path& a, const std::filesystem::path& b) {

@@ -11,6 +11,7 @@
 
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/app/html_report.hpp"
 #include "reemvs/app/interrupts.hpp"
 #include "reemvs/app/spawn.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -55,16 +56,21 @@ std::string cameraEffects(const Scenario& s) {
   return out;
 }
 
-// What ran, before it runs: the header of `reemvs run`.
-void printHeader(const Scenario& s, const RunDirectoryOptions& o) {
-  std::printf("reemvs run: scenario %s (%s), model %s\n", s.name.c_str(), s.file.string().c_str(),
-              s.modelPath().lexically_normal().string().c_str());
-  std::printf("  perception %s, detector %s; controller %s, %s\n", toString(s.perception.mode),
-              s.perception.looksAtImages() ? o.detector_name.c_str() : "none (ideal perception)",
-              o.controller_name.c_str(), o.controller_name == "built-in" ? behaviour(s).c_str() : "(a plugin)");
-  std::printf("  camera effects: %s; seed %llu, %g s at most\n", cameraEffects(s).c_str(),
-              static_cast<unsigned long long>(s.seed), s.stop.duration_s);
-  std::fflush(stdout);
+// What ran, before it runs: the header of `reemvs run` (and metrics.json's "header").
+std::vector<std::string> headerLines(const Scenario& s, const RunDirectoryOptions& o) {
+  std::vector<std::string> lines;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "reemvs run: scenario %s (%s), model %s", s.name.c_str(), s.file.string().c_str(),
+                s.modelPath().lexically_normal().string().c_str());
+  lines.emplace_back(buf);
+  std::snprintf(buf, sizeof buf, "  perception %s, detector %s; controller %s, %s", toString(s.perception.mode),
+                s.perception.looksAtImages() ? o.detector_name.c_str() : "none (ideal perception)",
+                o.controller_name.c_str(), o.controller_name == "built-in" ? behaviour(s).c_str() : "(a plugin)");
+  lines.emplace_back(buf);
+  std::snprintf(buf, sizeof buf, "  camera effects: %s; seed %llu, %g s at most", cameraEffects(s).c_str(),
+                static_cast<unsigned long long>(s.seed), s.stop.duration_s);
+  lines.emplace_back(buf);
+  return lines;
 }
 
 // The markers' losses, for the last line: "hand lost twice (first at 7.20 s, 1.3 s in all)".
@@ -101,7 +107,11 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   opt.video = o.video;
   opt.video_path = dir.path() / "video.mp4";
   const bool tty = isatty(STDERR_FILENO);
-  if (!o.quiet) printHeader(s, o);
+  const std::vector<std::string> header = headerLines(s, o);
+  if (!o.quiet) {
+    for (const auto& line : header) std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  }
   if (!o.quiet && o.progress) {
     opt.progress = [tty](double t, double T, double en, double rtf) {
       if (tty) {
@@ -119,6 +129,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   auto metrics = metrics_of_rows.finish(r, s);
   metrics["controller"] = o.controller_name;
   metrics["detector"] = s.perception.looksAtImages() ? o.detector_name : "none";
+  metrics["header"] = header;
   writeFileAtomic(dir.path() / "metrics.json", metrics.dump(2) + "\n");
   if (o.plots) {
     if (runProgram({kPython, (dataDir() / "tools" / "plot_run.py").string(), dir.path().string()}) != 0) {
@@ -128,6 +139,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
       return kExitOutputsIncomplete;
     }
   }
+  writeFileAtomic(dir.path() / "index.html", runPageHtml(dir.path()));
   dir.commit();  // every promised file is complete (an interrupted run's, for the time it ran)
   if (!o.quiet) {
     const nlohmann::json& ttc = metrics["time_to_converge_s"];
@@ -138,7 +150,10 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
                 metrics["final_true_error_r_rad"].get<double>() * 180 / M_PI,
                 1000 * metrics["final_vision_error_t_m"].get<double>(), metrics["real_time_factor"].get<double>());
     std::printf("%s\n", markerEvents(metrics).c_str());
-    if (!r.message.empty()) std::printf("%s\n", r.message.c_str());
+    if (metrics["failure"].is_object())
+      std::printf("why: %s\n", metrics["failure"]["detail"].get<std::string>().c_str());
+    else if (!r.message.empty())
+      std::printf("%s\n", r.message.c_str());
     std::printf("outputs in %s\n", dir.path().string().c_str());
   }
   if (r.status == RunStatus::Interrupted) return 128 + interruptSignal();

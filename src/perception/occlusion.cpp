@@ -24,6 +24,10 @@ OcclusionTest::OcclusionTest(const mjModel& m, const MarkerSpec& marker)
 }
 
 bool OcclusionTest::hidden(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const {
+  return occluder(m, d, wPc, wMx) >= 0;
+}
+
+int OcclusionTest::occluder(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const {
   for (const Vec2& p : points_) {
     const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
     const Vec3 ray = target - wPc;
@@ -38,10 +42,10 @@ bool OcclusionTest::hidden(const mjModel& m, const mjData& d, const Vec3& wPc, c
       const mjtNum hit = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, wPc.data(), dir.data(),
                                      m.geom_type[g]);
       const double tolerance = m.geom_bodyid[g] == m.geom_bodyid[plate_geom_] ? kToleranceM : kOtherBodyToleranceM;
-      if (hit >= 0 && hit < dist - tolerance) return true;  // something in front of the marker
+      if (hit >= 0 && hit < dist - tolerance) return g;  // something in front of the marker
     }
   }
-  return false;
+  return -1;
 }
 
 }  // namespace reemvs

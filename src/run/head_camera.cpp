@@ -74,7 +74,7 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
   if (due(k)) ++frames_;
   if (worker_) {
     worker_->submit(world.data());  // observed when due, in arrived()
-    pending_.push_back({k + sch_.latency_steps, t, {}});
+    pending_.push_back({k + sch_.latency_steps, t, {}, sightsNow(world, nullptr)});
     return nullptr;
   }
   if (sch_.exposure_steps > 0) {
@@ -144,8 +144,31 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
     if (!p_.ideal.aruco_bands.empty()) arucoInBands(world, cMw * wMm, cMw * wMo, stamp, st);
   }
   last_.stamp = stamp;
-  pending_.push_back({k + sch_.latency_steps, stamp, last_.observations});
+  pending_.push_back({k + sch_.latency_steps, stamp, last_.observations, sightsNow(world, &last_.observations)});
   return &last_;
+}
+
+HeadCamera::Sights HeadCamera::sightsNow(const World& world, const Observations* ob) const {
+  Sights out;
+  const mjData& d = world.data();
+  const Pose wMc = opticalCameraPose(d, cam_);
+  const Pose cMw = wMc.inverse();
+  if (!ob || !ob->hand.detected) {
+    // The hand is in view when any member of its set is; else the primary's cause.
+    const Pose wMm = world.siteWorldPose(hand_site_);
+    for (size_t i = 0; i < hand_set_.members.size(); ++i) {
+      const HandMarker& hm = hand_set_.members[i];
+      const Pose wMx = wMm * hm.mMx;
+      const MarkerSight s = markerSight(K_, hm.spec.side, cMw * wMx, hand_occlusion_[i], m_, d, wMc.translation(), wMx);
+      if (i == 0 || s.cause == SightCause::InView) out.hand = s;
+      if (s.cause == SightCause::InView) break;
+    }
+  }
+  if (!ob || !ob->object.detected) {
+    const Pose wMo = world.siteWorldPose(object_site_);
+    out.object = markerSight(K_, object_spec_.side, cMw * wMo, object_occlusion_, m_, d, wMc.translation(), wMo);
+  }
+  return out;
 }
 
 void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, double stamp, StageTimes& st) {
@@ -192,7 +215,7 @@ std::optional<HeadCamera::Arrival> HeadCamera::arrived(long k, StageTimes& st) {
       st.detection += since(t1);
       worker_->release();
     }
-    out = Arrival{f.stamp, f.ob};
+    out = Arrival{f.stamp, f.ob, f.sights};
     pending_.pop_front();
   }
   return out;

@@ -32,6 +32,7 @@
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/image_chain.hpp"
 #include "reemvs/perception/occlusion.hpp"
+#include "reemvs/perception/sight.hpp"
 #include "reemvs/run/trace.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/renderer.hpp"
@@ -94,9 +95,15 @@ class HeadCamera {
   // The newest frame whose latency has passed by step k, if one arrived (each
   // frame arrives once, in order): its observations and its stamp (the
   // capture's time, or the exposure's middle).
+  // With each frame, why a marker it missed was missed (perception/sight.hpp),
+  // told from the world at its capture: the run's diagnostics only.
+  struct Sights {
+    MarkerSight hand, object;
+  };
   struct Arrival {
     double stamp = 0;
     Observations observations;
+    Sights sights;
   };
   std::optional<Arrival> arrived(long k, StageTimes& st);
   // Stops the camera's thread and adds its totals to st.
@@ -135,7 +142,11 @@ class HeadCamera {
     long due;
     double stamp;
     Observations ob;
+    Sights sights;
   };
+  // Why each marker not detected in `ob` (null: not yet known, both) would be
+  // missed, from the world now.
+  Sights sightsNow(const World& world, const Observations* ob) const;
   std::deque<Pending> pending_;
   Capture last_;
   int frames_ = 0;

@@ -217,11 +217,18 @@ struct MetricsAccumulator::Sums {
   DecayFit norm_fit, comp_fit[6];
   // Per marker (hand, object): losses (a cycle lost after one that was not),
   // the first one's time, and the time spent lost.
+  // The cause of the first and of the latest loss: why the marker was
+  // missed in the newest image that missed it when the loss began (noteMisses).
   struct Losses {
     bool was_lost = false;
     int count = 0;
     double first = -1, total = 0;
+    double last = -1, last_end = -1;  // when the latest loss began, and ended
+    MarkerSight first_cause, last_cause;
+    bool first_known = false, last_known = false;
   } losses[2];
+  VecX last_jla;
+  double last_t = 0;
 };
 
 MetricsAccumulator::MetricsAccumulator() : sums_(std::make_unique<Sums>()) {}
@@ -250,12 +257,22 @@ void MetricsAccumulator::add(const TraceRow& row) {
     const bool lost = status[k] == MarkerStatus::Lost;
     if (lost && !l.was_lost) {
       ++l.count;
-      if (l.first < 0) l.first = row.t;
+      l.last = row.t;
+      l.last_known = k == 0 ? row.hand_has_miss : row.object_has_miss;
+      l.last_cause = k == 0 ? row.hand_miss : row.object_miss;
+      if (l.first < 0) {
+        l.first = row.t;
+        l.first_known = l.last_known;
+        l.first_cause = l.last_cause;
+      }
     }
+    if (!lost && l.was_lost) l.last_end = row.t;
     l.was_lost = lost;
   }
   a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
   a.prev_t = row.t;
+  a.last_jla = row.jla;
+  a.last_t = row.t;
   ++a.frames;
   a.visible += row.both_visible ? 1 : 0;
   for (int q = 0; q < row.qdot_cmd.size(); ++q) a.peak_qdot[q] = std::max(a.peak_qdot[q], std::abs(row.qdot_cmd[q]));
@@ -276,6 +293,90 @@ void MetricsAccumulator::add(const TraceRow& row) {
   }
 }
 
+namespace {
+// A miss's cause as metrics.json holds it: {"cause", "occluder"}; null when no image was missed.
+nlohmann::json sightJson(const MarkerSight& m, bool known, const std::vector<std::string>& bodies) {
+  if (!known) return nullptr;
+  nlohmann::json j = {{"cause", nameOf(m.cause)}, {"occluder", nullptr}};
+  if (m.cause == SightCause::Occluded && m.occluder_body >= 0 && static_cast<size_t>(m.occluder_body) < bodies.size())
+    j["occluder"] = bodies[static_cast<size_t>(m.occluder_body)];
+  return j;
+}
+
+// A cause's words: "outside the image", "occluded by r_hand_link", ...
+std::string sightWords(const nlohmann::json& c) {
+  if (!c.is_object()) return "no image missed it (lost from the start)";
+  const std::string cause = c["cause"].get<std::string>();
+  if (cause == "occluded") return "occluded by " + (c["occluder"].is_string() ? c["occluder"].get<std::string>() : std::string("a body"));
+  if (cause == "detection_failed_in_view") return "in view but not detected";
+  if (cause == "outside_image") return "outside the image";
+  if (cause == "behind_camera") return "behind the camera";
+  if (cause == "beyond_incidence_limit") return "seen beyond the incidence limit";
+  if (cause == "too_small") return "too small in the image";
+  if (cause == "hidden_by_event") return "hidden by a scenario event";
+  return cause;
+}
+
+// Why a run did not converge, as precisely as the loop can tell: its class
+// (the status), a cause key report groups by, the marker and its loss, the
+// joints at their avoidance zone, the fault; and a sentence saying all that.
+// Null for a converged run (report judges its accuracy and margins).
+nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Scenario& s, const VecX& last_jla) {
+  using nlohmann::json;
+  if (r.status == RunStatus::Converged) return nullptr;
+  json f;
+  f["class"] = toString(r.status);
+  char buf[320];
+  if (r.status == RunStatus::Fault || r.status == RunStatus::Interrupted) {
+    f["cause"] = toString(r.status);
+    f["detail"] = r.message;
+    return f;
+  }
+  // The marker lost at the end, the one lost the longest when both are.
+  std::string marker;
+  double since = 1e300;
+  for (const char* k : {"hand", "object"}) {
+    const json& e = j["marker_events"][k];
+    if (e["lost_at_end"].get<bool>() && e["last_lost_s"].get<double>() < since) {
+      marker = k;
+      since = e["last_lost_s"].get<double>();
+    }
+  }
+  std::vector<std::string> at_zone;
+  for (int q = 0; q < last_jla.size(); ++q)
+    if (last_jla[q] > 0) at_zone.emplace_back(kReemJointNames[static_cast<size_t>(q)]);
+  f["joints_in_avoidance_zone_at_end"] = at_zone;
+  f["joint_nearest_limit"] = j["min_joint_limit_margin_joint"];
+  if (!marker.empty()) {
+    const json& e = j["marker_events"][marker];
+    const json& c = e["last_lost_cause"];
+    f["cause"] = marker + "_lost:" + (c.is_object() ? c["cause"].get<std::string>() : std::string("never_seen"));
+    f["marker"] = marker;
+    f["lost_at_s"] = e["last_lost_s"];
+    f["lost_for_s"] = e["last_lost_for_s"];
+    f["sight"] = c;
+    std::snprintf(buf, sizeof buf, "%s marker lost at %.2f s and not found again for %.2f s: %s", marker.c_str(),
+                  e["last_lost_s"].get<double>(), e["last_lost_for_s"].get<double>(), sightWords(c).c_str());
+    f["detail"] = std::string(buf) + (r.message.empty() ? "" : " (" + r.message + ")");
+    return f;
+  }
+  f["cause"] = at_zone.empty() ? "not_converged" : "not_converged:joint_limit_avoidance";
+  f["marker"] = nullptr;
+  std::snprintf(buf, sizeof buf, "not converged in %.1f s: vision error %.2f mm / %.3f deg at the end (converged below %.2f mm / %.3f deg), true %.2f mm / %.3f deg",
+                s.stop.duration_s, 1e3 * j["final_vision_error_t_m"].get<double>(),
+                j["final_vision_error_r_rad"].get<double>() * 180 / M_PI, 1e3 * s.stop.converged_translation_m,
+                s.stop.converged_rotation_rad * 180 / M_PI, 1e3 * j["final_true_error_t_m"].get<double>(),
+                j["final_true_error_r_rad"].get<double>() * 180 / M_PI);
+  std::string d = buf;
+  if (!at_zone.empty()) {
+    d += "; joint-limit avoidance acting on";
+    for (const auto& q : at_zone) d += " " + q;
+  }
+  f["detail"] = d;
+  return f;
+}
+}  // namespace
+
 nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s) const {
   using nlohmann::json;
   const Sums& a = *sums_;
@@ -284,11 +385,21 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["message"] = r.message;
   j["scenario"] = s.name;
   j["perception"] = toString(s.perception.mode);
-  // Each marker's losses (a cycle lost after one that was not), the first's time and the time spent lost.
+  // Each marker's losses (a cycle lost after one that was not), the first's
+  // and the latest's time and cause, the time spent lost, lost at the end.
   for (int k = 0; k < 2; ++k) {
     const Sums::Losses& l = a.losses[k];
-    j["marker_events"][k == 0 ? "hand" : "object"] = {
-        {"lost_count", l.count}, {"first_lost_s", l.first >= 0 ? json(l.first) : json(nullptr)}, {"lost_s", l.total}};
+    json e = {{"lost_count", l.count},
+              {"first_lost_s", l.first >= 0 ? json(l.first) : json(nullptr)},
+              {"lost_s", l.total},
+              {"lost_at_end", l.was_lost}};
+    if (l.count > 0) {
+      e["first_lost_cause"] = sightJson(l.first_cause, l.first_known, r.body_names);
+      e["last_lost_s"] = l.last;
+      e["last_lost_for_s"] = (l.was_lost ? a.last_t : l.last_end) - l.last;
+      e["last_lost_cause"] = sightJson(l.last_cause, l.last_known, r.body_names);
+    }
+    j["marker_events"][k == 0 ? "hand" : "object"] = e;
   }
   j["seed"] = s.seed;
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
@@ -338,6 +449,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["camera_pipelined"] = r.camera_pipelined;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
+  j["failure"] = failureJson(j, r, s, a.last_jla);
   return j;
 }
 

@@ -354,6 +354,29 @@ struct Session::Impl {
     res.upper = rig.world.robot().upper();
     res.velocity_bounds = velocityBounds(s, n);
     res.camera_pipelined = rig.camera.pipelined();
+    const mjModel& wm = rig.world.model();
+    for (int b = 0; b < wm.nbody; ++b) {
+      const char* name = mj_id2name(&wm, mjOBJ_BODY, b);
+      res.body_names.emplace_back(name ? std::string(name) : std::string("body ").append(std::to_string(b)));
+    }
+  }
+
+  // Why each marker was missed in the first image of its latest run of
+  // images without it (what began a loss): hidden by an event when
+  // perception had found it, else the camera's sight.
+  void noteMisses(const HeadCamera::Arrival& a, bool hand_found, bool object_found) {
+    const auto note = [](const MarkerObservation& ob, bool found, const MarkerSight& sight, MarkerSight& miss, bool& has,
+                         bool& missing) {
+      if (ob.detected) {
+        missing = false;
+        return;
+      }
+      if (missing) return;  // the run of misses goes on: its first image's cause stands
+      miss = found ? MarkerSight{SightCause::HiddenByEvent, -1} : sight;
+      has = missing = true;
+    };
+    note(latest.hand, hand_found, a.sights.hand, hand_miss, hand_has_miss, hand_missing);
+    note(latest.object, object_found, a.sights.object, object_miss, object_has_miss, object_missing);
   }
 
   // Motor loops and physics for step k (time t); false (and ended) when the run ends there.
@@ -392,6 +415,9 @@ struct Session::Impl {
   long k = 0;
   Observations latest;  // of the newest image that has arrived
   bool have_new = false;
+  MarkerSight hand_miss, object_miss;  // noteMisses
+  bool hand_has_miss = false, object_has_miss = false;
+  bool hand_missing = false, object_missing = false;  // the newest image missed the marker
   VecX q_true;
   MeasuredJoints q_meas;
   VecX qdot_cmd;
@@ -439,8 +465,10 @@ bool Session::next(ControlInput& in) {
       }
       if (auto a = rig.camera.arrived(k, m.res.stages)) {
         m.latest = a->observations;
+        const bool hand_found = m.latest.hand.detected, object_found = m.latest.object.detected;
         rig.events.apply(m.latest, a->stamp);
         m.have_new = true;
+        m.noteMisses(*a, hand_found, object_found);
       }
     } catch (const OutputError&) {
       throw;  // the video could not be written: the run directory's business (exit 3), not the robot's
@@ -492,6 +520,11 @@ void Session::apply(const ControlOutput& out) {
   const auto tr = Clock::now();
   if (!m.opt.keep_trace) res.trace.clear();  // the latest row only (its storage reused)
   res.trace.push_back(m.rig.recorder.row(m.in, out, m.q_true, m.rig.world));
+  TraceRow& row = res.trace.back();
+  row.hand_miss = m.hand_miss;
+  row.object_miss = m.object_miss;
+  row.hand_has_miss = m.hand_has_miss;
+  row.object_has_miss = m.object_has_miss;
   if (m.opt.on_row) m.opt.on_row(res.trace.back());
   res.stages.recording += since(tr);
   if (m.stop.update(res.trace.back(), out.acquiring, res)) {

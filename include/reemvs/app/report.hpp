@@ -60,12 +60,40 @@ struct CampaignReport {
   nlohmann::ordered_json summary;  // summary.json
   std::string csv;                 // summary.csv: one row per run, factors then metrics
   std::string table;               // what a user reads
+  std::string failures_csv;        // failures.csv: one row per failed draw, with its cause
 };
+// A failed draw's entry in the failure table ({id, outcome, cause, detail,
+// marker, lost_at_s, lost_for_s, occluder, joint}, the keys it has), or null
+// for a success or a run that is not a result.  The cause is what report
+// groups by: metrics.json's failure.cause for a run that did not converge
+// ("object_lost:occluded", "not_converged", ...), joint_limit:<joint>,
+// velocity_bound or inaccurate for a converged run that is not a success,
+// crash or hung.
+nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c);
 // Reads DIR/campaign.json (written by `reemvs sweep`) and whatever runs have
 // finished; runs that are incomplete or unreadable are counted and named
 // (summary.json "unfinished"), never fatal.  Throws InputError if DIR is not a
 // campaign directory or campaign.json is malformed (file and key named).
 CampaignReport reportCampaign(const std::filesystem::path& dir);
+
+// `reemvs report DIR`'s files: summary.json, summary.csv, failures.csv; with
+// plots, DIR/plots/ (tools/plot_campaign.py) and each failed draw's plots in
+// DIR/failed/<id>/plots/ (tools/plot_run.py); with video_failures, each
+// failed draw run again with video into DIR/failed/<id>/video/ (a run
+// directory: the same scenario and seed, so the same trace, which is checked);
+// last DIR/index.html (app/html_report.hpp).  What could not be drawn or
+// rerun is said in `notes` (and on stderr unless quiet), never fatal.
+struct ReportOptions {
+  bool plots = true;
+  bool video_failures = false;
+  std::filesystem::path executable;  // reemvs itself, for the reruns
+  bool quiet = false;
+};
+struct WrittenReport {
+  CampaignReport report;
+  std::vector<std::string> notes;
+};
+WrittenReport writeCampaignReport(const std::filesystem::path& dir, const ReportOptions& o);
 
 // Two directories of the same campaign run two ways (ArUco and ideal
 // perception, say): per draw finished in both, whether the outcome class

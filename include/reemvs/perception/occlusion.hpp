@@ -48,6 +48,8 @@ class OcclusionTest {
   // wPc: the camera centre; wMx: the marker frame, both in the world of d
   // (positions current).  True if scene geometry hides part of the marker.
   bool hidden(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const;
+  // The same test: the first geom found in front of the marker, -1 when none is.
+  int occluder(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const;
 
  private:
   int plate_geom_;

@@ -45,6 +45,7 @@ struct RunResult {
   VecX lower, upper;     // joint limits (rad), from the model
   int frames = 0;
   bool camera_pipelined = false;  // the head camera was rendered on its own thread
+  std::vector<std::string> body_names;  // the true world's bodies by index (MarkerSight::occluder_body)
 };
 
 struct RunOptions {

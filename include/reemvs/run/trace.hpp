@@ -8,6 +8,28 @@
 
 namespace reemvs {
 
+// Why a marker was not detected, as the simulator tells it from the true world
+// at the image's capture (perception/sight.hpp): behind the camera, a corner
+// outside the image, seen beyond ArUco's incidence limit, too small, hidden by
+// another body, hidden by a scenario event, or none of these (in view: the
+// detector missed it).  The run's diagnostics (metrics.json's marker_events,
+// the failure report), never a controller's input.
+enum class SightCause { InView, BehindCamera, OutsideImage, BeyondIncidence, TooSmall, Occluded, HiddenByEvent };
+inline constexpr EnumName<SightCause> kSightCauseNames[] = {
+    {SightCause::InView, "detection_failed_in_view"},  // a miss nothing else explains
+    {SightCause::BehindCamera, "behind_camera"},
+    {SightCause::OutsideImage, "outside_image"},
+    {SightCause::BeyondIncidence, "beyond_incidence_limit"},
+    {SightCause::TooSmall, "too_small"},
+    {SightCause::Occluded, "occluded"},
+    {SightCause::HiddenByEvent, "hidden_by_event"}};
+constexpr const auto& enumNames(SightCause) { return kSightCauseNames; }
+
+struct MarkerSight {
+  SightCause cause = SightCause::InView;
+  int occluder_body = -1;  // the body in front of the marker (Occluded), an index of RunResult::body_names
+};
+
 // One control cycle, as recorded in trace.csv.
 struct TraceRow {
   double t = 0;
@@ -28,6 +50,10 @@ struct TraceRow {
   bool hand_seen = false, object_seen = false;
   double hand_margin_px = 0, object_margin_px = 0;
   bool both_visible = false;      // both markers detected in this cycle's image
+  // Why each marker was missed in the first image of its latest run of
+  // images without it (not a trace.csv column): has_miss false before any miss.
+  MarkerSight hand_miss, object_miss;
+  bool hand_has_miss = false, object_has_miss = false;
   // The controller's own columns (Controller::columns()), in its order; NaN
   // where it set none this cycle.
   std::vector<double> extra;
