@@ -151,6 +151,11 @@ set_tests_properties(cli.help_complete PROPERTIES LABELS unit)
 add_test(NAME cli.failure_causes
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_failures.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.failure_causes PROPERTIES LABELS unit TIMEOUT 600)
+# The run's and the campaign's index.html loaded in chromium (installed by tools/test.sh); screenshots kept in the build.
+add_test(NAME cli.html_report_in_browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_html.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/html_screenshots)
+set_tests_properties(cli.html_report_in_browser PROPERTIES LABELS unit TIMEOUT 600)
 add_test(NAME cli.readme_trace_columns
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_readme_columns.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR}/README.md)
 set_tests_properties(cli.readme_trace_columns PROPERTIES LABELS unit)
