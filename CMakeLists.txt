@@ -166,7 +166,7 @@ endforeach()
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/generated/reemvs/core/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/reemvs/core)
 install(DIRECTORY models scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs)
-install(PROGRAMS tools/plot_run.py tools/plot_campaign.py DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs/tools)
+install(PROGRAMS tools/plot_run.py tools/plot_campaign.py tools/plot_compare.py DESTINATION ${CMAKE_INSTALL_DATADIR}/reemvs/tools)
 install(EXPORT reemvsTargets NAMESPACE reemvs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reemvs)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/reemvsConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/reemvsConfig.cmake"

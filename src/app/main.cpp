@@ -7,6 +7,7 @@
 //                [--emit-jobs]
 //   reemvs report DIR [--no-plots] [--video-failures] [--against OTHER]
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
+//   reemvs compare DIR_A DIR_B [...] [--out DIR] [--no-plots]
 //   reemvs columns [--markdown]
 // Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input,
 // 3 outputs incomplete (the run directory stays marked INCOMPLETE), 130 / 143 interrupted.
@@ -27,6 +28,7 @@
 #include <unistd.h>
 
 #include "reemvs/campaign/ideal_calibration.hpp"
+#include "reemvs/app/compare.hpp"
 #include "reemvs/app/report.hpp"
 #include "reemvs/app/sweep.hpp"
 #include "reemvs/core/data_dir.hpp"
@@ -324,6 +326,49 @@ CLI::App* declareCalibrate(CLI::App& app, CalibrateArgs& a) {
   return calibrate;
 }
 
+struct CompareArgs {
+  std::vector<std::string> dirs;
+  std::string out = "compare";
+  bool no_plots = false;
+};
+
+// reemvs compare: runs (or campaigns) side by side, a table and overlays.
+int compareCommand(const CompareArgs& a) {
+  std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
+  const reemvs::Comparison c = reemvs::compareDirectories(dirs);
+  reemvs::RunDirectory out(a.out, false, reemvs::kCompareKind);
+  reemvs::writeFileAtomic(out.path() / "comparison.json", c.json.dump(2) + "\n");
+  reemvs::writeFileAtomic(out.path() / "comparison.txt", c.table);
+  std::cout << c.table;
+  if (!a.no_plots) {
+    std::vector<std::string> argv{reemvs::kPython, (reemvs::dataDir() / "tools" / "plot_compare.py").string(),
+                                  (out.path() / "plots").string()};
+    argv.insert(argv.end(), a.dirs.begin(), a.dirs.end());
+    if (reemvs::runProgram(argv) != 0) {
+      std::fprintf(stderr, "reemvs: plots failed (tools/plot_compare.py): %s stays INCOMPLETE\n", out.path().c_str());
+      return reemvs::kExitOutputsIncomplete;
+    }
+  }
+  out.commit();
+  std::cout << "comparison in " << out.path().string() << (a.no_plots ? "" : " (plots/)") << "\n";
+  return 0;
+}
+
+CLI::App* declareCompare(CLI::App& app, CompareArgs& a) {
+  auto* compare = app.add_subcommand("compare", "put two or more runs (or campaigns) side by side");
+  compare->footer("Runs: their metrics with the differences from the first, and their error, gaze and joint plots "
+                  "overlaid. Campaigns: success rates, outcome agreement per draw, success per factor overlaid. Exit "
+                  "status: 0 written, 2 bad input, 3 plots failed (DIR stays INCOMPLETE).");
+  compare->add_option("dirs", a.dirs, "run directories (or campaign directories), the first the reference")
+      ->required()
+      ->expected(2, 26);
+  compare->add_option("--out", a.out,
+                      "DIR for comparison.json, comparison.txt and plots/: absent, empty or an earlier comparison "
+                      "(default: compare)");
+  compare->add_flag("--no-plots", a.no_plots, "skip plots/ (tools/plot_compare.py; default: plots written)");
+  return compare;
+}
+
 struct ColumnsArgs {
   bool markdown = false;
 };
@@ -361,6 +406,7 @@ int main(int argc, char** argv) {
   ReportArgs report;
   CalibrateArgs calibrate;
   ColumnsArgs columns;
+  CompareArgs compare;
   // Each subcommand and what it does; the one parsed runs.
   const std::pair<CLI::App*, std::function<int()>> commands[] = {
       {declareRun(app, run), [&] { return runCommand(run); }},
@@ -369,6 +415,7 @@ int main(int argc, char** argv) {
       {declareSweep(app, sweep), [&] { return sweepCommand(sweep); }},
       {declareReport(app, report), [&] { return reportCommand(report); }},
       {declareCalibrate(app, calibrate), [&] { return calibrateCommand(calibrate); }},
+      {declareCompare(app, compare), [&] { return compareCommand(compare); }},
       {declareColumns(app, columns), [&] { return columnsCommand(columns); }},
   };
   try {

@@ -539,7 +539,7 @@ bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>&
   return !ec;
 }
 
-RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::move(dir)) {
+RunDirectory::RunDirectory(std::filesystem::path dir, bool force, const char* kind) : dir_(std::move(dir)), kind_(kind) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto st = fs::symlink_status(dir_, ec);
@@ -548,10 +548,11 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::mo
   if (fs::exists(dir_, ec)) {
     if (!fs::is_directory(dir_, ec)) throw InputError("--out", "", 0, dir_.string() + " exists and is not a directory");
     const bool empty = fs::is_empty(dir_, ec);
-    if (!empty && !isClearableRunDirectory(dir_) && !force)
+    const bool ours = kind_ == std::string(kRunKind) ? isClearableRunDirectory(dir_) : isReemvsDirectory(dir_, kind_);
+    if (!empty && !ours && !force)
       throw InputError("--out", "", 0,
-                       dir_.string() + " is not empty and is not a run directory reemvs wrote (no " + kManifestFile +
-                           "): refusing to write into it (--force clears it)");
+                       dir_.string() + " is not empty and is not a " + kind_ + " directory reemvs wrote (no " +
+                           kManifestFile + "): refusing to write into it (--force clears it)");
     if (!empty) {
       // Every file of the earlier run goes, so none can pass for this run's;
       // the manifest last, so that a clearing cut short is still known as ours.
@@ -567,11 +568,11 @@ RunDirectory::RunDirectory(std::filesystem::path dir, bool force) : dir_(std::mo
     mark.close();
     if (!mark) throw OutputError("cannot write " + (dir_ / "INCOMPLETE").string());
   }
-  writeManifest(dir_, kRunKind, false);
+  writeManifest(dir_, kind_, false);
 }
 
 void RunDirectory::commit() {
-  writeManifest(dir_, kRunKind, true);
+  writeManifest(dir_, kind_, true);
   std::filesystem::remove(dir_ / "INCOMPLETE");
 }
 

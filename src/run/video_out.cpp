@@ -83,6 +83,18 @@ void drawAxes(cv::Mat& img, const CameraIntrinsics& K, const Pose& cMx, double l
 }
 }  // namespace
 
+namespace {
+// White text on a dark band, legible on any image.
+void label(cv::Mat& img, const std::string& text, cv::Point at) {
+  int base = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
+  const cv::Rect band(at.x - 3, at.y - size.height - 3, size.width + 6, size.height + base + 5);
+  cv::Mat roi = img(band & cv::Rect(0, 0, img.cols, img.rows));
+  roi *= 0.4;
+  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
+}
+}  // namespace
+
 void VideoOut::addFrame(const cv::Mat& image, const Observations& ob, const CameraIntrinsics& K,
                         const std::string& caption, const mjData& d, const Vec3& hand_world, bool jla_active) {
   cv::Mat head = headPane();
@@ -94,7 +106,13 @@ void VideoOut::addFrame(const cv::Mat& image, const Observations& ob, const Came
     const Vec2 p = K.project(0.5 * (ob.hand.cMx.translation() + ob.object.cMx.translation()));
     cv::circle(head, {int(p.x()), int(p.y())}, 6, {0, 255, 255}, 2);
   }
-  cv::putText(head, caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+  int y = 18;
+  for (size_t a = 0, b; a <= caption.size(); a = b + 1, y += 18) {
+    b = caption.find('\n', a);
+    if (b == std::string::npos) b = caption.size();
+    label(head, caption.substr(a, b - a), {8, y});
+  }
+  label(head, "head camera: the image the detector saw; axes: detections", {8, head.rows - 10});
   commit(d, hand_world, jla_active);
 }
 
@@ -155,7 +173,11 @@ void VideoOut::composeExternal(OffscreenRenderer& r, mjData& d, Slot& s) {
     trail_box_ = trail_box_.area() ? (trail_box_ | grown) : grown;
   }
   const cv::Rect box = trail_box_ & cv::Rect(0, 0, ext_.width, ext_.height);
-  if (box.area() == 0) return;
+  if (box.area() > 0) blendTrail(ext, box);
+  label(ext, "external view: the hand's trail (red: joint-limit avoidance acting)", {8, ext.rows - 10});
+}
+
+void VideoOut::blendTrail(cv::Mat& ext, const cv::Rect& box) {
   cv::Mat dst = ext(box);
   const cv::Mat col = trail_color_(box), alpha = trail_alpha_(box);
   for (int y = 0; y < box.height; ++y) {

@@ -70,6 +70,8 @@ class VideoOut {
   };
   void job(OffscreenRenderer& r, mjData& d, int slot);  // on the worker: external view, trail, encode
   void composeExternal(OffscreenRenderer& r, mjData& d, Slot& slot);
+  // Blends the trail layers over the external pane within box.
+  void blendTrail(cv::Mat& ext, const cv::Rect& box);
 
   std::filesystem::path path_;
   const mjModel& m_;

@@ -12,9 +12,10 @@ EXPECTED = {"run": ["--set", "--out", "--video", "--perception", "--duration", "
             "check": ["--set"],
             "bench": ["--duration", "--repeat", "--json", "--set"],
             "sweep": ["--out", "--jobs", "--perception", "--set", "--seed", "--emit-jobs", "--raster-threads", "--quiet"],
-            "report": ["--no-plots", "--against"],
             "calibrate-ideal": ["--period", "--out"],
-            "columns": ["--markdown"]}
+            "columns": ["--markdown"],
+            "compare": ["--out", "--no-plots"],
+            "report": ["--no-plots", "--against", "--video-failures"]}
 for sub, options in EXPECTED.items():
     text = subprocess.run([REEMVS, sub, "--help"], capture_output=True, text=True, check=True).stdout
     # Option entries: a line starting with the flag, the description on it or on the next line.

@@ -163,6 +163,7 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
 inline constexpr const char* kManifestFile = "manifest.json";
 inline constexpr const char* kRunKind = "run";
 inline constexpr const char* kCampaignKind = "campaign";
+inline constexpr const char* kCompareKind = "compare";
 // A JSON file's value, or null (no such file, not a regular file, larger than
 // max_bytes, not JSON): read through readRegularFile, so never blocking.
 nlohmann::json readJsonFile(const std::filesystem::path& path, std::uintmax_t max_bytes);
@@ -190,15 +191,17 @@ bool holdsOnly(const std::filesystem::path& dir, const std::vector<std::string>&
 // INCOMPLETE removed).  DIR must be absent, empty or a run directory reemvs
 // wrote (its manifest), which is cleared first so that no file of that run
 // stays beside this one's; anything else is refused (InputError naming
-// --out) unless `force`, which clears it too.
+// --out) unless `force`, which clears it too.  `kind`: the manifest's (a
+// run's by default; reemvs compare writes a "compare" directory the same way).
 class RunDirectory {
  public:
-  explicit RunDirectory(std::filesystem::path dir, bool force = false);
+  explicit RunDirectory(std::filesystem::path dir, bool force = false, const char* kind = kRunKind);
   const std::filesystem::path& path() const { return dir_; }
   void commit();
 
  private:
   std::filesystem::path dir_;
+  const char* kind_;
 };
 
 }  // namespace reemvs
