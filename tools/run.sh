@@ -13,5 +13,5 @@ set +e
 "$REEMVS_ROOT/build/reemvs" run "$scenario" --out "$out" "$@"
 rc=$?
 set -e
-echo "outputs: $out (metrics.json, trace.csv, plots/, scenario.resolved.yaml)"
+echo "outputs: $out (index.html, metrics.json, trace.csv, plots/, scenario.resolved.yaml)"
 exit $rc

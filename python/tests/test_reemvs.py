@@ -97,7 +97,7 @@ def test_a_session_reproduces_run_byte_for_byte():
     law_again.setup(sess.params, sess.kinematics)
     while (inp := sess.observe()) is not None:
         sess.step(law_again.step(inp))
-    assert np.array_equal(sess.finish().trace["e_norm"], stepped.trace["e_norm"])
+    assert np.array_equal(sess.finish().trace["e_norm"], stepped.trace["e_norm"], equal_nan=True)
     for name, a in ran.trace.items():
         if name == "plain_peak_qdot":
             continue  # the session's controller declared no columns
