@@ -99,6 +99,13 @@ constexpr const char* kTail = R"(<script>
 </body></html>
 )";
 
+// Whether `p` is a file (or directory) there, never throwing: a directory a
+// page describes may hold anything (a link that loops, a file not readable).
+bool there(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
 std::string page(const std::string& title, const std::string& body) {
   std::string head = kHead;
   head.replace(head.find("%TITLE%"), 7, htmlEscape(title));
@@ -194,12 +201,12 @@ std::string runPageHtml(const fs::path& dir) {
       {"plots/gaze_error.png", "gaze error in pixels (paper Fig. 9b)"},
       {"plots/joints.png", "joint positions in their ranges, with joint-limit avoidance's zones (paper Fig. 6)"},
       {"plots/velocities.png", "commanded joint velocities against their bounds"}};
-  if (fs::is_directory(dir / "plots")) {
+  if (there(dir / "plots")) {
     for (const auto& [rel, caption] : plots) b << figure(rel, caption);
   } else {
     b << "<p>No plots (the run was made with --no-plots: <code>tools/plot_run.py DIR</code> draws them).</p>\n";
   }
-  if (fs::exists(dir / "video.mp4")) {
+  if (there(dir / "video.mp4")) {
     b << "<h2>Video</h2>\n<p>Left: the head camera's image as the detector saw it, the detected markers drawn; right: an "
          "external view with the hand's trail.</p>\n<video controls preload=\"metadata\" src=\"video.mp4\"></video>\n";
   }
@@ -213,7 +220,7 @@ std::string runPageHtml(const fs::path& dir) {
 
   b << "<h2>Files</h2>\n<ul>\n";
   for (const char* f : {"trace.csv", "metrics.json", "scenario.resolved.yaml", "video.mp4"})
-    if (fs::exists(dir / f)) b << "<li><a href=\"" << f << "\">" << f << "</a></li>\n";
+    if (there(dir / f)) b << "<li><a href=\"" << f << "\">" << f << "</a></li>\n";
   b << "</ul>\n<h2>trace.csv's columns</h2>\n<p>An empty field is a quantity that cycle did not measure.</p>\n<table>\n"
     << row({"column", "unit", "meaning"}, "th");
   for (const auto& c : traceColumnTable())
@@ -255,7 +262,7 @@ std::string campaignPageHtml(const fs::path& dir, const nlohmann::ordered_json& 
       {"plots/can_position.png", "outcome of each draw over the can's position"},
       {"plots/true_error.png", "true final error of the finished runs"},
       {"plots/time_to_converge.png", "time to converge of the converged runs"}};
-  if (fs::is_directory(dir / "plots"))
+  if (there(dir / "plots"))
     for (const auto& [rel, caption] : plots) b << figure(rel, caption);
   else
     b << "<p>No plots (reported with --no-plots).</p>\n";
@@ -274,7 +281,7 @@ std::string campaignPageHtml(const fs::path& dir, const nlohmann::ordered_json& 
     const std::string id = text(d["id"]), outcome = text(d["outcome"]);
     const std::string run_page = "runs/" + id + "/out/index.html";
     b << "<tr id=\"draw-" << htmlEscape(id) << "\"><td>"
-      << (fs::exists(dir / run_page) ? "<a href=\"" + htmlEscape(run_page) + "\">" + htmlEscape(id) + "</a>" : htmlEscape(id))
+      << (there(dir / run_page) ? "<a href=\"" + htmlEscape(run_page) + "\">" + htmlEscape(id) + "</a>" : htmlEscape(id))
       << "</td><td class=\"" << htmlEscape(outcome) << "\">" << htmlEscape(outcome) << "</td><td>"
       << htmlEscape(text(d.value("cause", nlohmann::json()))) << "</td>";
     for (const auto& f : factors) b << "<td>" << htmlEscape(d["values"].contains(f) ? text(d["values"][f]) : "") << "</td>";
@@ -282,15 +289,15 @@ std::string campaignPageHtml(const fs::path& dir, const nlohmann::ordered_json& 
       << num(1e3 * numberAt(d, "final_true_error_t_m"), "%.2f") << "</td><td>"
       << num(numberAt(d, "final_true_error_r_rad") * 180 / M_PI, "%.3f") << "</td><td>";
     const std::string fig = "failed/" + id + "/plots/hand_error.png";
-    if (fs::exists(dir / fig)) b << "<a href=\"" << htmlEscape(fig) << "\">hand error</a>";
+    if (there(dir / fig)) b << "<a href=\"" << htmlEscape(fig) << "\">hand error</a>";
     const std::string video = "failed/" + id + "/video/index.html";
-    if (fs::exists(dir / video)) b << " <a href=\"" << htmlEscape(video) << "\">rerun with video</a>";
+    if (there(dir / video)) b << " <a href=\"" << htmlEscape(video) << "\">rerun with video</a>";
     b << "</td></tr>\n";
   }
   b << "</tbody></table>\n";
   b << "<h2>Files</h2>\n<ul>\n";
   for (const char* f : {"summary.json", "summary.csv", "failures.csv", "campaign.json"})
-    if (fs::exists(dir / f)) b << "<li><a href=\"" << f << "\">" << f << "</a></li>\n";
+    if (there(dir / f)) b << "<li><a href=\"" << f << "\">" << f << "</a></li>\n";
   b << "</ul>\n";
   return page("reemvs campaign " + name, b.str());
 }

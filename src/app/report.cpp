@@ -504,9 +504,9 @@ WrittenReport writeCampaignReport(const std::filesystem::path& dir, const Report
   for (const auto& f : rep.summary["failures"]) {
     const std::string id = f["id"].get<std::string>();
     const fs::path run = dir / "runs" / id / "out", failed = dir / "failed" / id;
-    if (!fs::exists(run / "trace.csv")) continue;  // a crash or a hang: no trace to draw
+    std::error_code ec;
+    if (!fs::is_regular_file(run / "trace.csv", ec)) continue;  // a crash or a hang: no trace to draw
     if (o.plots) {
-      std::error_code ec;
       fs::create_directories(failed, ec);
       if (runProgram({python, (dataDir() / "tools" / "plot_run.py").string(), run.string(), "--out", (failed / "plots").string()}) != 0)
         note("draw " + id + ": plots failed (tools/plot_run.py)");

@@ -149,5 +149,11 @@ TEST(Video, ExternalViewShowsTheObjectWhereTheWorldHasIt) {
   ASSERT_FALSE(first.empty());
   OffscreenRenderer r(*m);
   const cv::Mat direct = r.render(*m, w.data(), ext, pane.width, pane.height);
-  EXPECT_EQ(cv::norm(first(cv::Rect(head.width, 0, pane.width, pane.height)), direct, cv::NORM_INF), 0.0);
+  // The pane as rendered above its label (the bottom rows say what the pane is).
+  constexpr int kLabelRows = 30;
+  const cv::Rect above(0, 0, pane.width, pane.height - kLabelRows);
+  EXPECT_EQ(cv::norm(first(cv::Rect(head.width, 0, pane.width, pane.height))(above), direct(above), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(first(cv::Rect(head.width, pane.height - kLabelRows, pane.width, kLabelRows)),
+                     direct(cv::Rect(0, pane.height - kLabelRows, pane.width, kLabelRows)), cv::NORM_INF),
+            0.0);  // the label is drawn
 }
