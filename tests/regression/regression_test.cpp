@@ -525,23 +525,34 @@ TEST(Regression, HandMemoryCarriesTheHandThroughAnOcclusion) {
 
 // Object memory: the hand covers the lid on occlusion_by_hand (object memory
 // on, the shipped default there), under encoder biases on the neck and the
-// torso, which the store and the recall share.  While the lid is remembered the
-// controller's translation error differs from the truth by (ideal perception;
-// the difference of the norms): 1e-6 mm unbiased, 2.0 mm with head_2 biased
-// 0.03 rad, 0.25 mm with torso_2, 2.0 mm with head_1, head_2 and torso_2;
-// asserted 2.5 mm.  Every run converges to the unbiased run's accuracy.
-constexpr double kRememberedObjectAgreementM = 0.0025;
-TEST(Regression, ObjectMemoryHoldsTheLidUnderNeckAndTorsoBias) {
-  const std::map<std::string, double> biases[] = {
-      {}, {{"head_2", 0.03}}, {{"torso_2", 0.03}}, {{"head_1", 0.03}, {"head_2", 0.03}, {"torso_2", 0.03}}};
-  for (const auto& bias : biases) {
-    const RunRecord x = run("occlusion_by_hand", [&bias](Scenario& s) {
+// torso, which the store and the recall share, and with 60 ms of camera
+// latency, which the store takes out by the camera pose at the image's
+// readings.  While the lid is remembered the norm of the controller's
+// translation error differs from the true one by (ideal perception): 1e-6 mm
+// unbiased, 2.0 mm with head_2 biased 0.03 rad, 0.25 mm with torso_2, 2.0 mm
+// with head_1, head_2 and torso_2; 0.89 mm with the latency, 2.6 mm with the
+// latency and head_2.  Asserted: 3 mm.  Every run converges within 5 mm.
+constexpr double kRememberedObjectAgreementM = 0.003;
+TEST(Regression, ObjectMemoryHoldsTheLidUnderBiasAndLatency) {
+  struct Case {
+    std::map<std::string, double> bias;
+    double latency_s;
+  };
+  const Case cases[] = {{{}, 0.0},
+                        {{{"head_2", 0.03}}, 0.0},
+                        {{{"torso_2", 0.03}}, 0.0},
+                        {{{"head_1", 0.03}, {"head_2", 0.03}, {"torso_2", 0.03}}, 0.0},
+                        {{}, 0.06},
+                        {{{"head_2", 0.03}}, 0.06}};
+  for (const Case& c : cases) {
+    const RunRecord x = run("occlusion_by_hand", [&c](Scenario& s) {
       idealPerception(s);
-      s.encoders.bias = bias;
+      s.encoders.bias = c.bias;
+      s.camera.latency_s = c.latency_s;
     });
     const auto [worst, n] = rememberedDisagreement(x.r, false);
-    EXPECT_GT(n, 30) << bias.size() << " biases: the lid was never remembered";
-    EXPECT_LE(worst, kRememberedObjectAgreementM) << bias.size() << " biases";
+    EXPECT_GT(n, 30) << c.bias.size() << " biases, latency " << c.latency_s << ": the lid was never remembered";
+    EXPECT_LE(worst, kRememberedObjectAgreementM) << c.bias.size() << " biases, latency " << c.latency_s;
     EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
     EXPECT_LE(num(x, "final_true_error_t_m"), kFinalTranslation);
   }

@@ -9,7 +9,8 @@ same numbers as each run's metrics.json; the overlays are drawn.  Comparing
 again into the same directory replaces the earlier comparison; a directory
 that is not a comparison, or an input that is not a run, is refused (exit 2)
 and nothing of the user's is touched.  Two sweeps of one campaign: success
-rates, per-draw agreement, success per factor overlaid."""
+rates, per-draw agreement, success per factor overlaid; and report --against
+on the same two, whose agreement.json must match their summaries' outcomes."""
 import json
 import os
 import subprocess
@@ -65,6 +66,19 @@ with tempfile.TemporaryDirectory() as tmp:
                       "--set", f"stop.duration_s={duration}"], ["report", d, "--no-plots"]):
             r = reemvs(*args)
             assert r.returncode == 0, r.stderr
+    # report --against: the outcome per draw, against the same draws run another way.
+    r = reemvs("report", camps[0], "--no-plots", "--against", camps[1])
+    assert r.returncode == 0 and "against " + camps[1] in r.stdout, r.stderr
+    with open(os.path.join(camps[0], "agreement.json")) as f:
+        agreement = json.load(f)
+    outcomes = []
+    for d in camps:
+        with open(os.path.join(d, "summary.json")) as f:
+            outcomes.append({x["id"]: x["outcome"] for x in json.load(f)["draws"]})
+    agree = sum(outcomes[0][i] == outcomes[1][i] for i in outcomes[0])
+    assert agreement["draws_in_both"] == 6 and agreement["outcome_agrees"] == agree, (agreement, outcomes)
+    assert [(x["id"], x["a"], x["b"]) for x in agreement["per_draw"]] == \
+        [(i, outcomes[0][i], outcomes[1][i]) for i in sorted(outcomes[0])], agreement["per_draw"]
     r = reemvs("compare", *camps, "--out", os.path.join(tmp, "cc"))
     assert r.returncode == 0, r.stderr
     assert "success 0 / 6" in r.stdout and "outcome class agrees in" in r.stdout, r.stdout
