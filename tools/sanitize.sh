@@ -26,5 +26,7 @@ cd "$B"
 # the trace hashes, which are a Release build's (another optimisation may
 # round otherwise); and the Python package's tests: a sanitized extension
 # module loads only into a python3 started with the sanitizer's runtime
-# preloaded, which would then report the interpreter's own allocations.
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.trace_hashes|python\.' "$@"
+# preloaded, which would then report the interpreter's own allocations; and
+# the independent metrics check, which runs the same CLI runs as the tests
+# above and compares numbers (nothing a sanitizer would add to).
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.' "$@"
