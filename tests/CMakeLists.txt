@@ -155,7 +155,7 @@ set_tests_properties(cli.failure_causes PROPERTIES LABELS unit TIMEOUT 600)
 add_test(NAME cli.html_report_in_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_html.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/html_screenshots)
-set_tests_properties(cli.html_report_in_browser PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(cli.html_report_in_browser PROPERTIES LABELS unit TIMEOUT 600 SKIP_RETURN_CODE 77)
 # reemvs compare on runs and on campaigns; its --out as safe as run's.
 add_test(NAME cli.compare
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_compare.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})

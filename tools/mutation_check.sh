@@ -47,7 +47,8 @@ suite() {
   cmake --build "$B" --target reemvs regression_tests -j "$(nproc)" >"$WORK/build.log" 2>&1 ||
     { echo "BUILD-FAILED(see $WORK/build.log)"; return; }
   (cd "$B" && ctest -L regression -E 'regression\.trace_hashes' -j "$(nproc)" >"$WORK/ctest.log" 2>&1) || true
-  grep -E '^\s+[0-9]+ - ' "$WORK/ctest.log" | sed -E 's/^\s+[0-9]+ - ([^ ]+).*/\1/' | tr '\n' ' '
+  grep -qE 'tests passed, [0-9]+ tests failed out of [1-9]' "$WORK/ctest.log" || { echo "NO-TESTS-RAN(see $WORK/ctest.log)"; return; }
+  { grep -E '^\s+[0-9]+ - ' "$WORK/ctest.log" || true; } | sed -E 's/^\s+[0-9]+ - ([^ ]+).*/\1/' | tr '\n' ' ' 
 }
 
 report="$WORK/mutations.txt"
@@ -67,7 +68,7 @@ for m in "${MUTATIONS[@]}"; do
   if [[ -z "$failed" ]]; then
     echo "SURVIVED: $name" | tee -a "$report"
     status=1
-  elif [[ "$failed" == BUILD-FAILED* ]]; then
+  elif [[ "$failed" == BUILD-FAILED* || "$failed" == NO-TESTS-RAN* ]]; then
     echo "NOT BUILT: $name: $failed" | tee -a "$report"
     status=1
   else

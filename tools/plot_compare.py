@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Overlays of two or more reemvs runs, or campaigns (reemvs compare).
 
-  tools/plot_compare.py OUT_DIR DIR_A DIR_B [...]
+  tools/plot_compare.py OUT_DIR COMPARISON_JSON DIR_A DIR_B [...]
 
+COMPARISON_JSON is what reemvs compare wrote (its "kind": runs or campaigns).
 Runs (each DIR holding trace.csv and metrics.json), into OUT_DIR:
   hand_error.png  the hand error norms, translation and rotation, vision
                   (solid) and truth (dashed), one colour per run; gaps where
@@ -10,7 +11,7 @@ Runs (each DIR holding trace.csv and metrics.json), into OUT_DIR:
   gaze_error.png  the gaze error in pixels, one colour per run
   joints.png      each joint's position in its range, one panel per joint,
                   one colour per run
-Campaigns (each DIR holding summary.json, from reemvs report):
+Campaigns (their reports as comparison.json holds them, made by compare):
   per_factor.png  success rate per factor bin, one colour per campaign, with
                   the 95 % Wilson intervals
 """
@@ -123,11 +124,8 @@ def runs(out, dirs):
     return 0
 
 
-def campaigns(out, dirs):
-    summaries = []
-    for d in dirs:
-        with open(os.path.join(d, "summary.json")) as f:
-            summaries.append(json.load(f))
+def campaigns(out, dirs, comparison):
+    summaries = comparison["campaigns"]
     factors = list(summaries[0].get("per_factor", {}))
     if not factors:
         print("plot_compare: the campaigns have no factors", file=sys.stderr)
@@ -165,13 +163,15 @@ def campaigns(out, dirs):
 
 
 def main(argv):
-    if len(argv) < 3:
+    if len(argv) < 4:
         print(__doc__, file=sys.stderr)
         return 2
-    out, dirs = argv[0], argv[1:]
+    out, dirs = argv[0], argv[2:]
+    with open(argv[1]) as f:
+        comparison = json.load(f)
     os.makedirs(out, exist_ok=True)
-    if all(os.path.exists(os.path.join(d, "summary.json")) for d in dirs):
-        return campaigns(out, dirs)
+    if comparison.get("kind") == "campaigns":
+        return campaigns(out, dirs, comparison)
     return runs(out, dirs)
 
 

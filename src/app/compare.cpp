@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "reemvs/app/json_fields.hpp"
 #include "reemvs/app/report.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -13,9 +14,6 @@ namespace reemvs {
 namespace fs = std::filesystem;
 
 namespace {
-// A metrics file is a few kB; beyond this it is not one.
-constexpr std::uintmax_t kMaxMetricsBytes = 16 << 20;
-
 // The metrics compared, with the factor and unit they are printed in.
 struct Row {
   const char* key;
@@ -42,9 +40,7 @@ std::string cell(double v, const char* format) {
   return buf;
 }
 
-double value(const nlohmann::json& m, const char* key) {
-  return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
-}
+double value(const nlohmann::json& m, const char* key) { return numberAt(m, key); }
 
 Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nlohmann::json>& metrics) {
   Comparison c;
@@ -59,7 +55,7 @@ Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nloh
   t << "\n";
   for (size_t i = 0; i < dirs.size(); ++i)
     t << "  " << static_cast<char>('A' + i) << ": " << dirs[i].string() << " ("
-      << metrics[i].value("scenario", std::string("?")) << ")\n";
+      << textAt(metrics[i], "scenario", "?") << ")\n";
   const auto text_row = [&](const char* label, const auto& get) {
     std::snprintf(line, sizeof line, "%-26s", label);
     t << line;
@@ -69,10 +65,8 @@ Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nloh
     }
     t << "\n";
   };
-  text_row("status", [](const nlohmann::json& m) { return m.value("status", std::string("?")); });
-  text_row("failure", [](const nlohmann::json& m) {
-    return m.contains("failure") && m["failure"].is_object() ? m["failure"].value("cause", std::string("-")) : std::string("-");
-  });
+  text_row("status", [](const nlohmann::json& m) { return textAt(m, "status", "?"); });
+  text_row("failure", [](const nlohmann::json& m) { return textAt(fieldAt(m, "failure"), "cause", "-"); });
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const Row& r : kRows) {
     std::snprintf(line, sizeof line, "%-26s", r.label);
@@ -100,7 +94,7 @@ Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nloh
   c.json["dirs"] = nlohmann::ordered_json::array();
   for (const auto& d : dirs) c.json["dirs"].push_back(d.string());
   c.json["status"] = nlohmann::ordered_json::array();
-  for (const auto& m : metrics) c.json["status"].push_back(m.value("status", ""));
+  for (const auto& m : metrics) c.json["status"].push_back(textAt(m, "status"));
   c.json["metrics"] = rows;
   c.table = t.str();
   return c;
@@ -116,11 +110,10 @@ Comparison compareCampaignDirs(const std::vector<fs::path>& dirs) {
   for (size_t i = 0; i < dirs.size(); ++i) {
     const CampaignReport r = reportCampaign(dirs[i]);
     const auto& s = r.summary;
-    std::snprintf(line, sizeof line, "%c: %s: success %d / %d = %.1f %% (95 %% Wilson %.1f - %.1f %%)\n",
-                  static_cast<char>('A' + i), dirs[i].c_str(), s["successes"].get<int>(), s["finished"].get<int>(),
-                  100 * s["success_rate"].get<double>(), 100 * s["success_rate_wilson95"][0].get<double>(),
-                  100 * s["success_rate_wilson95"][1].get<double>());
-    t << line;
+    std::snprintf(line, sizeof line, ": success %d / %d = %.1f %% (95 %% Wilson %.1f - %.1f %%)\n", s["successes"].get<int>(),
+                  s["finished"].get<int>(), 100 * s["success_rate"].get<double>(),
+                  100 * s["success_rate_wilson95"][0].get<double>(), 100 * s["success_rate_wilson95"][1].get<double>());
+    t << static_cast<char>('A' + i) << ": " << dirs[i].string() << line;
     c.json["campaigns"].push_back({{"dir", dirs[i].string()}, {"success_rate", s["success_rate"]},
                                    {"wilson95", s["success_rate_wilson95"]}, {"per_factor", s["per_factor"]},
                                    {"failures_by_cause", s["failures_by_cause"]}});
@@ -149,7 +142,7 @@ Comparison compareDirectories(const std::vector<fs::path>& dirs) {
       continue;
     }
     const nlohmann::json manifest = readManifest(d, kRunKind);
-    if (manifest.is_null() || manifest.value("complete", false) != true)
+    if (manifest.is_null() || fieldAt(manifest, "complete") != true)
       throw InputError(d.string(), "", 0, "not a complete run or campaign directory written by reemvs");
     const nlohmann::json m = readJsonFile(d / "metrics.json", kMaxMetricsBytes);
     if (!m.is_object()) throw InputError((d / "metrics.json").string(), "", 0, "not a metrics object");

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "reemvs/app/json_fields.hpp"
 #include "reemvs/run/outputs.hpp"
 
 namespace reemvs {
@@ -29,9 +30,6 @@ std::string htmlEscape(const std::string& s) {
 }
 
 namespace {
-// A metrics file is a few kB; beyond this it is not one.
-constexpr std::uintmax_t kMaxMetricsBytes = 16 << 20;
-
 // The page's style and script, inline: nothing is fetched at view time.  The
 // script replaces an image that did not load by a line saying so, counts the
 // images on <body data-images-loaded / data-images-broken / data-ready>, and
@@ -119,9 +117,6 @@ std::string num(double v, const char* format) {
   return buf;
 }
 
-double numberAt(const nlohmann::json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
-}
 
 std::string text(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
@@ -145,16 +140,17 @@ std::string row(std::initializer_list<std::string> cells, const char* tag = "td"
 std::string markerLine(const nlohmann::json& events) {
   std::string out;
   for (const char* k : {"hand", "object"}) {
-    if (!events.is_object() || !events.contains(k)) continue;
-    const auto& e = events[k];
-    const int n = e.value("lost_count", 0);
+    const nlohmann::json& e = fieldAt(events, k);
+    const int n = static_cast<int>(numberAt(e, "lost_count", 0));
     if (n == 0) continue;
     out += std::string(out.empty() ? "" : "; ") + k + " marker lost " + std::to_string(n) + " time" + (n == 1 ? "" : "s") +
            " (first at " + num(numberAt(e, "first_lost_s"), "%.2f") + " s, " + num(numberAt(e, "lost_s"), "%.2f") +
            " s in all" +
-           (e.contains("first_lost_cause") && e["first_lost_cause"].is_object()
-                ? ", first cause " + text(e["first_lost_cause"]["cause"]) +
-                      (e["first_lost_cause"]["occluder"].is_string() ? " by " + text(e["first_lost_cause"]["occluder"]) : "")
+           (fieldAt(e, "first_lost_cause").is_object()
+                ? ", first cause " + textAt(fieldAt(e, "first_lost_cause"), "cause") +
+                      (fieldAt(fieldAt(e, "first_lost_cause"), "occluder").is_string()
+                           ? " by " + textAt(fieldAt(e, "first_lost_cause"), "occluder")
+                           : "")
                 : std::string()) +
            ")";
   }
@@ -164,35 +160,35 @@ std::string markerLine(const nlohmann::json& events) {
 
 std::string runPageHtml(const fs::path& dir) {
   const nlohmann::json m = readJsonFile(dir / "metrics.json", kMaxMetricsBytes);
-  const std::string name = m.is_object() ? m.value("scenario", dir.filename().string()) : dir.filename().string();
+  const std::string name = textAt(m, "scenario", dir.filename().string());
   std::ostringstream b;
   b << "<h1>reemvs run: " << htmlEscape(name) << "</h1>\n";
   if (!m.is_object()) {
     b << "<p class=\"missing\">metrics.json is missing or unreadable: the run did not finish.</p>\n";
     return page("reemvs run " + name, b.str());
   }
-  if (m.contains("header") && m["header"].is_array()) {
+  if (fieldAt(m, "header").is_array()) {
     b << "<h2>What ran</h2>\n<pre>";
-    for (const auto& line : m["header"]) b << htmlEscape(text(line)) << "\n";
+    for (const auto& line : fieldAt(m, "header")) b << htmlEscape(text(line)) << "\n";
     b << "</pre>\n";
   }
-  const std::string status = m.value("status", "");
+  const std::string status = textAt(m, "status");
   b << "<h2>How it ended</h2>\n<table>\n";
   b << row({"status", "<span class=\"" + htmlEscape(status) + "\">" + htmlEscape(status) + "</span>"});
-  b << row({"time to converge", m["time_to_converge_s"].is_number() ? num(numberAt(m, "time_to_converge_s"), "%.2f s") : "not converged"});
+  b << row({"time to converge", fieldAt(m, "time_to_converge_s").is_number() ? num(numberAt(m, "time_to_converge_s"), "%.2f s") : "not converged"});
   b << row({"true final error (ground truth)", num(1e3 * numberAt(m, "final_true_error_t_m"), "%.2f mm") + " / " +
                                                    num(numberAt(m, "final_true_error_r_rad") * 180 / M_PI, "%.3f deg")});
   b << row({"vision final error (the controller's)", num(1e3 * numberAt(m, "final_vision_error_t_m"), "%.2f mm") + " / " +
                                                          num(numberAt(m, "final_vision_error_r_rad") * 180 / M_PI, "%.3f deg")});
   b << row({"both markers seen", num(100 * numberAt(m, "markers_visible_fraction"), "%.1f %% of the images")});
   b << row({"nearest any joint came to its limit",
-            htmlEscape(text(m.value("min_joint_limit_margin_joint", nlohmann::json()))) + ", margin " +
+            htmlEscape(textAt(m, "min_joint_limit_margin_joint")) + ", margin " +
                 num(numberAt(m, "min_joint_limit_margin"), "%.3f") + " (0 at the limit, 1 mid-range)"});
-  b << row({"markers", htmlEscape(markerLine(m.value("marker_events", nlohmann::json())))});
-  if (m.contains("failure") && m["failure"].is_object())
-    b << row({"why", "<b>" + htmlEscape(text(m["failure"].value("detail", nlohmann::json()))) + "</b>"});
-  else if (!m.value("message", std::string()).empty())
-    b << row({"message", htmlEscape(m.value("message", std::string()))});
+  b << row({"markers", htmlEscape(markerLine(fieldAt(m, "marker_events")))});
+  if (fieldAt(m, "failure").is_object())
+    b << row({"why", "<b>" + htmlEscape(textAt(fieldAt(m, "failure"), "detail")) + "</b>"});
+  else if (!textAt(m, "message").empty())
+    b << row({"message", htmlEscape(textAt(m, "message"))});
   b << "</table>\n";
 
   b << "<h2>Plots</h2>\n";

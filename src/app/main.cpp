@@ -342,7 +342,7 @@ int compareCommand(const CompareArgs& a) {
   std::cout << c.table;
   if (!a.no_plots) {
     std::vector<std::string> argv{reemvs::kPython, (reemvs::dataDir() / "tools" / "plot_compare.py").string(),
-                                  (out.path() / "plots").string()};
+                                  (out.path() / "plots").string(), (out.path() / "comparison.json").string()};
     argv.insert(argv.end(), a.dirs.begin(), a.dirs.end());
     if (reemvs::runProgram(argv) != 0) {
       std::fprintf(stderr, "reemvs: plots failed (tools/plot_compare.py): %s stays INCOMPLETE\n", out.path().c_str());

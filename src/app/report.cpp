@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "reemvs/app/html_report.hpp"
+#include "reemvs/app/json_fields.hpp"
 #include "reemvs/app/run_directory.hpp"
 #include "reemvs/app/spawn.hpp"
 #include "reemvs/core/data_dir.hpp"
@@ -30,9 +31,7 @@ constexpr std::uintmax_t kMaxJsonBytes = 64 << 20;
 
 nlohmann::json readJson(const std::filesystem::path& p) { return readJsonFile(p, kMaxJsonBytes); }
 
-double number(const nlohmann::json& j, const char* key, double def = NAN) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : def;
-}
+double number(const nlohmann::json& j, const char* key, double def = NAN) { return numberAt(j, key, def); }
 
 std::string fmt(double v) {
   if (!std::isfinite(v)) return "";
@@ -322,8 +321,7 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
   f["id"] = r.id;
   f["outcome"] = nameOf(r.outcome);
   const nlohmann::json& m = r.metrics;
-  const nlohmann::json none;
-  const nlohmann::json& failure = m.is_object() && m.contains("failure") && m["failure"].is_object() ? m["failure"] : none;
+  const nlohmann::json& failure = fieldAt(m, "failure");
   char buf[320];
   switch (r.outcome) {
     case Outcome::Success:
@@ -337,7 +335,7 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
       f["detail"] = r.detail;
       break;
     case Outcome::JointLimit: {
-      const std::string joint = m.value("min_joint_limit_margin_joint", std::string("?"));
+      const std::string joint = textAt(m, "min_joint_limit_margin_joint", "?");
       f["cause"] = "joint_limit:" + joint;
       f["joint"] = joint;
       std::snprintf(buf, sizeof buf, "converged, but %s reached its limit in truth (margin %.4f of its half-range)",
@@ -363,17 +361,17 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
     case Outcome::Lost:
     case Outcome::Fault:
       if (failure.is_object()) {
-        f["cause"] = failure.value("cause", nameOf(r.outcome));
-        f["detail"] = failure.value("detail", "");
-        for (const char* k : {"marker", "lost_at_s", "lost_for_s"})
-          if (failure.contains(k) && !failure[k].is_null()) f[k] = failure[k];
-        if (failure.contains("sight") && failure["sight"].is_object() && failure["sight"]["occluder"].is_string())
-          f["occluder"] = failure["sight"]["occluder"];
-        const auto& zone = failure.contains("joints_in_avoidance_zone_at_end") ? failure["joints_in_avoidance_zone_at_end"] : none;
-        if (zone.is_array() && !zone.empty()) f["joint"] = zone[0];
+        f["cause"] = textAt(failure, "cause", nameOf(r.outcome));
+        f["detail"] = textAt(failure, "detail");
+        if (fieldAt(failure, "marker").is_string()) f["marker"] = fieldAt(failure, "marker");
+        for (const char* k : {"lost_at_s", "lost_for_s"})
+          if (fieldAt(failure, k).is_number()) f[k] = fieldAt(failure, k);
+        if (fieldAt(fieldAt(failure, "sight"), "occluder").is_string()) f["occluder"] = fieldAt(fieldAt(failure, "sight"), "occluder");
+        const auto& zone = fieldAt(failure, "joints_in_avoidance_zone_at_end");
+        if (zone.is_array() && !zone.empty() && zone[0].is_string()) f["joint"] = zone[0];
       } else {  // metrics written before failures were named
         f["cause"] = nameOf(r.outcome);
-        f["detail"] = m.is_object() ? m.value("message", "") : "";
+        f["detail"] = textAt(m, "message");
       }
       break;
   }
@@ -417,7 +415,7 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
                             {"detail", r.outcome == Outcome::Interrupted ? "cut short by a signal" : r.detail}});
     if (r.outcome == Outcome::Success) ++successes;
     if (r.metrics.is_object() && isResult(r.outcome)) {  // an interrupted run's figures are not a result's
-      if (r.metrics["time_to_converge_s"].is_number()) ttc.push_back(r.metrics["time_to_converge_s"].get<double>());
+      if (fieldAt(r.metrics, "time_to_converge_s").is_number()) ttc.push_back(numberAt(r.metrics, "time_to_converge_s"));
       err_t.push_back(number(r.metrics, "final_true_error_t_m"));
       err_r.push_back(number(r.metrics, "final_true_error_r_rad"));
       wall += number(r.metrics, "wall_time_s", 0);
@@ -426,12 +424,10 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
     csv << r.id << ',' << nameOf(r.outcome) << ',' << (r.outcome == Outcome::Success ? 1 : 0);
     for (const auto& k : columns) csv << ',' << (run["values"].contains(k) ? csvField(valueText(run["values"][k])) : "");
     for (const char* k : metric_keys) csv << ',' << (r.metrics.is_object() ? fmt(number(r.metrics, k)) : "");
-    const bool joint_named = r.metrics.is_object() && r.metrics.contains("min_joint_limit_margin_joint") &&
-                             r.metrics["min_joint_limit_margin_joint"].is_string();
-    csv << ',' << (joint_named ? csvField(r.metrics["min_joint_limit_margin_joint"].get<std::string>()) : "") << '\n';
+    csv << ',' << csvField(textAt(r.metrics, "min_joint_limit_margin_joint")) << '\n';
     nlohmann::ordered_json draw = {{"id", r.id}, {"outcome", nameOf(r.outcome)}, {"values", run["values"]}};
     for (const char* k : {"time_to_converge_s", "final_true_error_t_m", "final_true_error_r_rad"})
-      draw[k] = r.metrics.is_object() && r.metrics.contains(k) ? r.metrics[k] : nlohmann::json(nullptr);
+      draw[k] = fieldAt(r.metrics, k).is_number() ? fieldAt(r.metrics, k) : nlohmann::json(nullptr);
     if (nlohmann::ordered_json f = failureOf(r, crit); !f.is_null()) {
       draw["cause"] = f["cause"];
       const auto text = [&f](const char* k) { return f.contains(k) ? csvField(valueText(f[k])) : std::string(); };
@@ -499,6 +495,20 @@ WrittenReport writeCampaignReport(const std::filesystem::path& dir, const Report
     if (!o.quiet) std::fprintf(stderr, "reemvs report: %s\n", n.c_str());
   };
   const std::string python = kPython;
+  // Failure plots and reruns of an earlier report whose draws no longer fail
+  // (a resumed sweep, other success criteria) go: the page must not link them.
+  {
+    std::set<std::string> failing;
+    for (const auto& f : rep.summary["failures"]) failing.insert(f["id"].get<std::string>());
+    std::error_code ec;
+    const fs::path failed = dir / "failed";
+    if (fs::is_directory(fs::symlink_status(failed, ec)))
+      for (const auto& e : fs::directory_iterator(failed, ec)) {
+        const std::string name = e.path().filename().string();
+        const bool id = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+        if (id && !failing.count(name)) fs::remove_all(e.path(), ec);
+      }
+  }
   if (o.plots && runProgram({python, (dataDir() / "tools" / "plot_campaign.py").string(), dir.string()}) != 0)
     note("plots failed (tools/plot_campaign.py)");
   for (const auto& f : rep.summary["failures"]) {
@@ -513,7 +523,7 @@ WrittenReport writeCampaignReport(const std::filesystem::path& dir, const Report
     }
     if (!o.video_failures) continue;
     const nlohmann::json m = readJson(run / "metrics.json");
-    const std::string controller = m.is_object() ? m.value("controller", "") : "", detector = m.is_object() ? m.value("detector", "") : "";
+    const std::string controller = textAt(m, "controller"), detector = textAt(m, "detector");
     if (controller != "built-in" || (detector != "aruco" && detector != "none")) {
       note("draw " + id + ": not rerun with video (it ran a plugin: " + controller + ", " + detector + ")");
       continue;

@@ -153,20 +153,24 @@ HeadCamera::Sights HeadCamera::sightsNow(const World& world, const Observations*
   const mjData& d = world.data();
   const Pose wMc = opticalCameraPose(d, cam_);
   const Pose cMw = wMc.inverse();
+  // A rendered image always shows what hides a marker; ideal perception only with its occlusion on.
+  const bool occlusion = p_.mode == PerceptionMode::Aruco || p_.ideal.occlusion;
   if (!ob || !ob->hand.detected) {
     // The hand is in view when any member of its set is; else the primary's cause.
     const Pose wMm = world.siteWorldPose(hand_site_);
     for (size_t i = 0; i < hand_set_.members.size(); ++i) {
       const HandMarker& hm = hand_set_.members[i];
       const Pose wMx = wMm * hm.mMx;
-      const MarkerSight s = markerSight(K_, hm.spec.side, cMw * wMx, hand_occlusion_[i], m_, d, wMc.translation(), wMx);
+      const MarkerSight s = markerSight(K_, hm.spec.side, cMw * wMx, p_.ideal, occlusion ? &hand_occlusion_[i] : nullptr,
+                                        m_, d, wMc.translation(), wMx);
       if (i == 0 || s.cause == SightCause::InView) out.hand = s;
       if (s.cause == SightCause::InView) break;
     }
   }
   if (!ob || !ob->object.detected) {
     const Pose wMo = world.siteWorldPose(object_site_);
-    out.object = markerSight(K_, object_spec_.side, cMw * wMo, object_occlusion_, m_, d, wMc.translation(), wMo);
+    out.object = markerSight(K_, object_spec_.side, cMw * wMo, p_.ideal, occlusion ? &object_occlusion_ : nullptr,
+                             m_, d, wMc.translation(), wMo);
   }
   return out;
 }

@@ -266,6 +266,18 @@ void MetricsAccumulator::add(const TraceRow& row) {
         l.first_cause = l.last_cause;
       }
     }
+    // A loss that began before any image had missed the marker (a camera
+    // latency, the first cycles of a run) takes the cause of the first image
+    // that does.
+    const bool known = k == 0 ? row.hand_has_miss : row.object_has_miss;
+    if (lost && l.was_lost && !l.last_known && known) {
+      l.last_known = true;
+      l.last_cause = k == 0 ? row.hand_miss : row.object_miss;
+      if (l.count == 1) {
+        l.first_known = true;
+        l.first_cause = l.last_cause;
+      }
+    }
     if (!lost && l.was_lost) l.last_end = row.t;
     l.was_lost = lost;
   }
@@ -321,7 +333,8 @@ std::string sightWords(const nlohmann::json& c) {
 // (the status), a cause key report groups by, the marker and its loss, the
 // joints at their avoidance zone, the fault; and a sentence saying all that.
 // Null for a converged run (report judges its accuracy and margins).
-nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Scenario& s, const VecX& last_jla) {
+nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Scenario& s, const VecX& last_jla,
+                           bool have_hand) {
   using nlohmann::json;
   if (r.status == RunStatus::Converged) return nullptr;
   json f;
@@ -362,11 +375,13 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
   }
   f["cause"] = at_zone.empty() ? "not_converged" : "not_converged:joint_limit_avoidance";
   f["marker"] = nullptr;
-  std::snprintf(buf, sizeof buf, "not converged in %.1f s: vision error %.2f mm / %.3f deg at the end (converged below %.2f mm / %.3f deg), true %.2f mm / %.3f deg",
-                s.stop.duration_s, 1e3 * j["final_vision_error_t_m"].get<double>(),
-                j["final_vision_error_r_rad"].get<double>() * 180 / M_PI, 1e3 * s.stop.converged_translation_m,
-                s.stop.converged_rotation_rad * 180 / M_PI, 1e3 * j["final_true_error_t_m"].get<double>(),
-                j["final_true_error_r_rad"].get<double>() * 180 / M_PI);
+  char vision[96] = "no hand error ever measured";
+  if (have_hand)
+    std::snprintf(vision, sizeof vision, "vision error %.2f mm / %.3f deg at the end",
+                  1e3 * j["final_vision_error_t_m"].get<double>(), j["final_vision_error_r_rad"].get<double>() * 180 / M_PI);
+  std::snprintf(buf, sizeof buf, "not converged in %.1f s: %s (converged below %.2f mm / %.3f deg), true %.2f mm / %.3f deg",
+                s.stop.duration_s, vision, 1e3 * s.stop.converged_translation_m, s.stop.converged_rotation_rad * 180 / M_PI,
+                1e3 * j["final_true_error_t_m"].get<double>(), j["final_true_error_r_rad"].get<double>() * 180 / M_PI);
   std::string d = buf;
   if (!at_zone.empty()) {
     d += "; joint-limit avoidance acting on";
@@ -449,7 +464,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["camera_pipelined"] = r.camera_pipelined;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
-  j["failure"] = failureJson(j, r, s, a.last_jla);
+  j["failure"] = failureJson(j, r, s, a.last_jla, a.have_hand);
   return j;
 }
 

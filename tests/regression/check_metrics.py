@@ -153,10 +153,15 @@ def main(argv):
                 name = f[:-5]
                 for mode in ["ideal"] + (["aruco"] if name in aruco else []):
                     d = os.path.join(tmp, f"{name}-{mode}")
-                    subprocess.run([reemvs, "run", os.path.join(scen_dir, f), "--perception", mode, "--out", d,
-                                    "--quiet", "--no-plots"], check=False)
+                    rc = subprocess.run([reemvs, "run", os.path.join(scen_dir, f), "--perception", mode, "--out", d,
+                                         "--quiet", "--no-plots"], check=False).returncode
+                    if rc not in (0, 1):  # converged or not: a result; anything else is not a run to check
+                        bad.append(f"{name} ({mode}): reemvs run exited {rc}")
+                        continue
                     bad += check(d)
                     n += 1
+        if n == 0:
+            bad.append(f"no scenario found in {scen_dir}")
         for b in bad:
             print(b)
         print(f"{n} runs: {'every metric recomputed from trace.csv agrees' if not bad else str(len(bad)) + ' disagreements'}")

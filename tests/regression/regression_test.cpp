@@ -145,8 +145,11 @@ TEST(Regression, PregraspConvergesWithArucoPerception) {
   EXPECT_NEAR(num(x, "decay_rate_norm"), lambda, kDecayRateTolerance * lambda);
   EXPECT_LE(num(x, "norm_rise_fraction"), kMaxNormRiseFraction);
   // Fig. 9a: every component decays; the large ones at the gain.
-  ASSERT_FALSE(x.r.trace.empty());
-  const Vec6 e_start = x.r.trace.front().e, e_end = x.r.trace.back().e;
+  // The first and the last cycles with a hand error measured.
+  const auto first_measured = std::find_if(x.r.trace.begin(), x.r.trace.end(), [](const TraceRow& r) { return r.hand_active; });
+  const auto last_measured = std::find_if(x.r.trace.rbegin(), x.r.trace.rend(), [](const TraceRow& r) { return r.hand_active; });
+  ASSERT_TRUE(first_measured != x.r.trace.end());
+  const Vec6 e_start = first_measured->e, e_end = last_measured->e;
   int fitted = 0;
   for (int c = 0; c < 6; ++c) {
     EXPECT_LE(std::abs(e_end[c]), kComponentEndShare * std::abs(e_start[c])) << "component " << c << " did not decay";
@@ -268,14 +271,14 @@ TEST(Regression, GazeFeedForwardHalvesThePeakGazeError) {
   // before its command has fallen to half its largest norm (measured with
   // ArUco: the peak at 3.72 s, the command below half from 4.80 s): the gaze
   // lags the hand's motion, which feed-forward would have anticipated.
-  double peak = 0, peak_t = 0, fastest = 0;
+  double peak = 0, peak_t = 0, fastest = 0, fastest_t = 0;
   for (const auto& row : without.r.trace) {
-    fastest = std::max(fastest, row.qdot_cmd.norm());
+    if (row.qdot_cmd.norm() > fastest) fastest = row.qdot_cmd.norm(), fastest_t = row.t;
     if (row.gaze_active && row.gaze_e_px.norm() > peak) peak = row.gaze_e_px.norm(), peak_t = row.t;
   }
-  double half_t = -1;
+  double half_t = -1;  // after the fastest command, when it falls below half of it
   for (const auto& row : without.r.trace)
-    if (row.t > 0 && row.qdot_cmd.norm() < kHalf * fastest) {
+    if (row.t > fastest_t && row.qdot_cmd.norm() < kHalf * fastest) {
       half_t = row.t;
       break;
     }
@@ -559,8 +562,10 @@ TEST(Regression, ObjectMemoryHoldsTheLidUnderBiasAndLatency) {
 }
 
 // Acquisition from initial_grasp_pose_step1 (the arm out of view): both
-// markers seen within 15 s (measured 12.68 s with ideal perception, 12.8 s
-// with ArUco; the harder-world issue asks for 6 s), then converged.
+// markers seen within 15 s, then converged.  A regression bound on today's
+// behaviour (measured 12.68 s with ideal perception, 12.8 s with ArUco), not
+// a goal: the harder-world issue asks for 6 s, which today's acquisition
+// does not reach.
 constexpr double kStep1AcquiredWithinS = 15.0;
 TEST(Regression, AcquisitionFromStepOneSeesBothMarkers) {
   const RunRecord x = run("start_step1", idealPerception);

@@ -79,6 +79,8 @@ with tempfile.TemporaryDirectory() as tmp:
     assert agreement["draws_in_both"] == 6 and agreement["outcome_agrees"] == agree, (agreement, outcomes)
     assert [(x["id"], x["a"], x["b"]) for x in agreement["per_draw"]] == \
         [(i, outcomes[0][i], outcomes[1][i]) for i in sorted(outcomes[0])], agreement["per_draw"]
+    for d in camps:  # compare needs no report of its own: none is left to read
+        os.remove(os.path.join(d, "summary.json"))
     r = reemvs("compare", *camps, "--out", os.path.join(tmp, "cc"))
     assert r.returncode == 0, r.stderr
     assert "success 0 / 6" in r.stdout and "outcome class agrees in" in r.stdout, r.stdout

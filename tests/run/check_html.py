@@ -20,7 +20,12 @@ import tempfile
 
 REEMVS, SRC, SHOTS = sys.argv[1], sys.argv[2], sys.argv[3]
 CHROMIUM = shutil.which("chromium")
-assert CHROMIUM, "chromium is not installed (tools/test.sh installs it)"
+# ctest counts this exit status as skipped (SKIP_RETURN_CODE): tools/test.sh
+# installs chromium; a bare `ctest` on a machine without it has no browser.
+SKIP = 77
+if not CHROMIUM:
+    print("chromium is not installed (tools/test.sh installs it): skipped")
+    sys.exit(SKIP)
 # Seconds chromium may take for one page: it starts in 1-3 s here.
 BROWSER_TIMEOUT_S = 120
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The README's table of trace.csv's columns is the one `reemvs columns
---markdown` makes from their definition (visitTraceRow), and every column of
-a trace.csv header is in it.
+--markdown` makes from their definition (visitTraceRow), each name once.
+(That the header and the rows follow the same definition is check_outputs.py's.)
 
 check_readme_columns.py REEMVS README.md"""
 import re
