@@ -166,7 +166,10 @@ def sweeps(tmp):
     # A worker sent SIGTERM while the sweep lives: interrupted, redone on resume.
     p = subprocess.Popen([REEMVS, "sweep", str(c), "--out", str(d), "--jobs", "1", "--quiet"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wait_for(lambda: len(workers_of(d)) >= 2, "a worker")
+    # A worker in its run's loop (its trace still .part), not one finishing its
+    # outputs or exiting: under the sanitizers a worker's exit (the leak check)
+    # takes long enough to be hit, and a signal then interrupts nothing.
+    wait_for(lambda: len(workers_of(d)) >= 2 and any(d.glob("runs/*/out/trace.csv.part")), "a worker in its run")
     worker = [w for w in workers_of(d) if w != p.pid][0]
     os.kill(worker, signal.SIGTERM)
     p.wait(timeout=WAIT_S * 3)
