@@ -22,6 +22,8 @@ if [[ ! -f "$B/CMakeCache.txt" ]]; then
 fi
 
 # name | file | exact text | its replacement: each a behaviour a test should guard.
+# (The files it mutates are touched after the copy: the copy keeps the
+# checkout's times, older than an object an earlier mutation left built.)
 MUTATIONS=(
   "hand-memory offset on the wrong side|src/control/servo_controller.cpp|belief_.cameraPose().inverse() * belief_.handMarkerPose() * *hand_offset_;|belief_.cameraPose().inverse() * *hand_offset_ * belief_.handMarkerPose();"
   "loop gain x0.85|src/control/hand_task.cpp|out.qdot_primary = -out.lambda * Jp * err.e;|out.qdot_primary = -0.85 * out.lambda * Jp * err.e;"
@@ -29,6 +31,19 @@ MUTATIONS=(
   "feed-forward sign flipped|src/control/gaze_task.cpp|rhs -= Jh * qdot_h;|rhs += Jh * qdot_h;"
   "object memory in the camera frame|src/control/servo_controller.cpp|wMo_remembered_ = cameraPoseAt(ob.stamp) * ob.cMx.cMx();|wMo_remembered_ = ob.cMx.cMx();"
 )
+
+for m in "${MUTATIONS[@]}"; do
+  IFS='|' read -r _ file _ _ <<<"$m"
+  touch "$SRC/$file"
+done
+# Each mutated file is put back, whatever ends this script.
+restore() {
+  for m in "${MUTATIONS[@]}"; do
+    IFS='|' read -r _ file _ _ <<<"$m"
+    cp "$ROOT/$file" "$SRC/$file"
+  done
+}
+trap restore EXIT
 
 # Replaces the text once in the scratch copy's file (it must be there exactly once).
 mutate() {
