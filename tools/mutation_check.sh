@@ -7,8 +7,8 @@
 # change of behaviour fails) is run on it.  The unbroken copy must pass; each
 # mutation must fail at least one test.  Prints which tests caught each, and
 # writes WORK_DIR/mutations.txt; exits 1 if a mutation survived or the
-# unbroken copy failed.  About 40 minutes on 2 cores (one build, then one
-# incremental build and one suite per mutation).
+# unbroken copy failed.  On 2 cores: about 15 minutes for the copy's first
+# build, then about 10 for the six suites (an incremental build each).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WORK="${1:-/tmp/reemvs-mutation}"
