@@ -227,7 +227,7 @@ struct MetricsAccumulator::Sums {
     MarkerSight first_cause, last_cause;
     bool first_known = false, last_known = false;
   } losses[2];
-  VecX last_jla;
+  VecX last_jla, last_q_meas;
   double last_t = 0;
 };
 
@@ -284,6 +284,7 @@ void MetricsAccumulator::add(const TraceRow& row) {
   a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
   a.prev_t = row.t;
   a.last_jla = row.jla;
+  a.last_q_meas = row.q_meas;
   a.last_t = row.t;
   ++a.frames;
   a.visible += row.both_visible ? 1 : 0;
@@ -315,6 +316,25 @@ nlohmann::json sightJson(const MarkerSight& m, bool known, const std::vector<std
   return j;
 }
 
+// A joint "at its guard": its reading no farther from a limit than the limit
+// guard's margin and this slack (the motor loop carries a joint a few mrad past
+// the point the guard servoes it to: 7 mrad on the neck, hand_only_joint_limit).
+constexpr double kAtGuardSlackRad = 0.01;
+
+// The joints whose readings, at the end, were at their guard (robust.limit_guard).
+std::vector<std::string> jointsAtGuard(const VecX& q_meas, const RunResult& r, const Scenario& s) {
+  std::vector<std::string> out;
+  if (!s.robust.limit_guard.enabled) return out;
+  const auto& neck = s.gaze.params.joints;
+  for (int q = 0; q < q_meas.size() && q < r.lower.size(); ++q) {
+    const bool is_neck = std::find(neck.indices().begin(), neck.indices().end(), q) != neck.indices().end();
+    const double margin = is_neck ? s.robust.neck_limit_margin : s.robust.limit_guard.margin;
+    if (std::min(q_meas[q] - r.lower[q], r.upper[q] - q_meas[q]) <= margin + kAtGuardSlackRad)
+      out.emplace_back(kReemJointNames[static_cast<size_t>(q)]);
+  }
+  return out;
+}
+
 // A cause's words: "outside the image", "occluded by r_hand_link", ...
 std::string sightWords(const nlohmann::json& c) {
   if (!c.is_object()) return "no image missed it (lost from the start)";
@@ -334,7 +354,7 @@ std::string sightWords(const nlohmann::json& c) {
 // joints at their avoidance zone, the fault; and a sentence saying all that.
 // Null for a converged run (report judges its accuracy and margins).
 nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Scenario& s, const VecX& last_jla,
-                           bool have_hand) {
+                           const VecX& last_q_meas, bool have_hand) {
   using nlohmann::json;
   if (r.status == RunStatus::Converged) return nullptr;
   json f;
@@ -359,6 +379,8 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
   for (int q = 0; q < last_jla.size(); ++q)
     if (last_jla[q] > 0) at_zone.emplace_back(kReemJointNames[static_cast<size_t>(q)]);
   f["joints_in_avoidance_zone_at_end"] = at_zone;
+  const std::vector<std::string> at_guard = jointsAtGuard(last_q_meas, r, s);
+  f["joints_at_guard_at_end"] = at_guard;
   f["joint_nearest_limit"] = j["min_joint_limit_margin_joint"];
   if (!marker.empty()) {
     const json& e = j["marker_events"][marker];
@@ -373,7 +395,9 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
     f["detail"] = std::string(buf) + (r.message.empty() ? "" : " (" + r.message + ")");
     return f;
   }
-  f["cause"] = at_zone.empty() ? "not_converged" : "not_converged:joint_limit_avoidance";
+  f["cause"] = !at_zone.empty() ? "not_converged:joint_limit_avoidance"
+                : !at_guard.empty() ? "not_converged:limit_guard"
+                                    : "not_converged";
   f["marker"] = nullptr;
   char vision[96] = "no hand error ever measured";
   if (have_hand)
@@ -385,7 +409,11 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
   std::string d = buf;
   if (!at_zone.empty()) {
     d += "; joint-limit avoidance acting on";
-    for (const auto& q : at_zone) d += " " + q;
+    for (const auto& q : at_zone) d.append(" ").append(q);
+  }
+  if (!at_guard.empty()) {
+    d += "; at the limit guard:";
+    for (const auto& q : at_guard) d.append(" ").append(q);
   }
   f["detail"] = d;
   return f;
@@ -464,7 +492,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["camera_pipelined"] = r.camera_pipelined;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
-  j["failure"] = failureJson(j, r, s, a.last_jla, a.have_hand);
+  j["failure"] = failureJson(j, r, s, a.last_jla, a.last_q_meas, a.have_hand);
   return j;
 }
 

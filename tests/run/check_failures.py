@@ -10,7 +10,8 @@ failure with its cause, failures.csv has one row per failed draw, the causes
 are grouped with their counts, each failed draw's plots are drawn, and with
 --video-failures each is run again with video and gives the same trace.  A
 run in which the hand covers the can's lid (occlusion_by_hand without object
-memory) names the palm as the occluder."""
+memory) names the palm as the occluder; one that times out with the neck at
+its limit guard says so."""
 import csv
 import json
 import os
@@ -83,3 +84,14 @@ with tempfile.TemporaryDirectory() as tmp:
     assert m["marker_events"]["object"]["first_lost_cause"]["occluder"] == "hand_right_palm_link"
     assert "why: object marker lost" in r.stdout and "occluded by hand_right_palm_link" in r.stdout, r.stdout
     print("the hand over the lid: object_lost:occluded by hand_right_palm_link, said on the last lines")
+
+    # A run that times out with head_2 held by the limit guard says so.
+    out = os.path.join(tmp, "guard")
+    r = run("run", os.path.join(SRC, "scenarios/hand_only_joint_limit.yaml"), "--out", out, "--no-plots", "--perception",
+            "ideal", "--duration", "8")
+    assert r.returncode == 1, r.stderr
+    with open(os.path.join(out, "metrics.json")) as f:
+        fail = json.load(f)["failure"]
+    assert fail["cause"] == "not_converged:limit_guard" and fail["joints_at_guard_at_end"] == ["head_2"], fail
+    assert "at the limit guard: head_2" in fail["detail"], fail
+    print("a time-out at the neck's guard: not_converged:limit_guard, head_2")
