@@ -40,7 +40,6 @@ std::string cell(double v, const char* format) {
   return buf;
 }
 
-double value(const nlohmann::json& m, const char* key) { return numberAt(m, key); }
 
 Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nlohmann::json>& metrics) {
   Comparison c;
@@ -73,9 +72,9 @@ Comparison compareRuns(const std::vector<fs::path>& dirs, const std::vector<nloh
     t << line;
     nlohmann::ordered_json jr = {{"metric", r.key}, {"values", nlohmann::ordered_json::array()},
                                  {"minus_first", nlohmann::ordered_json::array()}};
-    const double first = value(metrics[0], r.key);
+    const double first = numberAt(metrics[0], r.key);
     for (size_t i = 0; i < metrics.size(); ++i) {
-      const double v = value(metrics[i], r.key);
+      const double v = numberAt(metrics[i], r.key);
       std::string s = cell(r.scale * v, r.format);
       if (i > 0 && std::isfinite(v) && std::isfinite(first)) {
         const std::string d = cell(r.scale * (v - first), r.format);

@@ -31,7 +31,6 @@ constexpr std::uintmax_t kMaxJsonBytes = 64 << 20;
 
 nlohmann::json readJson(const std::filesystem::path& p) { return readJsonFile(p, kMaxJsonBytes); }
 
-double number(const nlohmann::json& j, const char* key, double def = NAN) { return numberAt(j, key, def); }
 
 std::string fmt(double v) {
   if (!std::isfinite(v)) return "";
@@ -69,10 +68,10 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   if (status == "lost") return Outcome::Lost;
   if (status == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
   if (status != "converged") return Outcome::Fault;
-  if (!(number(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
-  if (!(number(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;
-  if (!(number(m, "final_true_error_t_m") <= c.true_error_t_m) ||
-      !(number(m, "final_true_error_r_rad") <= c.true_error_r_deg * M_PI / 180.0))
+  if (!(numberAt(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
+  if (!(numberAt(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;
+  if (!(numberAt(m, "final_true_error_t_m") <= c.true_error_t_m) ||
+      !(numberAt(m, "final_true_error_r_rad") <= c.true_error_r_deg * M_PI / 180.0))
     return Outcome::Inaccurate;
   return Outcome::Success;
 }
@@ -339,21 +338,21 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
       f["cause"] = "joint_limit:" + joint;
       f["joint"] = joint;
       std::snprintf(buf, sizeof buf, "converged, but %s reached its limit in truth (margin %.4f of its half-range)",
-                    joint.c_str(), number(m, "min_joint_limit_margin"));
+                    joint.c_str(), numberAt(m, "min_joint_limit_margin"));
       f["detail"] = buf;
       break;
     }
     case Outcome::VelocityBound:
       f["cause"] = "velocity_bound";
       std::snprintf(buf, sizeof buf, "converged, but a command exceeded its velocity bound (peak ratio %.3f)",
-                    number(m, "peak_velocity_ratio"));
+                    numberAt(m, "peak_velocity_ratio"));
       f["detail"] = buf;
       break;
     case Outcome::Inaccurate:
       f["cause"] = "inaccurate";
       std::snprintf(buf, sizeof buf,
                     "converged on its own error, %.2f mm / %.3f deg from the goal in truth (a success needs %g mm / %g deg)",
-                    1e3 * number(m, "final_true_error_t_m"), number(m, "final_true_error_r_rad") * 180 / M_PI,
+                    1e3 * numberAt(m, "final_true_error_t_m"), numberAt(m, "final_true_error_r_rad") * 180 / M_PI,
                     1e3 * c.true_error_t_m, c.true_error_r_deg);
       f["detail"] = buf;
       break;
@@ -416,14 +415,14 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
     if (r.outcome == Outcome::Success) ++successes;
     if (r.metrics.is_object() && isResult(r.outcome)) {  // an interrupted run's figures are not a result's
       if (fieldAt(r.metrics, "time_to_converge_s").is_number()) ttc.push_back(numberAt(r.metrics, "time_to_converge_s"));
-      err_t.push_back(number(r.metrics, "final_true_error_t_m"));
-      err_r.push_back(number(r.metrics, "final_true_error_r_rad"));
-      wall += number(r.metrics, "wall_time_s", 0);
-      setup += number(r.metrics, "setup_time_s", 0);
+      err_t.push_back(numberAt(r.metrics, "final_true_error_t_m"));
+      err_r.push_back(numberAt(r.metrics, "final_true_error_r_rad"));
+      wall += numberAt(r.metrics, "wall_time_s", 0);
+      setup += numberAt(r.metrics, "setup_time_s", 0);
     }
     csv << r.id << ',' << nameOf(r.outcome) << ',' << (r.outcome == Outcome::Success ? 1 : 0);
     for (const auto& k : columns) csv << ',' << (run["values"].contains(k) ? csvField(valueText(run["values"][k])) : "");
-    for (const char* k : metric_keys) csv << ',' << (r.metrics.is_object() ? fmt(number(r.metrics, k)) : "");
+    for (const char* k : metric_keys) csv << ',' << (r.metrics.is_object() ? fmt(numberAt(r.metrics, k)) : "");
     csv << ',' << csvField(textAt(r.metrics, "min_joint_limit_margin_joint")) << '\n';
     nlohmann::ordered_json draw = {{"id", r.id}, {"outcome", nameOf(r.outcome)}, {"values", run["values"]}};
     for (const char* k : {"time_to_converge_s", "final_true_error_t_m", "final_true_error_r_rad"})

@@ -224,8 +224,7 @@ struct MetricsAccumulator::Sums {
     int count = 0;
     double first = -1, total = 0;
     double last = -1, last_end = -1;  // when the latest loss began, and ended
-    MarkerSight first_cause, last_cause;
-    bool first_known = false, last_known = false;
+    std::optional<MarkerSight> first_cause, last_cause;  // none: no image had missed it
   } losses[2];
   VecX last_jla, last_q_meas;
   double last_t = 0;
@@ -255,29 +254,18 @@ void MetricsAccumulator::add(const TraceRow& row) {
     Sums::Losses& l = a.losses[k];
     if (l.was_lost && a.frames > 0) l.total += row.t - a.prev_t;
     const bool lost = status[k] == MarkerStatus::Lost;
+    const std::optional<MarkerSight>& miss = k == 0 ? row.hand_miss : row.object_miss;
     if (lost && !l.was_lost) {
       ++l.count;
       l.last = row.t;
-      l.last_known = k == 0 ? row.hand_has_miss : row.object_has_miss;
-      l.last_cause = k == 0 ? row.hand_miss : row.object_miss;
-      if (l.first < 0) {
-        l.first = row.t;
-        l.first_known = l.last_known;
-        l.first_cause = l.last_cause;
-      }
+      l.last_cause = miss;
+      if (l.first < 0) l.first = row.t;
     }
     // A loss that began before any image had missed the marker (a camera
     // latency, the first cycles of a run) takes the cause of the first image
     // that does.
-    const bool known = k == 0 ? row.hand_has_miss : row.object_has_miss;
-    if (lost && l.was_lost && !l.last_known && known) {
-      l.last_known = true;
-      l.last_cause = k == 0 ? row.hand_miss : row.object_miss;
-      if (l.count == 1) {
-        l.first_known = true;
-        l.first_cause = l.last_cause;
-      }
-    }
+    if (lost && !l.last_cause) l.last_cause = miss;
+    if (lost && l.count == 1) l.first_cause = l.last_cause;
     if (!lost && l.was_lost) l.last_end = row.t;
     l.was_lost = lost;
   }
@@ -308,8 +296,9 @@ void MetricsAccumulator::add(const TraceRow& row) {
 
 namespace {
 // A miss's cause as metrics.json holds it: {"cause", "occluder"}; null when no image was missed.
-nlohmann::json sightJson(const MarkerSight& m, bool known, const std::vector<std::string>& bodies) {
-  if (!known) return nullptr;
+nlohmann::json sightJson(const std::optional<MarkerSight>& miss, const std::vector<std::string>& bodies) {
+  if (!miss) return nullptr;
+  const MarkerSight& m = *miss;
   nlohmann::json j = {{"cause", nameOf(m.cause)}, {"occluder", nullptr}};
   if (m.cause == SightCause::Occluded && m.occluder_body >= 0 && static_cast<size_t>(m.occluder_body) < bodies.size())
     j["occluder"] = bodies[static_cast<size_t>(m.occluder_body)];
@@ -437,10 +426,10 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
               {"lost_s", l.total},
               {"lost_at_end", l.was_lost}};
     if (l.count > 0) {
-      e["first_lost_cause"] = sightJson(l.first_cause, l.first_known, r.body_names);
+      e["first_lost_cause"] = sightJson(l.first_cause, r.body_names);
       e["last_lost_s"] = l.last;
       e["last_lost_for_s"] = (l.was_lost ? a.last_t : l.last_end) - l.last;
-      e["last_lost_cause"] = sightJson(l.last_cause, l.last_known, r.body_names);
+      e["last_lost_cause"] = sightJson(l.last_cause, r.body_names);
     }
     j["marker_events"][k == 0 ? "hand" : "object"] = e;
   }

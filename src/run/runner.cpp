@@ -372,18 +372,18 @@ struct Session::Impl {
   // images without it (what began a loss): hidden by an event when
   // perception had found it, else the camera's sight.
   void noteMisses(const HeadCamera::Arrival& a, bool hand_found, bool object_found) {
-    const auto note = [](const MarkerObservation& ob, bool found, const MarkerSight& sight, MarkerSight& miss, bool& has,
-                         bool& missing) {
+    const auto note = [](const MarkerObservation& ob, bool found, const MarkerSight& sight,
+                         std::optional<MarkerSight>& miss, bool& missing) {
       if (ob.detected) {
         missing = false;
         return;
       }
       if (missing) return;  // the run of misses goes on: its first image's cause stands
       miss = found ? MarkerSight{SightCause::HiddenByEvent, -1} : sight;
-      has = missing = true;
+      missing = true;
     };
-    note(latest.hand, hand_found, a.sights.hand, hand_miss, hand_has_miss, hand_missing);
-    note(latest.object, object_found, a.sights.object, object_miss, object_has_miss, object_missing);
+    note(latest.hand, hand_found, a.sights.hand, hand_miss, hand_missing);
+    note(latest.object, object_found, a.sights.object, object_miss, object_missing);
   }
 
   // Motor loops and physics for step k (time t); false (and ended) when the run ends there.
@@ -422,8 +422,7 @@ struct Session::Impl {
   long k = 0;
   Observations latest;  // of the newest image that has arrived
   bool have_new = false;
-  MarkerSight hand_miss, object_miss;  // noteMisses
-  bool hand_has_miss = false, object_has_miss = false;
+  std::optional<MarkerSight> hand_miss, object_miss;    // noteMisses
   bool hand_missing = false, object_missing = false;  // the newest image missed the marker
   VecX q_true;
   MeasuredJoints q_meas;
@@ -530,8 +529,6 @@ void Session::apply(const ControlOutput& out) {
   TraceRow& row = res.trace.back();
   row.hand_miss = m.hand_miss;
   row.object_miss = m.object_miss;
-  row.hand_has_miss = m.hand_has_miss;
-  row.object_has_miss = m.object_has_miss;
   if (m.opt.on_row) m.opt.on_row(res.trace.back());
   res.stages.recording += since(tr);
   if (m.stop.update(res.trace.back(), out.acquiring, res)) {

@@ -1,6 +1,7 @@
 #pragma once
 // What a run records: one TraceRow per control cycle (trace.csv, README
 // "Reading the outputs"), and the wall time of the loop's stages.
+#include <optional>
 #include <vector>
 
 #include "reemvs/core/observations.hpp"
@@ -51,9 +52,8 @@ struct TraceRow {
   double hand_margin_px = 0, object_margin_px = 0;
   bool both_visible = false;      // both markers detected in this cycle's image
   // Why each marker was missed in the first image of its latest run of
-  // images without it (not a trace.csv column): has_miss false before any miss.
-  MarkerSight hand_miss, object_miss;
-  bool hand_has_miss = false, object_has_miss = false;
+  // images without it (not a trace.csv column); none before any miss.
+  std::optional<MarkerSight> hand_miss, object_miss;
   // The controller's own columns (Controller::columns()), in its order; NaN
   // where it set none this cycle.
   std::vector<double> extra;
