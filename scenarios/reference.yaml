@@ -99,6 +99,10 @@ perception:
 
 encoders:
   bias: {}                         # rad by joint name, |bias| <= 0.5, e.g. {arm_right_1: 0.05}
+  bias_bound_rad: 0                # 0..0.5 rad: the calibration tolerance the robot is told (0: none); the limit
+                                   # guard's margin on every joint is at least this + 0.01 rad (the motor loops'
+                                   # overshoot), the neck included; the bias above may exceed it
+  bias_bound_by_joint_rad: {}      # rad by joint name, 0..0.5: a joint's own tolerance instead of bias_bound_rad
   noise_std: 0                     # 0..0.5 rad
   resolution: 0                    # 0..0.5 rad, 0 = no quantisation
 
@@ -134,7 +138,8 @@ gaze:                              # IBVS gaze task on head_1, head_2 (paper eq.
 
 robust:                            # beyond the paper (control/acquisition.hpp); the 2013 controller: the memories and acquisition false
   limit_guard: true                # no joint of either task driven past (limit - limit_margin_rad), the neck included
-  limit_margin_rad: 0.06           # 0..0.5 rad, the hand task's joints; on encoder readings: keep it above the largest bias
+  limit_margin_rad: 0.06           # 0..0.5 rad, the hand task's joints; on encoder readings: keep it above the largest
+                                   # bias, or state encoders.bias_bound_rad (which raises every margin to it)
   neck_limit_margin_rad: 0.01      # 0..0.5 rad; the neck's (head_2 starts 0.015 rad from its limit in pregrasp)
   limit_gain: 4.0                  # 0 < gain <= 1000 1/s: velocity toward a limit <= gain x the distance left
   object_memory: true              # object not seen: its last detected pose, carried through the kinematic model

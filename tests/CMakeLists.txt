@@ -171,17 +171,17 @@ set_tests_properties(cli.check_takes_set PROPERTIES LABELS unit)
 add_test(NAME cli.faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run/check_faults.py $<TARGET_FILE:reemvs> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.faults PROPERTIES LABELS unit TIMEOUT 600)
 
-# The proof that a change left behaviour alone: every shipped scenario's trace
-# (ArUco and ideal) byte-identical to tests/regression/trace_sha256.txt (a
-# change that alters a trace renews its hash, saying which and why).  About
-# 100 s on 2 cores.  Release builds only: the sanitizer build's optimisation
-# may round otherwise (tools/sanitize.sh leaves it out).
 # Every metric the regression suite asserts, recomputed from trace.csv by code of its own
 # (tests/regression/check_metrics.py) on every shipped scenario (ideal), two with ArUco.
 add_test(NAME regression.metrics_independent
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_metrics.py --run $<TARGET_FILE:reemvs>
                  ${CMAKE_SOURCE_DIR}/scenarios --aruco pregrasp --aruco hand_only_joint_limit)
 set_tests_properties(regression.metrics_independent PROPERTIES LABELS regression TIMEOUT 900)
+# The proof that a change left behaviour alone: every shipped scenario's trace
+# (ArUco and ideal) byte-identical to tests/regression/trace_sha256.txt (a
+# change that alters a trace renews its hash, saying which and why).  About
+# 100 s on 2 cores.  Release builds only: the sanitizer build's optimisation
+# may round otherwise (tools/sanitize.sh leaves it out).
 add_test(NAME regression.trace_hashes
          COMMAND bash ${CMAKE_SOURCE_DIR}/tools/trace_hashes.sh $<TARGET_FILE:reemvs> --check ${CMAKE_SOURCE_DIR}/tests/regression/trace_sha256.txt)
 set_tests_properties(regression.trace_hashes PROPERTIES LABELS "regression;slow" TIMEOUT 1200)

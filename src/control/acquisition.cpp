@@ -1,5 +1,7 @@
 #include "reemvs/control/acquisition.hpp"
 
+#include <algorithm>
+
 namespace reemvs {
 
 RobustParams paperBehaviour() {
@@ -9,6 +11,13 @@ RobustParams paperBehaviour() {
   p.hand_memory = false;
   p.acquisition = false;
   return p;
+}
+
+double RobustParams::guardMargin(const std::string& joint, bool neck) const {
+  const double configured = neck ? neck_limit_margin : limit_guard.margin;
+  const auto b = bias_bound.find(joint);
+  if (b == bias_bound.end() || b->second <= 0) return configured;
+  return std::max(configured, b->second + kGuardOvershootRad);
 }
 
 Vec2 HeadScan::corner(int k) const {

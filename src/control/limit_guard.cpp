@@ -9,13 +9,20 @@ namespace reemvs {
 
 VelocityBox limitVelocityBox(const VecX& q, const VecX& qmin, const VecX& qmax, double vmax,
                              const LimitGuardParams& p) {
+  return limitVelocityBox(q, qmin, qmax, vmax, p, VecX::Constant(q.size(), p.margin));
+}
+
+VelocityBox limitVelocityBox(const VecX& q, const VecX& qmin, const VecX& qmax, double vmax,
+                             const LimitGuardParams& p, const VecX& margins) {
   const auto n = q.size();
-  if (qmin.size() != n || qmax.size() != n) throw std::invalid_argument("limitVelocityBox: size mismatch");
-  if (!(vmax > 0) || !(p.gain > 0) || !(p.margin >= 0)) throw std::invalid_argument("limitVelocityBox: bad parameters");
+  if (qmin.size() != n || qmax.size() != n || margins.size() != n)
+    throw std::invalid_argument("limitVelocityBox: size mismatch");
+  if (!(vmax > 0) || !(p.gain > 0) || !(margins.array() >= 0).all())
+    throw std::invalid_argument("limitVelocityBox: bad parameters");
   VelocityBox b{VecX(n), VecX(n)};
   for (Eigen::Index i = 0; i < n; ++i) {
-    b.hi[i] = std::clamp(p.gain * (qmax[i] - p.margin - q[i]), -vmax, vmax);
-    b.lo[i] = std::clamp(-p.gain * (q[i] - qmin[i] - p.margin), -vmax, vmax);
+    b.hi[i] = std::clamp(p.gain * (qmax[i] - margins[i] - q[i]), -vmax, vmax);
+    b.lo[i] = std::clamp(-p.gain * (q[i] - qmin[i] - margins[i]), -vmax, vmax);
     if (b.lo[i] > b.hi[i]) b.lo[i] = b.hi[i] = 0.5 * (b.lo[i] + b.hi[i]);  // a range narrower than twice the margin
   }
   return b;

@@ -81,18 +81,17 @@ MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
   return MarkerStatus::Remembered;
 }
 
-VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, double margin) const {
+VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, bool neck) const {
   const int n = joints.size();
-  VecX q(n), qmin(n), qmax(n);
+  VecX q(n), qmin(n), qmax(n), margin(n);
   for (int k = 0; k < n; ++k) {
     const JointInfo& j = belief_.robot().joint(joints[k]);
     q[k] = belief_.q()[joints[k]];
     qmin[k] = j.lower;
     qmax[k] = j.upper;
+    margin[k] = p_.robust.guardMargin(j.name, neck);
   }
-  LimitGuardParams g = p_.robust.limit_guard;
-  g.margin = margin;
-  return limitVelocityBox(q, qmin, qmax, vmax, g);
+  return limitVelocityBox(q, qmin, qmax, vmax, p_.robust.limit_guard, margin);
 }
 
 ControlOutput ServoController::step(const ControlInput& in) {
@@ -132,7 +131,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
     }
     qdot_h = hc.qdot;
     if (p_.robust.limit_guard.enabled) {
-      const GuardedVelocity g = saturateInNullSpace(hc.J, hc.qdot, guardBox(hp.joints, hp.max_velocity, p_.robust.limit_guard.margin));
+      const GuardedVelocity g = saturateInNullSpace(hc.J, hc.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false));
       qdot_h = g.qdot;
       d_.saturated += g.saturated;
     }
@@ -195,7 +194,7 @@ void ServoController::runGaze(bool hand_ok, bool object_ok, const Pose& cMm, con
     return;
   }
   if (p_.robust.limit_guard.enabled) {
-    const GuardedVelocity g = clipToBox(qdot_n, guardBox(gp.joints, gp.max_velocity, p_.robust.neck_limit_margin));
+    const GuardedVelocity g = clipToBox(qdot_n, guardBox(gp.joints, gp.max_velocity, /*neck=*/true));
     qdot_n = g.qdot;
     d_.saturated += g.saturated;
   }

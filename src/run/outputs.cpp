@@ -306,19 +306,19 @@ nlohmann::json sightJson(const std::optional<MarkerSight>& miss, const std::vect
 }
 
 // A joint "at its guard": its reading no farther from a limit than the limit
-// guard's margin and this slack (the motor loop carries a joint a few mrad past
-// the point the guard servoes it to: 7 mrad on the neck, hand_only_joint_limit).
-constexpr double kAtGuardSlackRad = 0.01;
+// guard's margin and the motor loop's overshoot past it (kGuardOvershootRad).
 
 // The joints whose readings, at the end, were at their guard (robust.limit_guard).
 std::vector<std::string> jointsAtGuard(const VecX& q_meas, const RunResult& r, const Scenario& s) {
   std::vector<std::string> out;
   if (!s.robust.limit_guard.enabled) return out;
   const auto& neck = s.gaze.params.joints;
+  RobustParams robust = s.robust;
+  robust.bias_bound = s.encoderBiasBound();
   for (int q = 0; q < q_meas.size() && q < r.lower.size(); ++q) {
     const bool is_neck = std::find(neck.indices().begin(), neck.indices().end(), q) != neck.indices().end();
-    const double margin = is_neck ? s.robust.neck_limit_margin : s.robust.limit_guard.margin;
-    if (std::min(q_meas[q] - r.lower[q], r.upper[q] - q_meas[q]) <= margin + kAtGuardSlackRad)
+    const double margin = robust.guardMargin(std::string(kReemJointNames[static_cast<size_t>(q)]), is_neck);
+    if (std::min(q_meas[q] - r.lower[q], r.upper[q] - q_meas[q]) <= margin + kGuardOvershootRad)
       out.emplace_back(kReemJointNames[static_cast<size_t>(q)]);
   }
   return out;

@@ -122,6 +122,7 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed,
   p.camera = s.camera.name;
   p.K = believed;
   p.robust = s.robust;
+  p.robust.bias_bound = s.encoderBiasBound();
   return p;
 }
 

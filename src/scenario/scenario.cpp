@@ -60,6 +60,16 @@ VecX Scenario::encoderBias() const {
   return b;
 }
 
+std::map<std::string, double> Scenario::encoderBiasBound() const {
+  std::map<std::string, double> out;
+  for (const auto& name : kReemJointNames) {
+    const auto own = encoders.bias_bound_by_joint_rad.find(std::string(name));
+    const double b = own != encoders.bias_bound_by_joint_rad.end() ? own->second : encoders.bias_bound_rad;
+    if (b > 0) out[std::string(name)] = b;
+  }
+  return out;
+}
+
 namespace {
 
 // ---------------------------------------------------------------------------
@@ -192,6 +202,9 @@ void visitSchema(A& a, Scenario& s) {
   a.section("encoders", [&](auto& e) {
     e.jointMap("bias", s.encoders.bias,
                Range{[](double v) { return std::abs(v) <= kMaxEncoderBias; }, "|bias| <= 0.5 rad"}, false);
+    e.number("bias_bound_rad", s.encoders.bias_bound_rad, between(0, kMaxEncoderBias, "0..0.5 rad"));
+    e.jointMap("bias_bound_by_joint_rad", s.encoders.bias_bound_by_joint_rad, between(0, kMaxEncoderBias, "0..0.5 rad"),
+               false);
     e.number("noise_std", s.encoders.noise_std, between(0, 0.5, "0..0.5 rad"));
     e.number("resolution", s.encoders.resolution, between(0, 0.5, "0..0.5 rad"));
   });

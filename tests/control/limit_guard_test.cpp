@@ -35,6 +35,27 @@ TEST(LimitGuard, BoxClosesTowardTheLimitAndServoesBackBeyondIt) {
   EXPECT_NEAR(m.lo[3], 4.0 * 0.02, kTight);
 }
 
+TEST(LimitGuard, PerJointMarginsMoveEachJointsPoint) {
+  const VecX qmin = vec({-1, -1}), qmax = vec({1, 1});
+  // The same position, 0.1 rad from the upper limit: inside a 0.06 margin, past a 0.13 one.
+  const VelocityBox b = limitVelocityBox(vec({0.9, 0.9}), qmin, qmax, 0.2, kGuard, vec({0.06, 0.13}));
+  EXPECT_NEAR(b.hi[0], 4.0 * 0.04, kTight);
+  EXPECT_NEAR(b.hi[1], -4.0 * 0.03, kTight);
+  EXPECT_THROW(limitVelocityBox(vec({0.9, 0.9}), qmin, qmax, 0.2, kGuard, vec({0.06})), std::invalid_argument);
+  EXPECT_THROW(limitVelocityBox(vec({0.9, 0.9}), qmin, qmax, 0.2, kGuard, vec({0.06, -0.01})), std::invalid_argument);
+}
+
+TEST(LimitGuard, AStatedBiasBoundRaisesTheMarginToItPlusTheOvershoot) {
+  RobustParams p;  // 0.06 rad on the hand's joints, 0.01 on the neck's
+  EXPECT_DOUBLE_EQ(p.guardMargin("arm_right_4", false), p.limit_guard.margin);
+  EXPECT_DOUBLE_EQ(p.guardMargin("head_2", true), p.neck_limit_margin);
+  p.bias_bound = {{"arm_right_4", 0.04}, {"head_2", 0.04}, {"arm_right_1", 0.08}};
+  EXPECT_DOUBLE_EQ(p.guardMargin("arm_right_4", false), p.limit_guard.margin);  // 0.05 < 0.06: kept
+  EXPECT_DOUBLE_EQ(p.guardMargin("head_2", true), 0.04 + kGuardOvershootRad);
+  EXPECT_DOUBLE_EQ(p.guardMargin("arm_right_1", false), 0.08 + kGuardOvershootRad);
+  EXPECT_DOUBLE_EQ(p.guardMargin("head_1", true), p.neck_limit_margin);  // no bound stated for it
+}
+
 TEST(LimitGuard, ClipCountsTheJointsItHeld) {
   const VelocityBox b{vec({-0.2, -0.2}), vec({0.2, 0.0})};
   const GuardedVelocity g = clipToBox(vec({0.1, 0.1}), b);

@@ -422,6 +422,101 @@ TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
   EXPECT_EQ(paper.m["min_joint_limit_margin_joint"].get<std::string>(), "head_1");
 }
 
+// --- the limit guard under encoder bias, at the stated bound ---------------------
+// A run without the suite's per-run checks (its joints may pass their limits).
+RunResult runUnchecked(const std::string& name, const std::function<void(Scenario&)>& tweak) {
+  Scenario s = loadScenario(scenarioFile(name));
+  tweak(s);
+  return runScenario(s);
+}
+
+// The worst case for the guard, which works on readings (q_meas = q_true + b):
+// each joint's bias of size `size`, signed toward the limit the joint comes
+// nearest in the unbiased run (negative toward its upper limit: the truth is
+// then beyond what the guard sees).
+std::map<std::string, double> worstCaseBias(const RunResult& unbiased, double size) {
+  std::map<std::string, double> bias;
+  for (int j = 0; j < unbiased.lower.size(); ++j) {
+    double to_upper = 1e300, to_lower = 1e300;
+    for (const auto& row : unbiased.trace) {
+      to_upper = std::min(to_upper, unbiased.upper[j] - row.q_true[j]);
+      to_lower = std::min(to_lower, row.q_true[j] - unbiased.lower[j]);
+    }
+    bias[std::string(kReemJointNames[static_cast<size_t>(j)])] = to_upper < to_lower ? -size : size;
+  }
+  return bias;
+}
+
+// The joint that came nearest its limit in truth, and how near (rad; < 0 past it).
+std::pair<int, double> nearestToLimit(const RunResult& r) {
+  std::pair<int, double> best{-1, 1e300};
+  for (int j = 0; j < r.lower.size(); ++j)
+    if (const double d = closestApproachToLimit(r, j); d < best.second) best = {j, d};
+  return best;
+}
+
+// Issue "tests that catch a regression": biases at and above the guard's
+// margins (0.06 rad on the hand's joints, 0.01 on the neck's) on every joint.
+constexpr double kWorstCaseBias = 0.08;
+
+// Each case brings a different guarded joint to its guard: the neck's head_2
+// (hand_only_joint_limit), head_1 (neck_limit), and the elbow with a goal it
+// cannot reach inside its margin (hand_only_joint_limit's goal 8 cm along +y
+// with no avoidance: arm_right_4 held at its guard, the run times out 14 mm short).
+struct GuardCase {
+  const char* scenario;
+  std::function<void(Scenario&)> tweak;
+  const char* joint;  // the one that reaches its guard
+};
+void elbowPastItsGuard(Scenario& s) {
+  idealPerception(s);
+  s.goal_translation.y() += 0.08;
+  s.hand.params.projector.type = ProjectorType::None;
+  s.stop.duration_s = 30;
+}
+
+TEST(Regression, LimitGuardKeepsEveryJointInsideAtTheBiasBound) {
+  const GuardCase cases[] = {{"hand_only_joint_limit", idealPerception, "head_2"},
+                             {"neck_limit", idealPerception, "head_1"},
+                             {"hand_only_joint_limit", elbowPastItsGuard, "arm_right_4"}};
+  for (const GuardCase& c : cases) {
+    SCOPED_TRACE(std::string(c.scenario) + ", " + c.joint);
+    const RunResult unbiased = runUnchecked(c.scenario, c.tweak);
+    const std::map<std::string, double> bias = worstCaseBias(unbiased, kWorstCaseBias);
+    const auto biased = [&](double bound) {
+      return runUnchecked(c.scenario, [&](Scenario& s) {
+        c.tweak(s);
+        s.encoders.bias = bias;
+        s.encoders.bias_bound_rad = bound;
+      });
+    };
+    // The bound stated: every joint strictly inside its limits in truth
+    // (measured: head_2 3.0 mm, head_1 8.9 mm, arm_right_4 9.0 mm inside).
+    const RunResult within = biased(kWorstCaseBias);
+    EXPECT_NE(within.status, RunStatus::Fault) << within.message;
+    const auto [j, d] = nearestToLimit(within);
+    EXPECT_GT(d, 0.0) << kReemJointNames[static_cast<size_t>(j)] << " reached its limit";
+    // Not stated: the guard's own margin is below the bias and the joint is
+    // carried onto its limit (measured: 1.6, 0.3 and 1.8 mrad past).
+    const RunResult unstated = biased(0.0);
+    EXPECT_LE(closestApproachToLimit(unstated, reemJointIndex(c.joint)), kAtLimit)
+        << "the case no longer brings " << c.joint << " to its guard";
+  }
+}
+
+// The shipped scenario of the failure (harder-world issue, failure 1): the
+// robust controller with ArUco, both neck encoders 0.04 rad off toward their
+// limits and the tolerance stated, converges with head_1 inside its limit
+// (measured: 8.7 mm); without the stated bound head_1 presses past it
+// (measured: 0.8 mrad past), converged all the same.
+TEST(Regression, NeckBiasWithItsBoundStatedStaysInside) {
+  const RunRecord x = run("neck_bias");
+  EXPECT_TRUE(converged(x)) << x.r.message << " " << num(x, "final_true_error_t_m");
+  EXPECT_GT(closestApproachToLimit(x.r, reemJointIndex("head_1")), 0.0);
+  const RunResult unstated = runUnchecked("neck_bias", [](Scenario& s) { s.encoders.bias_bound_rad = 0; });
+  EXPECT_LE(closestApproachToLimit(unstated, reemJointIndex("head_1")), 0.0);
+}
+
 // --- a camera that behaves like a real one --------------------------
 // realistic_camera: sensor noise on a Bayer mosaic, JPEG 80, a barrel lens,
 // calibration errors and a mounting offset; measured 26.3 s, 1.9 mm / 0.26 deg.

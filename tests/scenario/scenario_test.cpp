@@ -50,6 +50,9 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"negative_rate", "camera:\n  rate_hz: -25\n", "camera.rate_hz", 2},
         Bad{"bias_too_large", "encoders:\n  bias:\n    arm_right_1: 0.6\n", "encoders.bias.arm_right_1", 3},
         Bad{"unknown_joint_in_bias", "encoders:\n  bias:\n    arm_right_9: 0.1\n", "encoders.bias.arm_right_9", 3},
+        Bad{"negative_bias_bound", "encoders:\n  bias_bound_rad: -0.01\n", "encoders.bias_bound_rad", 2},
+        Bad{"unknown_joint_in_bias_bound", "encoders:\n  bias_bound_by_joint_rad: {head_9: 0.1}\n",
+            "encoders.bias_bound_by_joint_rad.head_9", 2},
         Bad{"unknown_joint_in_list", "hand:\n  joints: [arm_right_1, elbow]\n", "hand.joints", 2},
         Bad{"unknown_initial_joint", "initial_q:\n  knee: 0.1\n", "initial_q.knee", 2},
         Bad{"missing_model", "model: nowhere.xml\n", "model", 1},
@@ -96,6 +99,16 @@ TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
   EXPECT_EQ(toYaml(t), y);
   EXPECT_EQ(t.hand.params.projector.type, ProjectorType::Classical);
   EXPECT_EQ(t.encoderBias()[reemJointIndex("torso_2")], 0.03);
+}
+
+TEST(Scenario, BiasBoundIsGlobalUnlessAJointStatesItsOwn) {
+  const Scenario s = parseScenario(
+      "name: x\nencoders:\n  bias_bound_rad: 0.04\n  bias_bound_by_joint_rad: {head_2: 0.02, torso_1: 0}\n", fakeFile());
+  const std::map<std::string, double> b = s.encoderBiasBound();
+  EXPECT_EQ(b.at("arm_right_4"), 0.04);
+  EXPECT_EQ(b.at("head_2"), 0.02);
+  EXPECT_EQ(b.count("torso_1"), 0u);  // its own bound 0: none stated
+  EXPECT_TRUE(parseScenario("name: x\n", fakeFile()).encoderBiasBound().empty());
 }
 
 // scenarios/reference.yaml documents the schema by setting every key to its

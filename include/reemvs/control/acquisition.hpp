@@ -20,10 +20,20 @@
 //    at where the kinematic model puts the hand, and, for an object never
 //    seen, over a bounded head scan (HeadScan); the run ends `lost` only when
 //    the markers have not been acquired for acquisition_timeout_s.
+#include <map>
+#include <string>
+
 #include "reemvs/core/pose.hpp"
 #include "reemvs/control/limit_guard.hpp"
 
 namespace reemvs {
+
+// How far the motor loop carries a joint past the point the limit guard
+// servoes it to (rad): the head's velocity loop sags 7 mrad toward head_2's
+// limit while its integrator takes up the growing gravity torque as the head
+// tilts down (hand_only_joint_limit, measured; the arm and torso loops, 40x
+// and 75x stiffer, less than 1 mrad).  Added to a stated bias bound.
+inline constexpr double kGuardOvershootRad = 0.01;
 
 struct RobustParams {
   LimitGuardParams limit_guard{};  // its margin: the hand task's joints
@@ -40,6 +50,16 @@ struct RobustParams {
   // from the 2013 poses (head_1 -0.3/-0.4, head_2 0.47).
   Vec2 scan_pan{-0.9, 0.3};
   Vec2 scan_tilt{0.25, 0.7};
+  // The encoder calibration tolerance the robot is told (encoders.bias_bound_rad
+  // and bias_bound_by_joint_rad; rad, by joint name, absent = none stated): a
+  // specification, like the nominal model, not the true bias.
+  std::map<std::string, double> bias_bound;
+
+  // The guard's margin on a joint: the configured one (limit_guard.margin, or
+  // neck_limit_margin on the neck), raised to the joint's bias bound plus
+  // kGuardOvershootRad where a bound is stated.  With a bias |b| <= bound the
+  // true joint then stays at least (margin - |b| - overshoot) >= 0 inside.
+  double guardMargin(const std::string& joint, bool neck) const;
 };
 
 // The paper's behaviour: every switch off.

@@ -18,7 +18,9 @@
 // Under an encoder bias b the limits are known in encoder coordinates only:
 // the guard works on the readings, so the true joint stops at
 // limit - margin - b; it stays strictly inside its limits as long as |b| is
-// below the margin (less the motor loop's overshoot).
+// below the margin (less the motor loop's overshoot).  A scenario that states
+// its calibration tolerance (encoders.bias_bound_rad) gets a margin of at
+// least that bound plus the overshoot on every joint (RobustParams::guardMargin).
 //
 // For a redundant task (the hand, 9 joints for 6 constraints) a joint that
 // would leave its box is saturated at the box's edge and the task velocity it
@@ -46,6 +48,9 @@ struct VelocityBox {
 // [qmin, qmax] and velocity bound vmax (rad/s, > 0).
 VelocityBox limitVelocityBox(const VecX& q, const VecX& qmin, const VecX& qmax, double vmax,
                              const LimitGuardParams& params);
+// The same with a margin per joint (rad, >= 0), params.margin unused.
+VelocityBox limitVelocityBox(const VecX& q, const VecX& qmin, const VecX& qmax, double vmax,
+                             const LimitGuardParams& params, const VecX& margins);
 
 struct GuardedVelocity {
   VecX qdot;

@@ -57,8 +57,9 @@ class ServoController : public Controller {
   void runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h, ControlOutput& out);
   // The diagnostics as the trace's well-known columns.
   void recordColumns(ControlOutput& out) const;
-  // The limit guard's box over a joint set at the believed configuration.
-  VelocityBox guardBox(const JointSet& joints, double vmax, double margin) const;
+  // The limit guard's box over a task's joints at the believed configuration,
+  // with the gaze task's (neck) margins or the hand task's.
+  VelocityBox guardBox(const JointSet& joints, double vmax, bool neck) const;
 
   ControlParams p_;
   ServoDiagnostics d_;

@@ -71,6 +71,12 @@ inline constexpr double kMaxEncoderBias = 0.5;
 
 struct EncoderConfig {
   std::map<std::string, double> bias;  // rad, by joint name, |bias| <= kMaxEncoderBias
+  // The calibration tolerance the robot is told (rad): every joint's, or a
+  // joint's own where bias_bound_by_joint_rad names it; 0: none stated.  The
+  // limit guard keeps at least this margin (control/acquisition.hpp); the
+  // scenario's bias may exceed it (a robot worse than its specification).
+  double bias_bound_rad = 0.0;
+  std::map<std::string, double> bias_bound_by_joint_rad;
   double noise_std = 0.0;
   double resolution = 0.0;
 };
@@ -148,6 +154,8 @@ struct Scenario {
   Pose objectPose() const;   // wMo
   VecX initialQ() const;     // full joint vector
   VecX encoderBias() const;  // full joint vector
+  // The stated bias bound of every joint that has one (> 0), by name.
+  std::map<std::string, double> encoderBiasBound() const;
 };
 
 // Read and validate a scenario.  Throws InputError naming the file, key path and line.
