@@ -156,3 +156,9 @@ stop:
   converged_translation_m: 0.002   # 0 < e <= 1 m: vision hand error below which the task counts as done ...
   converged_rotation_rad: 0.01     # 0 < e <= pi rad
   converged_hold_s: 0.5            # 0..1e5 s: ... for this long
+  filter: none                     # none | moving_mean: the error judged, each cycle's (2013) or the mean of the
+                                   # recent cycles (hand task running) over the shortest window of filter_window_s,
+                                   # 2x, 4x ... up to filter_max_window_s whose standard error is below half of each
+                                   # threshold (noisy images)
+  filter_window_s: 1.0             # 0 < T <= 1e5 s
+  filter_max_window_s: 8.0         # filter_window_s <= T <= 1e5 s

@@ -192,8 +192,8 @@ def _read_trace_csv(path):
 
 
 class RunResult:
-    """A finished run: status (converged | timeout | lost | fault |
-    interrupted), message, metrics (metrics.json's keys, README "Reading the
+    """A finished run: status (converged | converged_remembered | timeout |
+    lost | fault | interrupted), message, metrics (metrics.json's keys, README "Reading the
     outputs"), trace (trace.csv's columns by name: numpy arrays, the marker
     status columns lists of str), out (the run directory, when written) and
     exit_code (what `reemvs run` would exit with, when written)."""

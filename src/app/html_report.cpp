@@ -45,7 +45,7 @@ h1{font-size:1.5em}h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid 
 table{border-collapse:collapse;font-size:.9em}td,th{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
 td{overflow-wrap:anywhere}th{background:#f2f2f2}table.sortable th{cursor:pointer}pre{background:#f7f7f7;padding:.6em;overflow-x:auto}
 figure{margin:1em 0}img,video{max-width:100%}.missing{color:#b00;font-weight:bold}
-.success,.converged{color:#1a7f37}.timeout,.lost,.fault,.joint_limit,.velocity_bound,.inaccurate,.crash,.hung{color:#b00}
+.success,.converged{color:#1a7f37}.converged_remembered{color:#9a6700}.timeout,.lost,.fault,.joint_limit,.velocity_bound,.inaccurate,.crash,.hung{color:#b00}
 code{background:#f2f2f2;padding:0 .2em}
 </style></head>
 <body>

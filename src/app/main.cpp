@@ -9,7 +9,7 @@
 //   reemvs calibrate-ideal DIR [DIR ...] [--period S] [--out FILE]
 //   reemvs compare DIR_A DIR_B [...] [--out DIR] [--no-plots]
 //   reemvs columns [--markdown]
-// Exit codes: 0 converged (run) / valid (check), 1 not converged or fault, 2 bad input,
+// Exit codes: 0 converged (run) / valid (check), 1 not converged (or converged_remembered) or fault, 2 bad input,
 // 3 outputs incomplete (the run directory stays marked INCOMPLETE), 130 / 143 interrupted.
 //
 // Each subcommand: a struct of its arguments (the initialisers are the
@@ -97,7 +97,7 @@ int runCommand(RunArgs a) {
 
 CLI::App* declareRun(CLI::App& app, RunArgs& a) {
   auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
-  run->footer("Exit status: 0 converged, 1 not converged or fault, 2 bad input (nothing written), 3 outputs "
+  run->footer("Exit status: 0 converged, 1 not converged (converged_remembered included) or fault, 2 bad input (nothing written), 3 outputs "
               "incomplete (a file could not be written: the directory stays marked INCOMPLETE), 130 / 143 interrupted "
               "by SIGINT / SIGTERM (the outputs of the time it ran are complete).");
   run->add_option("scenario", a.file, "scenario YAML file (keys: scenarios/reference.yaml)")->required();

@@ -67,6 +67,7 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   if (status == "timeout") return Outcome::Timeout;
   if (status == "lost") return Outcome::Lost;
   if (status == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
+  if (status == "converged_remembered") return Outcome::Remembered;
   if (status != "converged") return Outcome::Fault;
   if (!(numberAt(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
   if (!(numberAt(m, "peak_velocity_ratio") <= 1.0)) return Outcome::VelocityBound;
@@ -359,6 +360,7 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
     case Outcome::Timeout:
     case Outcome::Lost:
     case Outcome::Fault:
+    case Outcome::Remembered:
       if (failure.is_object()) {
         f["cause"] = textAt(failure, "cause", nameOf(r.outcome));
         f["detail"] = textAt(failure, "detail");

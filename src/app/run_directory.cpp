@@ -95,7 +95,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   TraceWriter trace(dir.path() / "trace.csv");
   RunOptions opt;
   opt.interrupt = interruptFlag();
-  MetricsAccumulator metrics_of_rows;
+  MetricsAccumulator metrics_of_rows(s.stop);
   opt.on_row = [&trace, &metrics_of_rows](const TraceRow& row) {
     trace.add(row);
     metrics_of_rows.add(row);

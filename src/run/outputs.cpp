@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
+#include "reemvs/run/stop_rule.hpp"
 #include "reemvs/core/file_read.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/version.hpp"
@@ -228,9 +229,13 @@ struct MetricsAccumulator::Sums {
   } losses[2];
   VecX last_jla, last_q_meas;
   double last_t = 0;
+  // The moving-mean stop rule's window (run/stop_rule.hpp), whatever rule
+  // stopped the run: a time-out's noise told from a real residual.
+  MeanErrorWindow mean_e;
+  explicit Sums(const StopConfig& stop) : mean_e(stop) {}
 };
 
-MetricsAccumulator::MetricsAccumulator() : sums_(std::make_unique<Sums>()) {}
+MetricsAccumulator::MetricsAccumulator(const StopConfig& stop) : sums_(std::make_unique<Sums>(stop)) {}
 MetricsAccumulator::~MetricsAccumulator() = default;
 
 void MetricsAccumulator::add(const TraceRow& row) {
@@ -269,6 +274,7 @@ void MetricsAccumulator::add(const TraceRow& row) {
     if (!lost && l.was_lost) l.last_end = row.t;
     l.was_lost = lost;
   }
+  a.mean_e.add(row.t, row.e, row.hand_active);
   a.prev_jla = row.jla.size() && row.jla.maxCoeff() > 0;
   a.prev_t = row.t;
   a.last_jla = row.jla;
@@ -343,7 +349,7 @@ std::string sightWords(const nlohmann::json& c) {
 // joints at their avoidance zone, the fault; and a sentence saying all that.
 // Null for a converged run (report judges its accuracy and margins).
 nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Scenario& s, const VecX& last_jla,
-                           const VecX& last_q_meas, bool have_hand) {
+                           const VecX& last_q_meas, bool have_hand, const std::optional<Vec6>& mean_e) {
   using nlohmann::json;
   if (r.status == RunStatus::Converged) return nullptr;
   json f;
@@ -352,6 +358,18 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
   if (r.status == RunStatus::Fault || r.status == RunStatus::Interrupted) {
     f["cause"] = toString(r.status);
     f["detail"] = r.message;
+    return f;
+  }
+  if (r.status == RunStatus::ConvergedRemembered) {
+    const std::string& m = r.converged_on_memory;
+    f["cause"] = "converged_remembered:" + m;
+    f["marker"] = m == "hand_and_object" ? json(nullptr) : json(m);
+    std::snprintf(buf, sizeof buf,
+                  "the stop rule held on an error computed from the %s marker's remembered pose, not a detection: "
+                  "%.2f mm / %.3f deg from the goal in truth, which the robot cannot know",
+                  m == "hand_and_object" ? "hand and object" : m.c_str(),
+                  1e3 * j["final_true_error_t_m"].get<double>(), j["final_true_error_r_rad"].get<double>() * 180 / M_PI);
+    f["detail"] = buf;
     return f;
   }
   // The marker lost at the end, the one lost the longest when both are.
@@ -384,9 +402,15 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
     f["detail"] = std::string(buf) + (r.message.empty() ? "" : " (" + r.message + ")");
     return f;
   }
-  f["cause"] = !at_zone.empty() ? "not_converged:joint_limit_avoidance"
-                : !at_guard.empty() ? "not_converged:limit_guard"
-                                    : "not_converged";
+  // Noise: the error's resolved moving mean (the moving_mean rule's) below the
+  // stop thresholds at the end, which the rule that ran did not stop on.
+  const StopConfig& st = s.stop;
+  const bool noise = r.status == RunStatus::Timeout && mean_e && mean_e->head<3>().norm() < st.converged_translation_m &&
+                     mean_e->tail<3>().norm() < st.converged_rotation_rad;
+  f["cause"] = noise               ? "not_converged:noise"
+               : !at_zone.empty()  ? "not_converged:joint_limit_avoidance"
+               : !at_guard.empty() ? "not_converged:limit_guard"
+                                   : "not_converged";
   f["marker"] = nullptr;
   char vision[96] = "no hand error ever measured";
   if (have_hand)
@@ -396,6 +420,13 @@ nlohmann::json failureJson(const nlohmann::json& j, const RunResult& r, const Sc
                 s.stop.duration_s, vision, 1e3 * s.stop.converged_translation_m, s.stop.converged_rotation_rad * 180 / M_PI,
                 1e3 * j["final_true_error_t_m"].get<double>(), j["final_true_error_r_rad"].get<double>() * 180 / M_PI);
   std::string d = buf;
+  if (noise) {
+    std::snprintf(buf, sizeof buf,
+                  "; noise: the error's resolved moving mean was %.2f mm / %.3f deg at the end, below the thresholds "
+                  "(stop.filter: moving_mean would have stopped the run)",
+                  1e3 * mean_e->head<3>().norm(), mean_e->tail<3>().norm() * 180 / M_PI);
+    d += buf;
+  }
   if (!at_zone.empty()) {
     d += "; joint-limit avoidance acting on";
     for (const auto& q : at_zone) d.append(" ").append(q);
@@ -481,12 +512,12 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["camera_pipelined"] = r.camera_pipelined;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
-  j["failure"] = failureJson(j, r, s, a.last_jla, a.last_q_meas, a.have_hand);
+  j["failure"] = failureJson(j, r, s, a.last_jla, a.last_q_meas, a.have_hand, a.mean_e.resolvedMean());
   return j;
 }
 
 nlohmann::json computeMetrics(const RunResult& r, const Scenario& s) {
-  MetricsAccumulator a;
+  MetricsAccumulator a(s.stop);
   for (const TraceRow& row : r.trace) a.add(row);
   return a.finish(r, s);
 }

@@ -7,6 +7,7 @@
 
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/run/stop_rule.hpp"
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/marker_tracker.hpp"
@@ -243,26 +244,55 @@ struct Rig {
   std::unique_ptr<VideoOut> video;
 };
 
-// Converged: the controller's own error below the thresholds, held.
+// Converged: the controller's own error (or its moving mean, stop.filter)
+// below the thresholds, held.
 class ConvergenceCheck {
  public:
   explicit ConvergenceCheck(const StopConfig& stop) : stop_(stop) {}
   // True once the error has been small for the hold time; since() is then when it became small.
   bool update(const TraceRow& row) {
-    const bool small = row.hand_active && row.e.head<3>().norm() < stop_.converged_translation_m &&
-                       row.e.tail<3>().norm() < stop_.converged_rotation_rad;
+    Vec6 e;
+    const bool judged = judgedError(row, e);
+    const bool small = judged && e.head<3>().norm() < stop_.converged_translation_m &&
+                       e.tail<3>().norm() < stop_.converged_rotation_rad;
     if (!small) {
       since_ = -1;
+      hand_remembered_ = object_remembered_ = false;
       return false;
     }
     if (since_ < 0) since_ = row.t;
+    hand_remembered_ |= row.hand_status == MarkerStatus::Remembered;
+    object_remembered_ |= row.object_status == MarkerStatus::Remembered;
     return row.t - since_ >= stop_.converged_hold_s;
   }
   double since() const { return since_; }
+  // The markers whose remembered pose some cycle of the hold used: "" (none),
+  // "hand", "object" or "hand_and_object".
+  std::string onMemory() const {
+    return hand_remembered_ && object_remembered_ ? "hand_and_object"
+           : hand_remembered_                     ? "hand"
+           : object_remembered_                   ? "object"
+                                                  : "";
+  }
 
  private:
+  // The error the rule judges this cycle; false when there is none (the hand
+  // task did not run, or, moving_mean, no window resolves the error).
+  bool judgedError(const TraceRow& row, Vec6& e) {
+    if (stop_.filter == StopFilter::None) {
+      e = row.e;
+      return row.hand_active;
+    }
+    window_.add(row.t, row.e, row.hand_active);
+    const std::optional<Vec6> mean = window_.resolvedMean();
+    if (mean) e = *mean;
+    return mean.has_value();
+  }
+
   const StopConfig& stop_;
   double since_ = -1;
+  bool hand_remembered_ = false, object_remembered_ = false;
+  MeanErrorWindow window_{stop_};  // moving_mean only
 };
 
 // Given up: the controller has been looking for a marker (ControlOutput::acquiring)
@@ -314,7 +344,8 @@ class StopRules {
       return true;
     }
     if (converged_.update(row)) {
-      res.status = RunStatus::Converged;
+      res.converged_on_memory = converged_.onMemory();
+      res.status = res.converged_on_memory.empty() ? RunStatus::Converged : RunStatus::ConvergedRemembered;
       res.time_to_converge_s = converged_.since();
       res.sim_time_s = row.t;
       return true;

@@ -257,6 +257,11 @@ void visitSchema(A& a, Scenario& s) {
     st.number("converged_translation_m", s.stop.converged_translation_m, above(0, 1, "0 < e <= 1 m"));
     st.number("converged_rotation_rad", s.stop.converged_rotation_rad, above(0, M_PI, "0 < e <= pi rad"));
     st.number("converged_hold_s", s.stop.converged_hold_s, between(0, 1e5, "0..1e5 s"));
+    st.choice("filter", s.stop.filter);
+    st.number("filter_window_s", s.stop.filter_window_s, above(0, 1e5, "0 < T <= 1e5 s"));
+    st.number("filter_max_window_s", s.stop.filter_max_window_s, above(0, 1e5, "0 < T <= 1e5 s"));
+    st.require("filter_max_window_s", s.stop.filter_max_window_s >= s.stop.filter_window_s,
+               "the longest window must be at least filter_window_s");
   });
 }
 

@@ -517,6 +517,63 @@ TEST(Regression, NeckBiasWithItsBoundStatedStaysInside) {
   EXPECT_LE(closestApproachToLimit(unstated, reemJointIndex("head_1")), 0.0);
 }
 
+// --- honest verdicts: no convergence claimed on a memory, a stop rule for noise ---
+// A run that holds its stop rule on a remembered pose ends converged_remembered,
+// never converged (harder-world issue: a memory can be centimetres off, and
+// the robot cannot know).  Pregrasp (ideal) with the robust controller's
+// memories and one marker hidden by an event from 15 s to the end: the
+// controller servoes on its memory and holds the rule on it.
+void withMemories(Scenario& s) {
+  idealPerception(s);
+  s.robust.object_memory = s.robust.hand_memory = true;
+}
+TEST(Regression, NoRunClaimsConvergenceOnARememberedPose) {
+  for (const EventMarker m : {EventMarker::Object, EventMarker::Hand}) {
+    SCOPED_TRACE(nameOf(m));
+    const RunRecord x = run("pregrasp", [m](Scenario& s) {
+      withMemories(s);
+      s.events = {Event{EventType::HideMarker, m, 15.0, 1e5}};
+    });
+    EXPECT_EQ(x.r.status, RunStatus::ConvergedRemembered) << x.r.message;
+    EXPECT_EQ(x.r.converged_on_memory, nameOf(m));
+    EXPECT_EQ(x.m["failure"]["cause"].get<std::string>(), std::string("converged_remembered:") + nameOf(m));
+  }
+  // Unhidden, the same run converges on detections.
+  EXPECT_EQ(run("pregrasp", withMemories).r.status, RunStatus::Converged);
+}
+
+// Noise on the pose estimate: the 2013 rule (each cycle's error below 2 mm /
+// 0.01 rad for 0.5 s) does not hold on a converged hand; the moving mean over
+// 1 s (stop.filter: moving_mean) does.  Pregrasp with ideal perception's noise
+// drawn from the perception rig (measured: the 2013 rule times out 0.32 mm from
+// the goal in truth; the mean converges, 2.1 mm / 0.37 deg).
+TEST(Regression, MovingMeanStopsANoisyRunThatHasConverged) {
+  const auto noisy = [](StopFilter f) {
+    return run("pregrasp", [f](Scenario& s) {
+      idealPerception(s);
+      s.perception.ideal.noise = IdealNoise::FromRig;
+      s.stop.filter = f;
+    });
+  };
+  const RunRecord raw = noisy(StopFilter::None);
+  EXPECT_EQ(raw.r.status, RunStatus::Timeout) << "the noise no longer defeats the 2013 rule: the case shows nothing";
+  EXPECT_LE(num(raw, "final_true_error_t_m"), kFinalTranslation);
+  const RunRecord mean = noisy(StopFilter::MovingMean);
+  EXPECT_TRUE(converged(mean)) << mean.r.message << " " << num(mean, "final_true_error_t_m");
+}
+
+// The shipped scenario of the failure (harder-world issue, failure 5): the
+// noisiest image_quality camera, ArUco.  Measured: the moving mean converges at
+// 31.7 s, 2.3 mm / 0.33 deg in truth; the 2013 rule times out 3.1 mm / 0.51 deg
+// from the goal in truth.
+TEST(Regression, NoisyCameraStopsConvergedWithTheMovingMean) {
+  const RunRecord x = run("noisy_camera");
+  EXPECT_TRUE(converged(x)) << x.r.message << " " << num(x, "final_true_error_t_m");
+  const RunRecord raw = run("noisy_camera", [](Scenario& s) { s.stop.filter = StopFilter::None; });
+  EXPECT_EQ(raw.r.status, RunStatus::Timeout);
+  EXPECT_LE(num(raw, "final_true_error_t_m"), kFinalTranslation) << "the 2013 rule's time-out is no longer a converged hand";
+}
+
 // --- a camera that behaves like a real one --------------------------
 // realistic_camera: sensor noise on a Bayer mosaic, JPEG 80, a barrel lens,
 // calibration errors and a mounting offset; measured 26.3 s, 1.9 mm / 0.26 deg.

@@ -97,7 +97,7 @@ def main():
             if k in m:
                 ok = isinstance(m[k], t) or (t is float and isinstance(m[k], int))
                 check(ok, f"metrics.json {k} has type {type(m[k]).__name__}")
-        check(m.get("status") in ("converged", "timeout", "lost", "fault"), f"status {m.get('status')}")
+        check(m.get("status") in ("converged", "converged_remembered", "timeout", "lost", "fault"), f"status {m.get('status')}")
         check(set(STAGES) <= set(m.get("stage_time_s", {})), "stage_time_s lacks a stage")
 
         # --- metrics agree with the trace

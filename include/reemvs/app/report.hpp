@@ -15,12 +15,14 @@ namespace reemvs {
 // The last three are not results: a run not yet run, cut short by a signal,
 // or whose directory does not hold a complete run; a sweep runs them again.
 enum class Outcome {
-  Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Crash, Hung, Missing, Interrupted, Incomplete
+  Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Remembered, Crash, Hung, Missing, Interrupted,
+  Incomplete
 };
 inline constexpr EnumName<Outcome> kOutcomeNames[] = {
     {Outcome::Success, "success"},   {Outcome::Timeout, "timeout"},         {Outcome::Lost, "lost"},
     {Outcome::Fault, "fault"},       {Outcome::JointLimit, "joint_limit"},  {Outcome::VelocityBound, "velocity_bound"},
-    {Outcome::Inaccurate, "inaccurate"}, {Outcome::Crash, "crash"},         {Outcome::Hung, "hung"},
+    {Outcome::Inaccurate, "inaccurate"}, {Outcome::Remembered, "converged_remembered"},
+    {Outcome::Crash, "crash"},       {Outcome::Hung, "hung"},
     {Outcome::Missing, "missing"},   {Outcome::Interrupted, "interrupted"}, {Outcome::Incomplete, "incomplete"}};
 constexpr const auto& enumNames(Outcome) { return kOutcomeNames; }
 // Whether the outcome is a run's result (a finished run, a crash or a hang).
@@ -29,7 +31,8 @@ constexpr bool isResult(Outcome o) {
 }
 
 // A run's class from its metrics.json: a run that did not converge is its
-// status (timeout, lost, fault); a converged run is a success when every joint
+// status (timeout, lost, fault, converged_remembered: never a success, as its
+// error was not measured); a converged run is a success when every joint
 // stayed strictly inside its limits (min_joint_limit_margin > 0), no command
 // exceeded its velocity bound (peak_velocity_ratio <= 1) and the true final
 // error is within the criteria, else the first of joint_limit,

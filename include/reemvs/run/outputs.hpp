@@ -131,7 +131,8 @@ nlohmann::json stageTimesPerSimSecond(const StageTimes& st, double sim_time_s);
 // trace rows as they come: memory does not grow with the run.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator();
+  // The run's stop rule: the metrics judge its error as the moving-mean rule would.
+  explicit MetricsAccumulator(const StopConfig& stop);
   ~MetricsAccumulator();
   void add(const TraceRow& row);
   // The metrics of the rows added, with the run's result (its trace not read).

@@ -20,8 +20,12 @@
 
 namespace reemvs {
 
-enum class RunStatus { Converged, Timeout, Lost, Fault, Interrupted };
+// converged_remembered: the stop rule held, but on an error computed, in some
+// cycle of its hold, from a marker's remembered pose (robust.object_memory,
+// hand_memory) rather than a detection: the robot cannot know it is there.
+enum class RunStatus { Converged, ConvergedRemembered, Timeout, Lost, Fault, Interrupted };
 inline constexpr EnumName<RunStatus> kRunStatusNames[] = {{RunStatus::Converged, "converged"},
+                                                          {RunStatus::ConvergedRemembered, "converged_remembered"},
                                                           {RunStatus::Timeout, "timeout"},
                                                           {RunStatus::Lost, "lost"},
                                                           {RunStatus::Fault, "fault"},
@@ -38,6 +42,9 @@ struct RunResult {
   // (the stepping loop) + closing the video.
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
+  // converged_remembered: the marker(s) whose remembered pose the stop rule's
+  // hold used ("hand", "object", "hand_and_object"); else empty.
+  std::string converged_on_memory;
   std::vector<TraceRow> trace;  // every row, or the last one (RunOptions::keep_trace)
   std::vector<std::string> extra_columns;  // the controller's own trace columns (Controller::columns())
   StageTimes stages;

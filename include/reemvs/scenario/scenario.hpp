@@ -101,11 +101,30 @@ struct Event {
   double start_s = 0.0, end_s = 0.0;
 };
 
+// What the stop rule judges: the controller's error of each cycle (2013), or
+// (moving_mean) the mean of its recent cycles over the shortest of the windows
+// filter_window_s, 2x, 4x, ... up to filter_max_window_s whose mean is
+// resolved: its standard error (the cycles' sample spread over sqrt(n)) below
+// half of each threshold.  Noise on one image's pose then averages out (n
+// images leave 1/sqrt(n) of it) and a noisier estimate is judged over a longer
+// window; none resolved: not converged.
+enum class StopFilter { None, MovingMean };
+inline constexpr EnumName<StopFilter> kStopFilterNames[] = {{StopFilter::None, "none"},
+                                                            {StopFilter::MovingMean, "moving_mean"}};
+constexpr const auto& enumNames(StopFilter) { return kStopFilterNames; }
+
 struct StopConfig {
   double duration_s = 40.0;
   double converged_translation_m = 0.002;  // vision hand error below which the task counts as done
   double converged_rotation_rad = 0.01;
   double converged_hold_s = 0.5;           // for this long
+  StopFilter filter = StopFilter::None;
+  // s: the moving mean's shortest window (a window counts once the hand task
+  // has run that long without a break; 1 s: 25 images at REEM's rate, a fifth
+  // of one image's noise) and its longest (8 s: the noisiest image_quality
+  // draw, 11 mm of spread per image, resolved to 1 mm).
+  double filter_window_s = 1.0;
+  double filter_max_window_s = 8.0;
 };
 
 // The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).
