@@ -33,7 +33,6 @@ constexpr double kDetectionRateFloor = 0.99;
 // (read noise 2 DN with shot noise, JPEG 80) must keep them.
 constexpr double kMedianTranslationShare = 0.001;
 constexpr double kP95TranslationShare = 0.012;
-
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -43,6 +42,16 @@ double percentile(std::vector<double> v, double p) {
 struct Level {
   double rate = 0, t_median = 0, t_p95 = 0, r_median_deg = 0, r_p95_deg = 0;
 };
+
+// An effect at its strongest level must show: the median translation error at
+// least this many times the effect-off level's, or the detection rate below
+// the floor (measured at the strongest levels: 16x to 100x the median, or
+// rates of 0-27 %).  A sweep whose effect were not applied would fail here.
+constexpr double kDegradedFactor = 5.0;
+bool degraded(const Level& strong, const Level& off) {
+  return strong.rate < kDetectionRateFloor || strong.t_median >= kDegradedFactor * off.t_median;
+}
+
 
 // Both markers over the same 50 poses each, every image through `effect`.
 Level measure(MarkerRig& rig, const std::function<void(const cv::Mat&, cv::Mat&)>& effect) {
@@ -130,6 +139,8 @@ TEST(CameraEffects, BayerReadNoiseSweep) {
 
 TEST(CameraEffects, JpegSweep) {
   MarkerRig rig;
+  const Level off = measure(rig, [](const cv::Mat& in, cv::Mat& out) { in.copyTo(out); });
+  Level strongest;
   for (int q : {95, 80, 50, 20, 5}) {
     SensorNoise jpeg({0, 0, q}, 3);
     const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) { jpeg.apply(in, out); });
@@ -138,13 +149,16 @@ TEST(CameraEffects, JpegSweep) {
       EXPECT_LE(l.t_median, kMedianTranslationShare) << q;
       EXPECT_GE(l.rate, kDetectionRateFloor) << q;
     }
+    strongest = l;
   }
+  EXPECT_TRUE(degraded(strongest, off)) << "JPEG at quality 5 left the estimate as it was (measured: 0.306 % median, 28x)";
 }
 
 TEST(CameraEffects, ExposureSweep) {
   // The image scaled as a darker or brighter exposure would (saturating), then 2 DN of read noise.
   MarkerRig rig;
   SensorNoise noise({2.0, 25.0, 0}, 3);
+  Level off;
   for (double gain : {1.0, 0.3, 0.1, 0.05, 2.0, 4.0}) {
     const Level l = measure(rig, [&](const cv::Mat& in, cv::Mat& out) {
       cv::Mat scaled;
@@ -154,6 +168,11 @@ TEST(CameraEffects, ExposureSweep) {
     print("exposure x", gain, l);
     if (gain == 1.0) {
       EXPECT_GE(l.rate, kDetectionRateFloor);
+      off = l;
+    }
+    if (gain != 1.0 && (gain <= 0.05 || gain >= 4.0)) {
+      EXPECT_TRUE(degraded(l, off)) << "exposure x" << gain << " left the estimate as it was (measured: 0 % detected at "
+                                    << "x0.05, 100x the median at x4)";
     }
   }
 }
@@ -164,6 +183,7 @@ TEST(CameraEffects, MotionBlurSweep) {
   // exposure's middle.
   MarkerRig rig;
   constexpr int kSubframes = 8;
+  Level off;
   for (double blur : {0.0, 2.0, 5.0, 10.0, 20.0, 40.0}) {
     ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
     Rng rng(1717, 0);
@@ -202,6 +222,10 @@ TEST(CameraEffects, MotionBlurSweep) {
     if (blur == 0.0) {
       EXPECT_GE(l.rate, kDetectionRateFloor);
       EXPECT_LE(l.t_median, kMedianTranslationShare);
+      off = l;
+    }
+    if (blur >= 10.0) {
+      EXPECT_TRUE(degraded(l, off)) << blur << " px of blur (measured: 27 % detected at 10 px)";
     }
   }
 }
@@ -212,6 +236,7 @@ TEST(CameraEffects, LightSweep) {
   // lighting.ambient_scale do this to the scene's lights); 2 DN of read noise
   // with shot noise, as in the exposure sweep, which scales the image instead.
   SensorNoise noise({2.0, 25.0, 0}, 3);
+  Level off;
   for (double scale : {1.0, 0.3, 0.1, 0.05, 2.0, 4.0}) {
     reemvs::testing::RigOptions o;
     o.light_scale = scale;
@@ -221,6 +246,10 @@ TEST(CameraEffects, LightSweep) {
     if (scale == 1.0) {
       EXPECT_GE(l.rate, kDetectionRateFloor);
       EXPECT_LE(l.t_median, kMedianTranslationShare);
+      off = l;
+    }
+    if (scale <= 0.05) {
+      EXPECT_TRUE(degraded(l, off)) << "light x" << scale << " (measured: 0 % detected)";
     }
   }
 }
@@ -233,6 +262,7 @@ TEST(CameraEffects, DistortionSweep) {
   MarkerRig rig;
   DistortionCoeffs unit;
   unit << -0.25, 0.08, 0.001, -0.0005, 0.0;
+  Level exact;
   for (double k1_error : {0.0, 0.01}) {
     for (double level : {0.0, 0.5, 1.0, 2.0, 3.0}) {
       const LensDistortion lens(rig.intrinsics(), level * unit);
@@ -244,6 +274,12 @@ TEST(CameraEffects, DistortionSweep) {
       if (k1_error == 0.0 && level <= 1.0) {
         EXPECT_GE(l.rate, kDetectionRateFloor) << level;
         EXPECT_LE(l.t_median, kMedianTranslationShare) << level;
+      }
+      if (k1_error == 0.0 && level == 1.0) exact = l;
+      // The calibration error shows (a rectification that ignored the believed
+      // coefficients would not): measured 0.165 % against 0.012 % at level 1.
+      if (k1_error > 0 && level == 1.0) {
+        EXPECT_TRUE(degraded(l, exact)) << "k1 0.01 off left the estimate as it was";
       }
     }
   }

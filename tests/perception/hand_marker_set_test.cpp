@@ -29,6 +29,10 @@ constexpr double kP95TranslationShare = 0.012;
 constexpr double kMedianRotationDeg = 0.25;
 constexpr double kP95RotationDeg = 2.0;
 constexpr int kPoses = 60;
+// What the set's gate refuses is worse than what it keeps: the plate-only pose
+// at the poses it refused has at least this many times the median translation
+// and rotation errors of the set's (measured: 32x, 15x).
+constexpr double kRefusedWorseFactor = 10.0;
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -38,6 +42,12 @@ double percentile(std::vector<double> v, double p) {
 struct Sample {
   int in_view = 0, plate_seen = 0, set_seen = 0, fused = 0, other_face_only = 0;
   std::vector<double> t_share, r_deg;
+  // Poses where the plate alone is found and the set is not: the set's gate
+  // refused the plate's detection (ArucoPerception::kMaxSetIncidenceDeg,
+  // kMaxSetReprojectionPx).  Per such pose: whether the gate explains it, and
+  // the plate-only pose's errors there.
+  int plate_only = 0, plate_only_gated = 0;
+  std::vector<double> plate_only_t_share, plate_only_r_deg;
 };
 
 Sample sampleHandPoses() {
@@ -73,11 +83,18 @@ Sample sampleHandPoses() {
     ArucoPerception with_set(K, set, object), with_plate(K, plate, object);
     const MarkerObservation a = with_set.detect(img, 0.0).hand, b = with_plate.detect(img, 0.0).hand;
     out.plate_seen += b.detected;
+    const double d = cMm.translation().norm();
+    if (b.detected && !a.detected) {
+      ++out.plate_only;
+      out.plate_only_gated += incidenceDeg(b.cMx.cMx()) > ArucoPerception::kMaxSetIncidenceDeg ||
+                              b.reprojection_error > ArucoPerception::kMaxSetReprojectionPx;
+      out.plate_only_t_share.push_back((b.cMx.translation() - cMm.translation()).norm() / d);
+      out.plate_only_r_deg.push_back(rotationAngle(cMm.linear().transpose() * b.cMx.rotation()) * 180 / M_PI);
+    }
     if (!a.detected) continue;
     ++out.set_seen;
     out.fused += a.markers_used > 1;
     out.other_face_only += !b.detected;
-    const double d = cMm.translation().norm();
     out.t_share.push_back((a.cMx.translation() - cMm.translation()).norm() / d);
     out.r_deg.push_back(rotationAngle(cMm.linear().transpose() * a.cMx.rotation()) * 180 / M_PI);
   }
@@ -110,6 +127,19 @@ TEST(HandMarkerSet, SeesTheHandFromMoreSidesAsAccuratelyAsOneMarker) {
               x.in_view, x.plate_seen, x.set_seen, x.other_face_only, x.fused, 100 * mt, 100 * pt, mr, pr);
   EXPECT_GT(x.set_seen, x.plate_seen);
   EXPECT_GT(x.other_face_only, 0);
+  // The set's losses, accounted for: every pose the plate alone finds and the
+  // set does not is one whose plate detection its gate refused.
+  if (!x.plate_only_t_share.empty())
+    std::printf("plate found, set not: %d poses (%d refused by the gate); the plate's pose there: translation "
+                "median %.3f %% max %.3f %% of distance, rotation median %.3f deg max %.3f deg\n",
+                x.plate_only, x.plate_only_gated, 100 * percentile(x.plate_only_t_share, 0.5),
+                100 * percentile(x.plate_only_t_share, 1.0), percentile(x.plate_only_r_deg, 0.5),
+                percentile(x.plate_only_r_deg, 1.0));
+  EXPECT_EQ(x.plate_only_gated, x.plate_only) << "the set missed the hand where its gate does not explain it";
+  if (!x.plate_only_t_share.empty()) {
+    EXPECT_GE(percentile(x.plate_only_t_share, 0.5), kRefusedWorseFactor * mt);
+    EXPECT_GE(percentile(x.plate_only_r_deg, 0.5), kRefusedWorseFactor * mr);
+  }
   EXPECT_GT(x.fused, 0);
   EXPECT_LE(mt, kMedianTranslationShare);
   EXPECT_LE(pt, kP95TranslationShare);

@@ -670,7 +670,9 @@ TEST(Regression, HandMemoryCarriesTheHandThroughAnOcclusion) {
         EXPECT_EQ(row.hand_status, MarkerStatus::Remembered) << "t = " << row.t;
         moved |= row.qdot_cmd.cwiseAbs().maxCoeff() > 0;
       }
-      if (row.t >= 10.0 + 2 * frame && row.t < 12.0) EXPECT_EQ(row.hand_status, MarkerStatus::Fresh) << "t = " << row.t;
+      if (row.t >= 10.0 + 2 * frame && row.t < 12.0) {
+        EXPECT_EQ(row.hand_status, MarkerStatus::Fresh) << "t = " << row.t;
+      }
     }
     EXPECT_TRUE(moved) << "the arm stopped while the hand was remembered";
     EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
