@@ -174,26 +174,6 @@ class EventMask {
   std::vector<Event> events_;
 };
 
-// The head pane's caption, a line each: the time and the last recorded hand
-// error as the controller measured it (vision) and as it is (truth), the gaze
-// error; each marker's status.  Only the time before the first cycle.
-std::string caption(double t, const std::vector<TraceRow>& trace) {
-  char buf[320];
-  if (trace.empty()) {
-    std::snprintf(buf, sizeof buf, "t %.2f s", t);
-    return buf;
-  }
-  const TraceRow& r = trace.back();
-  char vision[96] = "vision: not measured";
-  if (r.hand_active)
-    std::snprintf(vision, sizeof vision, "vision |e_t| %.1f mm |e_r| %.2f deg", 1000 * r.e.head<3>().norm(),
-                  r.e.tail<3>().norm() * 180 / M_PI);
-  std::snprintf(buf, sizeof buf, "t %.2f s  %s  gaze %s\ntruth |e_t| %.1f mm |e_r| %.2f deg\nhand marker %s, object marker %s",
-                t, vision, r.gaze_active ? (std::to_string(static_cast<int>(std::lround(r.gaze_e_px.norm()))) + " px").c_str() : "-",
-                1000 * r.true_err_t, r.true_err_r * 180 / M_PI, toString(r.hand_status), toString(r.object_status));
-  return buf;
-}
-
 // Everything a run is made of, built once from the compiled model and the
 // scenario: the true world (its own copy of the model, at the scenario's
 // timestep) with its motors, encoders and head camera; the marker tracker;
@@ -228,7 +208,7 @@ struct Rig {
     const bool jla_on = !trace.empty() && trace.back().jla.maxCoeff() > 0;
     Observations seen = cap.observations;
     events.apply(seen, cap.stamp);
-    video->addFrame(*cap.image, seen, camera.intrinsics(), caption(t, trace), world.data(),
+    video->addFrame(*cap.image, seen, camera.intrinsics(), videoCaption(t, trace), world.data(),
                     world.siteWorldPose(hand_site).translation(), jla_on);
     st.video += since(tv);
   }

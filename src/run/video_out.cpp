@@ -1,6 +1,8 @@
 #include "video_out.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -94,6 +96,23 @@ void label(cv::Mat& img, const std::string& text, cv::Point at) {
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
 }
 }  // namespace
+
+std::string videoCaption(double t, const std::vector<TraceRow>& trace) {
+  char buf[320];
+  if (trace.empty()) {
+    std::snprintf(buf, sizeof buf, "t %.2f s", t);
+    return buf;
+  }
+  const TraceRow& r = trace.back();
+  char vision[96] = "vision: not measured";
+  if (r.hand_active)
+    std::snprintf(vision, sizeof vision, "vision |e_t| %.1f mm |e_r| %.2f deg", 1000 * r.e.head<3>().norm(),
+                  r.e.tail<3>().norm() * 180 / M_PI);
+  std::snprintf(buf, sizeof buf, "t %.2f s  %s  gaze %s\ntruth |e_t| %.1f mm |e_r| %.2f deg\nhand marker %s, object marker %s",
+                t, vision, r.gaze_active ? (std::to_string(static_cast<int>(std::lround(r.gaze_e_px.norm()))) + " px").c_str() : "-",
+                1000 * r.true_err_t, r.true_err_r * 180 / M_PI, toString(r.hand_status), toString(r.object_status));
+  return buf;
+}
 
 void VideoOut::addFrame(const cv::Mat& image, const Observations& ob, const CameraIntrinsics& K,
                         const std::string& caption, const mjData& d, const Vec3& hand_world, bool jla_active) {

@@ -20,9 +20,16 @@
 #include "render_worker.hpp"
 #include "reemvs/core/pose.hpp"
 #include "reemvs/perception/observation.hpp"
+#include "reemvs/run/trace.hpp"
 #include "reemvs/sim/camera.hpp"
 
 namespace reemvs {
+
+// The head pane's caption, a line each: the time and the last recorded hand
+// error as the controller measured it (vision) and as it is (truth), the gaze
+// error; each marker's status.  Only the time before the first cycle (the
+// first frame of a run comes before any).
+std::string videoCaption(double t, const std::vector<TraceRow>& trace);
 
 class OffscreenRenderer;
 

@@ -157,3 +157,31 @@ TEST(Video, ExternalViewShowsTheObjectWhereTheWorldHasIt) {
                      direct(cv::Rect(0, pane.height - kLabelRows, pane.width, kLabelRows)), cv::NORM_INF),
             0.0);  // the label is drawn
 }
+
+// The head pane's caption: the first frame of a run (before any control cycle)
+// says only the time; later frames the last cycle's errors and statuses, a
+// quantity the cycle did not measure said so, never a number.
+TEST(VideoCaption, SaysTheTimeFirstThenTheLastCyclesErrors) {
+  std::vector<TraceRow> trace;
+  EXPECT_EQ(videoCaption(0.0, trace), "t 0.00 s");
+  TraceRow r;
+  r.t = 0.04;
+  r.hand_active = false;
+  r.gaze_active = false;
+  r.true_err_t = 0.1234;
+  r.true_err_r = 0.5 * M_PI / 180;
+  r.hand_status = MarkerStatus::Lost;
+  r.object_status = MarkerStatus::Fresh;
+  trace.push_back(r);
+  EXPECT_EQ(videoCaption(0.04, trace),
+            "t 0.04 s  vision: not measured  gaze -\ntruth |e_t| 123.4 mm |e_r| 0.50 deg\n"
+            "hand marker lost, object marker fresh");
+  r.hand_active = r.gaze_active = true;
+  r.e << 0.003, 0.0, 0.004, 0.0, 0.0, 1.0 * M_PI / 180;
+  r.gaze_e_px = Vec2(30, 40);
+  r.hand_status = MarkerStatus::Remembered;
+  trace.push_back(r);
+  EXPECT_EQ(videoCaption(0.08, trace),
+            "t 0.08 s  vision |e_t| 5.0 mm |e_r| 1.00 deg  gaze 50 px\ntruth |e_t| 123.4 mm |e_r| 0.50 deg\n"
+            "hand marker remembered, object marker fresh");
+}
