@@ -162,3 +162,6 @@ stop:
                                    # threshold (noisy images)
   filter_window_s: 1.0             # 0 < T <= 1e5 s
   filter_max_window_s: 8.0         # filter_window_s <= T <= 1e5 s
+  check_feasibility: true          # before the run, on the true model: can the hand reach the goal inside its limits
+                                   # less the guard's margins, with both markers in view from some neck pose? The
+                                   # verdict in metrics.json's feasibility; report counts infeasible draws apart

@@ -64,6 +64,9 @@ std::string valueText(const nlohmann::json& v) {
 
 Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   const std::string status = m.value("status", "");
+  if (status == "interrupted") return Outcome::Interrupted;
+  if (fieldAt(fieldAt(m, "feasibility"), "feasible").is_boolean() && !fieldAt(fieldAt(m, "feasibility"), "feasible").get<bool>())
+    return Outcome::Infeasible;
   if (status == "timeout") return Outcome::Timeout;
   if (status == "lost") return Outcome::Lost;
   if (status == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
@@ -167,7 +170,7 @@ static nlohmann::ordered_json perFactorBins(const nlohmann::json& c, const std::
   for (const auto& k : columns) {
     std::vector<std::pair<nlohmann::json, bool>> vals;
     for (size_t i = 0; i < records.size(); ++i)
-      if (isResult(records[i].outcome) && c["runs"][i]["values"].contains(k))
+      if (isResult(records[i].outcome) && records[i].outcome != Outcome::Infeasible && c["runs"][i]["values"].contains(k))
         vals.emplace_back(c["runs"][i]["values"][k], records[i].outcome == Outcome::Success);
     nlohmann::ordered_json bins = nlohmann::ordered_json::array();
     const bool numeric = !vals.empty() && std::all_of(vals.begin(), vals.end(), [](const auto& v) { return v.first.is_number(); });
@@ -223,14 +226,21 @@ static std::string summaryTable(const nlohmann::ordered_json& s) {
       t << "  " << u["id"].get<std::string>() << " " << u["outcome"].get<std::string>() << ": "
         << u["detail"].get<std::string>() << "\n";
   }
-  std::snprintf(line, sizeof line, "success %d / %d = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes, finished,
-                finished ? 100.0 * successes / finished : 0.0, 100 * s["success_rate_wilson95"][0].get<double>(),
-                100 * s["success_rate_wilson95"][1].get<double>());
+  const int feasible = s.contains("feasible") ? s["feasible"].get<int>() : finished;  // summaries before the oracle
+  std::snprintf(line, sizeof line, "success %d / %d%s = %.1f %%  (95 %% Wilson interval %.1f - %.1f %%)\n", successes,
+                feasible, feasible < finished ? " feasible" : "", feasible ? 100.0 * successes / feasible : 0.0,
+                100 * s["success_rate_wilson95"][0].get<double>(), 100 * s["success_rate_wilson95"][1].get<double>());
   t << line << "  success: " << s["success_definition"].get<std::string>() << "\n";
   t << "by outcome:";
   for (const auto& n : kOutcomeNames)
-    if (const int k = s["by_outcome"][n.name].get<int>()) t << "  " << n.name << " " << k;
+    if (const int k = s["by_outcome"].value(n.name, 0)) t << "  " << n.name << " " << k;
   t << "\n";
+  if (s.contains("infeasible") && !s["infeasible"].empty()) {
+    t << s["infeasible"].size() << " infeasible draws, not in the rate (the feasibility oracle, stop.check_feasibility):\n";
+    for (const auto& u : s["infeasible"])
+      t << "  " << u["id"].get<std::string>() << " " << u["reason"].get<std::string>() << ": "
+        << u["detail"].get<std::string>() << "\n";
+  }
   const nlohmann::ordered_json &ttc = s["time_to_converge_s"], &et = s["final_true_error_t_m"], &er = s["final_true_error_r_rad"];
   if (ttc["n"].get<size_t>() > 0) {
     std::snprintf(line, sizeof line, "time to converge: median %.2f s, p95 %.2f s (%zu converged runs)\n",
@@ -399,7 +409,7 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   fcsv << "id,outcome,cause,marker,lost_at_s,lost_for_s,occluder,joint,detail\n";
   std::map<Outcome, int> counts;
   int finished = 0, successes = 0;
-  nlohmann::ordered_json unfinished = nlohmann::ordered_json::array();
+  nlohmann::ordered_json unfinished = nlohmann::ordered_json::array(), infeasible = nlohmann::ordered_json::array();
   std::vector<double> ttc, err_t, err_r;
   double wall = 0, setup = 0;
   std::ostringstream csv;
@@ -415,6 +425,10 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
       unfinished.push_back({{"id", r.id}, {"outcome", nameOf(r.outcome)},
                             {"detail", r.outcome == Outcome::Interrupted ? "cut short by a signal" : r.detail}});
     if (r.outcome == Outcome::Success) ++successes;
+    if (r.outcome == Outcome::Infeasible) {
+      const nlohmann::json& f = fieldAt(r.metrics, "feasibility");
+      infeasible.push_back({{"id", r.id}, {"reason", textAt(f, "reason")}, {"detail", textAt(f, "detail")}});
+    }
     if (r.metrics.is_object() && isResult(r.outcome)) {  // an interrupted run's figures are not a result's
       if (fieldAt(r.metrics, "time_to_converge_s").is_number()) ttc.push_back(numberAt(r.metrics, "time_to_converge_s"));
       err_t.push_back(numberAt(r.metrics, "final_true_error_t_m"));
@@ -448,9 +462,13 @@ CampaignReport reportCampaign(const std::filesystem::path& dir) {
   s["finished"] = finished;
   s["missing"] = counts[Outcome::Missing];
   s["unfinished"] = unfinished;  // interrupted or incomplete runs, each with what is wrong (run again by sweep)
+  // The rate is over the feasible draws: an infeasible one tests no controller.
+  const int feasible = finished - counts[Outcome::Infeasible];
+  s["infeasible"] = infeasible;  // each with the oracle's reason and sentence
+  s["feasible"] = feasible;
   s["successes"] = successes;
-  s["success_rate"] = finished ? double(successes) / finished : 0.0;
-  const auto [lo, hi] = wilsonInterval(successes, finished);
+  s["success_rate"] = feasible ? double(successes) / feasible : 0.0;
+  const auto [lo, hi] = wilsonInterval(successes, feasible);
   s["success_rate_wilson95"] = {lo, hi};
   s["success_definition"] = successDefinition(crit);
   nlohmann::ordered_json by;

@@ -150,6 +150,9 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
                 metrics["final_true_error_r_rad"].get<double>() * 180 / M_PI,
                 1000 * metrics["final_vision_error_t_m"].get<double>(), metrics["real_time_factor"].get<double>());
     std::printf("%s\n", markerEvents(metrics).c_str());
+    if (metrics["feasibility"].is_object() && !metrics["feasibility"]["feasible"].get<bool>())
+      std::printf("infeasible (%s): %s\n", metrics["feasibility"]["reason"].get<std::string>().c_str(),
+                  metrics["feasibility"]["detail"].get<std::string>().c_str());
     if (metrics["failure"].is_object())
       std::printf("why: %s\n", metrics["failure"]["detail"].get<std::string>().c_str());
     else if (!r.message.empty())

@@ -503,6 +503,21 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   for (int q = 0; q < r.lower.size(); ++q)
     limits[std::string(kReemJointNames[static_cast<size_t>(q)])] = {r.lower[q], r.upper[q]};
   j["joint_limits"] = limits;
+  // The feasibility oracle's verdict (null when stop.check_feasibility is false).
+  if (r.feasibility) {
+    const Feasibility& f = *r.feasibility;
+    json q = json::object();
+    for (int k = 0; k < f.q.size(); ++k) q[std::string(kReemJointNames[static_cast<size_t>(k)])] = f.q[k];
+    j["feasibility"] = {{"feasible", f.feasible},
+                        {"reason", f.feasible ? json(nullptr) : json(f.reason)},
+                        {"detail", f.detail},
+                        {"reach_error_t_m", f.reach_error_t_m},
+                        {"reach_error_r_rad", f.reach_error_r_rad},
+                        {"q", q},
+                        {"time_s", r.feasibility_time_s}};
+  } else {
+    j["feasibility"] = nullptr;
+  }
   j["wall_time_s"] = r.wall_time_s;
   j["setup_time_s"] = r.setup_time_s;
   j["loop_time_s"] = r.loop_time_s;

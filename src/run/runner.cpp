@@ -369,6 +369,11 @@ struct Session::Impl {
         qdot_cmd(VecX::Zero(n)),
         stop(s),
         params(controlParams(s, rig.camera.believedIntrinsics(), *model)) {
+    if (s.stop.check_feasibility) {
+      const auto t0 = Clock::now();
+      res.feasibility = checkFeasibility(s, *model);
+      res.feasibility_time_s = since(t0);
+    }
     res.lower = rig.world.robot().lower();
     res.upper = rig.world.robot().upper();
     res.velocity_bounds = velocityBounds(s, n);
@@ -467,7 +472,7 @@ bool Session::next(ControlInput& in) {
     m.res.extra_columns = m.rig.recorder.extraColumns();
     if (m.opt.on_columns) m.opt.on_columns(m.res.extra_columns);
     m.loop0 = Clock::now();
-    m.res.setup_time_s = since(m.wall0);
+    m.res.setup_time_s = since(m.wall0) - m.res.feasibility_time_s;
   }
   Rig& rig = m.rig;
   World& world = rig.world;

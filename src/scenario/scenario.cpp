@@ -260,6 +260,7 @@ void visitSchema(A& a, Scenario& s) {
     st.choice("filter", s.stop.filter);
     st.number("filter_window_s", s.stop.filter_window_s, above(0, 1e5, "0 < T <= 1e5 s"));
     st.number("filter_max_window_s", s.stop.filter_max_window_s, above(0, 1e5, "0 < T <= 1e5 s"));
+    st.boolean("check_feasibility", s.stop.check_feasibility);
     st.require("filter_max_window_s", s.stop.filter_max_window_s >= s.stop.filter_window_s,
                "the longest window must be at least filter_window_s");
   });

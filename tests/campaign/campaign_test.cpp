@@ -203,6 +203,11 @@ TEST(CampaignReport, SuccessIsConvergedAccurateInsideLimitsAndWithinBounds) {
   EXPECT_EQ(with("peak_velocity_ratio", 1.02), Outcome::VelocityBound);
   EXPECT_EQ(with("final_true_error_t_m", 0.0051), Outcome::Inaccurate);
   EXPECT_EQ(with("final_true_error_r_rad", 1.01 * M_PI / 180), Outcome::Inaccurate);
+  // Never a success: converged on a memory; infeasible by the oracle, whatever the run did.
+  EXPECT_EQ(with("status", "converged_remembered"), Outcome::Remembered);
+  EXPECT_EQ(with("feasibility", {{"feasible", false}, {"reason", "unreachable"}}), Outcome::Infeasible);
+  EXPECT_EQ(with("feasibility", {{"feasible", true}}), Outcome::Success);
+  EXPECT_EQ(with("feasibility", nullptr), Outcome::Success);  // not checked
 }
 
 // The shipped campaigns read, and every one of their draws is a valid scenario.

@@ -491,7 +491,7 @@ TEST(Regression, LimitGuardKeepsEveryJointInsideAtTheBiasBound) {
       });
     };
     // The bound stated: every joint strictly inside its limits in truth
-    // (measured: head_2 3.0 mm, head_1 8.9 mm, arm_right_4 9.0 mm inside).
+    // (measured: head_2 3.0 mrad, head_1 8.9 mrad, arm_right_4 9.0 mrad inside).
     const RunResult within = biased(kWorstCaseBias);
     EXPECT_NE(within.status, RunStatus::Fault) << within.message;
     const auto [j, d] = nearestToLimit(within);
@@ -507,7 +507,7 @@ TEST(Regression, LimitGuardKeepsEveryJointInsideAtTheBiasBound) {
 // The shipped scenario of the failure (harder-world issue, failure 1): the
 // robust controller with ArUco, both neck encoders 0.04 rad off toward their
 // limits and the tolerance stated, converges with head_1 inside its limit
-// (measured: 8.7 mm); without the stated bound head_1 presses past it
+// (measured: 8.7 mrad); without the stated bound head_1 presses past it
 // (measured: 0.8 mrad past), converged all the same.
 TEST(Regression, NeckBiasWithItsBoundStatedStaysInside) {
   const RunRecord x = run("neck_bias");

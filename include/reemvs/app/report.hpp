@@ -15,13 +15,14 @@ namespace reemvs {
 // The last three are not results: a run not yet run, cut short by a signal,
 // or whose directory does not hold a complete run; a sweep runs them again.
 enum class Outcome {
-  Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Remembered, Crash, Hung, Missing, Interrupted,
-  Incomplete
+  Success, Timeout, Lost, Fault, JointLimit, VelocityBound, Inaccurate, Remembered, Infeasible, Crash, Hung, Missing,
+  Interrupted, Incomplete
 };
 inline constexpr EnumName<Outcome> kOutcomeNames[] = {
     {Outcome::Success, "success"},   {Outcome::Timeout, "timeout"},         {Outcome::Lost, "lost"},
     {Outcome::Fault, "fault"},       {Outcome::JointLimit, "joint_limit"},  {Outcome::VelocityBound, "velocity_bound"},
     {Outcome::Inaccurate, "inaccurate"}, {Outcome::Remembered, "converged_remembered"},
+    {Outcome::Infeasible, "infeasible"},
     {Outcome::Crash, "crash"},       {Outcome::Hung, "hung"},
     {Outcome::Missing, "missing"},   {Outcome::Interrupted, "interrupted"}, {Outcome::Incomplete, "incomplete"}};
 constexpr const auto& enumNames(Outcome) { return kOutcomeNames; }
@@ -30,9 +31,11 @@ constexpr bool isResult(Outcome o) {
   return o != Outcome::Missing && o != Outcome::Interrupted && o != Outcome::Incomplete;
 }
 
-// A run's class from its metrics.json: a run that did not converge is its
-// status (timeout, lost, fault, converged_remembered: never a success, as its
-// error was not measured); a converged run is a success when every joint
+// A run's class from its metrics.json: infeasible when the feasibility oracle
+// said so (whatever the run did: no test of a controller, left out of the
+// success rate); a run that did not converge is its status (timeout, lost,
+// fault, converged_remembered: never a success, as its error was not
+// measured); a converged run is a success when every joint
 // stayed strictly inside its limits (min_joint_limit_margin > 0), no command
 // exceeded its velocity bound (peak_velocity_ratio <= 1) and the true final
 // error is within the criteria, else the first of joint_limit,

@@ -8,11 +8,13 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "reemvs/perception/detector.hpp"
 #include "reemvs/perception/observation.hpp"
+#include "reemvs/campaign/feasibility.hpp"
 #include "reemvs/control/controller.hpp"
 #include "reemvs/run/trace.hpp"
 #include "reemvs/scenario/scenario.hpp"
@@ -38,13 +40,16 @@ struct RunResult {
   std::string message;
   double sim_time_s = 0, wall_time_s = 0;
   // wall_time_s = setup_time_s (the rig: world, GL contexts, video writer; not
-  // compiling the model, which runScenario(model, ...) is given) + loop_time_s
-  // (the stepping loop) + closing the video.
+  // compiling the model, which runScenario(model, ...) is given) +
+  // feasibility_time_s + loop_time_s (the stepping loop) + closing the video.
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
   // converged_remembered: the marker(s) whose remembered pose the stop rule's
   // hold used ("hand", "object", "hand_and_object"); else empty.
   std::string converged_on_memory;
+  // The feasibility oracle's verdict (stop.check_feasibility), made before the run.
+  std::optional<Feasibility> feasibility;
+  double feasibility_time_s = 0;  // s of wall time it took (not in setup_time_s)
   std::vector<TraceRow> trace;  // every row, or the last one (RunOptions::keep_trace)
   std::vector<std::string> extra_columns;  // the controller's own trace columns (Controller::columns())
   StageTimes stages;

@@ -125,6 +125,9 @@ struct StopConfig {
   // draw, 11 mm of spread per image, resolved to 1 mm).
   double filter_window_s = 1.0;
   double filter_max_window_s = 8.0;
+  // Before the run, the feasibility oracle on the true model (campaign/feasibility.hpp):
+  // its verdict in metrics.json, an infeasible draw counted apart by report.
+  bool check_feasibility = true;
 };
 
 // The 2013 start configuration (reem13_parameters.md, initial_grasp_pose_step2).

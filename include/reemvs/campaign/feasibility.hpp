@@ -1,0 +1,53 @@
+#pragma once
+// The feasibility oracle (harder-world issue): before a run, on the true
+// model (the simulator's, never a controller's), is there a joint
+// configuration of the hand task's joints inside their limits less the limit
+// guard's margins that puts the hand marker at the goal, and a neck pose
+// inside the neck's limits less its margins from which both markers are in
+// the image with a margin, by the scenario's sight rules (perception.ideal:
+// incidence, size; occlusion by the scene's geometry, the robot's own
+// included)?  A draw that is not is no test of a controller: `report`
+// counts it apart and computes the success rate over the feasible draws.
+//
+// Reach: damped least squares on the hand-marker site's pose (MuJoCo's site
+// Jacobian), joints clipped into their box each step, from the scenario's
+// start and from kRestarts configurations drawn in the box (seeded by the
+// scenario's seed); reached when the residual is below kReachTranslationM and
+// kReachRotationRad.  View: at each configuration reached, a grid over the
+// neck's box (kNeckGridStepRad); the first neck pose that sees both markers.
+// Both are sufficient tests of feasibility and necessary only up to the
+// search: a goal reached by none of the starts is called unreachable.
+#include <string>
+
+#include "reemvs/core/pose.hpp"
+#include "reemvs/scenario/scenario.hpp"
+#include "reemvs/sim/mujoco.hpp"
+
+namespace reemvs {
+
+struct Feasibility {
+  bool feasible = true;
+  // "" when feasible; "unreachable" (no configuration puts the hand at the
+  // goal) or "not_in_view" (one does, but from no neck pose are both markers seen).
+  std::string reason;
+  std::string detail;                                 // a sentence
+  double reach_error_t_m = 0, reach_error_r_rad = 0;  // the best configuration's residual
+  VecX q;                                             // the configuration found (every joint; the neck's that sees both)
+};
+
+// Reached: within these of the goal (the IK converges to rounding where a goal is reachable).
+inline constexpr double kReachTranslationM = 0.001;
+inline constexpr double kReachRotationRad = 0.5 * M_PI / 180.0;
+// Starts beyond the scenario's own, drawn uniformly in the joints' boxes.
+inline constexpr int kRestarts = 8;
+// The neck grid's step (rad): 1.1 deg, a few px of image motion at the markers' distances.
+inline constexpr double kNeckGridStepRad = 0.02;
+// Both markers' corners this far inside the image (px): the quiet zone of a
+// marker 40 px wide, which ArUco needs to find its border.
+inline constexpr double kViewMarginPx = 5.0;
+
+// `compiled`: the scenario's compiled model (the true world is made from it
+// as the run makes it: trueWorldModel).
+Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled);
+
+}  // namespace reemvs

@@ -1,0 +1,177 @@
+#include "reemvs/campaign/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "reemvs/control/linalg.hpp"
+#include "reemvs/core/rng.hpp"
+#include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/perception/observation.hpp"
+#include "reemvs/perception/occlusion.hpp"
+#include "reemvs/perception/sight.hpp"
+#include "reemvs/run/runner.hpp"
+#include "reemvs/sim/camera.hpp"
+#include "reemvs/sim/world.hpp"
+
+namespace reemvs {
+
+namespace {
+
+// Damped least squares: the damping (m or rad) and the iteration budget.
+constexpr double kDamping = 0.05;
+constexpr int kIterations = 300;
+// Rng stream of the restarts (the scenario's seed; no other consumer uses it).
+constexpr std::uint64_t kRestartStream = 0xFEA5;
+
+struct Box {
+  VecX lo, hi;  // every joint's, rad
+};
+
+// Each joint's box: its limits less the limit guard's margin (none without the guard).
+Box jointBox(const Scenario& s, const Robot& robot) {
+  RobustParams rp = s.robust;
+  rp.bias_bound = s.encoderBiasBound();
+  const auto& neck = s.gaze.params.joints.indices();
+  Box b{robot.lower(), robot.upper()};
+  for (int j = 0; j < robot.size(); ++j) {
+    const bool is_neck = std::find(neck.begin(), neck.end(), j) != neck.end();
+    const double m = s.robust.limit_guard.enabled ? rp.guardMargin(robot.joint(j).name, is_neck) : 0.0;
+    b.lo[j] += m;
+    b.hi[j] -= m;
+    if (b.lo[j] > b.hi[j]) b.lo[j] = b.hi[j] = 0.5 * (b.lo[j] + b.hi[j]);
+  }
+  return b;
+}
+
+// The hand-marker site's pose error against the goal: translation (m) and theta-u (rad), world frame.
+Vec6 poseError(const Pose& goal, const Pose& now) {
+  Vec6 e;
+  e.head<3>() = goal.translation() - now.translation();
+  e.tail<3>() = thetaU(goal.linear() * now.linear().transpose());
+  return e;
+}
+
+// From q, toward the goal over the hand joints; returns the residual.
+Vec6 solveReach(World& w, VecX& q, const std::vector<int>& joints, const Box& box, int site, const Pose& goal) {
+  const mjModel& m = w.model();
+  std::vector<mjtNum> jacp(3 * static_cast<size_t>(m.nv)), jacr(3 * static_cast<size_t>(m.nv));
+  Vec6 e = Vec6::Zero();
+  for (int it = 0; it < kIterations; ++it) {
+    w.reset(q);
+    e = poseError(goal, w.siteWorldPose(site));
+    if (e.head<3>().norm() < 0.1 * kReachTranslationM && e.tail<3>().norm() < 0.1 * kReachRotationRad) break;
+    mj_jacSite(&m, &w.data(), jacp.data(), jacr.data(), site);
+    MatX J(6, static_cast<Eigen::Index>(joints.size()));
+    for (size_t k = 0; k < joints.size(); ++k) {
+      const int dof = w.robot().joint(joints[k]).dof_adr;
+      for (int r = 0; r < 3; ++r) {
+        J(r, static_cast<Eigen::Index>(k)) = jacp[static_cast<size_t>(r * m.nv + dof)];
+        J(r + 3, static_cast<Eigen::Index>(k)) = jacr[static_cast<size_t>(r * m.nv + dof)];
+      }
+    }
+    const MatX JJt = J * J.transpose() + kDamping * kDamping * MatX::Identity(6, 6);
+    const VecX dq = J.transpose() * JJt.ldlt().solve(e);
+    for (size_t k = 0; k < joints.size(); ++k) {
+      const int j = joints[k];
+      q[j] = std::clamp(q[j] + dq[static_cast<Eigen::Index>(k)], box.lo[j], box.hi[j]);
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
+  const ModelPtr model = trueWorldModel(compiled, s);
+  World w(model);
+  const mjModel& m = *model;
+  const Box box = jointBox(s, w.robot());
+  const std::vector<int> hand(s.hand.params.joints.indices().begin(), s.hand.params.joints.indices().end());
+  const std::vector<int> neck(s.gaze.params.joints.indices().begin(), s.gaze.params.joints.indices().end());
+  const HandMarkerSet hand_set = handMarkers(m, s.perception.hand_markers);
+  const MarkerSpec object = objectMarkerSpec(m);
+  const int hand_site = requireId(m, mjOBJ_SITE, hand_set.primary().site);
+  const int object_site = requireId(m, mjOBJ_SITE, object.site);
+  const int cam = requireId(m, mjOBJ_CAMERA, s.camera.name);
+  const CameraIntrinsics K = intrinsicsFromModel(m, cam, s.camera.width, s.camera.height);
+  std::vector<OcclusionTest> hand_occlusion;
+  for (const HandMarker& h : hand_set.members) hand_occlusion.emplace_back(m, h.spec);
+  const OcclusionTest object_occlusion(m, object);
+
+  VecX q0 = s.initialQ().cwiseMax(box.lo).cwiseMin(box.hi);
+  w.reset(q0);
+  w.setObjectPose(s.objectPose());
+  const Pose goal = w.siteWorldPose(object_site) * s.goal();
+
+  // A marker is seen when the sight rules pass and its corners are inside the image with the margin.
+  const auto seen = [&](const Pose& wMc, const MarkerSpec& spec, const Pose& wMx, const OcclusionTest& occ) {
+    const Pose cMx = wMc.inverse() * wMx;
+    if (markerSight(K, spec.side, cMx, s.perception.ideal, &occ, m, w.data(), wMc.translation(), wMx).cause !=
+        SightCause::InView)
+      return false;
+    return borderMargin(projectMarkerCorners(K, cMx, spec.side), K.width, K.height) >= kViewMarginPx;
+  };
+  // The first neck pose of the grid that sees both markers with the hand joints at q.
+  const auto viewFrom = [&](VecX& q) {
+    if (neck.size() != 2) return false;
+    for (double a = box.lo[neck[0]]; a <= box.hi[neck[0]] + 1e-12; a += kNeckGridStepRad)
+      for (double b = box.lo[neck[1]]; b <= box.hi[neck[1]] + 1e-12; b += kNeckGridStepRad) {
+        q[neck[0]] = a, q[neck[1]] = b;
+        w.reset(q);
+        const Pose wMc = opticalCameraPose(w.data(), cam);
+        if (!seen(wMc, object, w.siteWorldPose(object_site), object_occlusion)) continue;
+        const Pose wMm = w.siteWorldPose(hand_site);
+        for (size_t k = 0; k < hand_set.members.size(); ++k)
+          if (seen(wMc, hand_set.members[k].spec, wMm * hand_set.members[k].mMx, hand_occlusion[k])) return true;
+      }
+    return false;
+  };
+
+  Feasibility f;
+  Rng rng(s.seed, kRestartStream);
+  double best = 1e300;
+  bool reached_any = false;
+  for (int start = 0; start <= kRestarts; ++start) {
+    VecX q = q0;
+    if (start > 0)
+      for (int j : hand) q[j] = box.lo[j] + (box.hi[j] - box.lo[j]) * rng.uniform();
+    const Vec6 e = solveReach(w, q, hand, box, hand_site, goal);
+    const double score = e.head<3>().norm() / kReachTranslationM + e.tail<3>().norm() / kReachRotationRad;
+    if (score < best) {
+      best = score;
+      f.reach_error_t_m = e.head<3>().norm();
+      f.reach_error_r_rad = e.tail<3>().norm();
+      f.q = q;
+    }
+    if (e.head<3>().norm() < kReachTranslationM && e.tail<3>().norm() < kReachRotationRad) {
+      reached_any = true;
+      if (viewFrom(q)) {
+        f.q = q;
+        f.reach_error_t_m = e.head<3>().norm();
+        f.reach_error_r_rad = e.tail<3>().norm();
+        return f;
+      }
+    }
+  }
+  char buf[320];
+  f.feasible = false;
+  if (!reached_any) {
+    f.reason = "unreachable";
+    std::snprintf(buf, sizeof buf,
+                  "no configuration of the hand task's joints inside their limits less the guard's margins puts the "
+                  "hand at the goal: the closest found is %.1f mm / %.2f deg from it (%d starts)",
+                  1e3 * f.reach_error_t_m, f.reach_error_r_rad * 180 / M_PI, kRestarts + 1);
+  } else {
+    f.reason = "not_in_view";
+    std::snprintf(buf, sizeof buf,
+                  "the hand reaches the goal, but from no neck pose inside its limits less the guard's margins are "
+                  "both markers in the image (%.0f px inside, within the sight rules)",
+                  kViewMarginPx);
+  }
+  f.detail = buf;
+  return f;
+}
+
+}  // namespace reemvs

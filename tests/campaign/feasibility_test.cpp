@@ -1,0 +1,58 @@
+// The feasibility oracle (campaign/feasibility.hpp) on the shipped scene: a
+// reachable goal in view, a goal out of the arm's reach, and a reachable goal
+// at which the paper's plate faces away from the camera.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "reemvs/campaign/feasibility.hpp"
+#include "reemvs/core/source_dir.hpp"
+#include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/run/runner.hpp"
+#include "reemvs/sim/world.hpp"
+
+using namespace reemvs;
+
+namespace {
+Scenario pregrasp(const std::vector<std::string>& sets = {}) {
+  return loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "pregrasp.yaml", sets);
+}
+}  // namespace
+
+TEST(Feasibility, PregraspIsFeasibleAndItsConfigurationReachesTheGoal) {
+  const Scenario s = pregrasp();
+  const ModelPtr m = loadScenarioModel(s);
+  const Feasibility f = checkFeasibility(s, *m);
+  ASSERT_TRUE(f.feasible) << f.detail;
+  EXPECT_LT(f.reach_error_t_m, kReachTranslationM);
+  EXPECT_LT(f.reach_error_r_rad, kReachRotationRad);
+  // The configuration found, in a world of its own: the hand marker at the goal, every joint inside its limits.
+  World w(trueWorldModel(*m, s));
+  w.setObjectPose(s.objectPose());
+  w.reset(f.q);
+  const Pose goal = w.siteWorldPose(requireId(w.model(), mjOBJ_SITE, objectMarkerSpec(w.model()).site)) * s.goal();
+  const Pose at = w.siteWorldPose(requireId(w.model(), mjOBJ_SITE, handMarkerSpec(w.model()).site));
+  EXPECT_LT((at.translation() - goal.translation()).norm(), kReachTranslationM);
+  for (int j = 0; j < w.robot().size(); ++j) {
+    EXPECT_GT(f.q[j], w.robot().joint(j).lower) << w.robot().joint(j).name;
+    EXPECT_LT(f.q[j], w.robot().joint(j).upper) << w.robot().joint(j).name;
+  }
+}
+
+TEST(Feasibility, AGoalOutOfReachIsUnreachable) {
+  // 60 cm in front of the lid and 30 cm above it: measured 300 mm from the closest configuration.
+  const Scenario s = pregrasp({"goal.translation=[0.6, 0.0, 0.3]"});
+  const Feasibility f = checkFeasibility(s, *loadScenarioModel(s));
+  EXPECT_FALSE(f.feasible);
+  EXPECT_EQ(f.reason, "unreachable");
+  EXPECT_GT(f.reach_error_t_m, kReachTranslationM);
+}
+
+TEST(Feasibility, AGoalWithThePlateTurnedAwayIsNotInView) {
+  // The 2013 goal turned half a turn about the marker's x: reachable, the plate facing away from every neck pose.
+  const Scenario s = pregrasp({"goal.quaternion_xyzw=[0.75374, 0.04446, -0.0111, 0.6556]"});
+  const Feasibility f = checkFeasibility(s, *loadScenarioModel(s));
+  EXPECT_FALSE(f.feasible);
+  EXPECT_EQ(f.reason, "not_in_view") << f.detail;
+  EXPECT_LT(f.reach_error_t_m, kReachTranslationM);
+}
