@@ -121,9 +121,10 @@ TEST(HeadScan, VisitsTheFourCornersOfItsBoxInTurn) {
         ++corners_reached;
         last_target = c;
       }
-    // Never outside the box by more than one step.
-    EXPECT_GE(head.x(), std::min(-0.3, p.scan_pan[0]) - 0.01);
-    EXPECT_LE(head.x(), std::max(-0.3, p.scan_pan[1]) + 0.01);
+    // Never outside the box by more than one step (dt at the velocity bound).
+    constexpr double kOneStep = dt * 0.2;
+    EXPECT_GE(head.x(), std::min(-0.3, p.scan_pan[0]) - kOneStep - kTight);
+    EXPECT_LE(head.x(), std::max(-0.3, p.scan_pan[1]) + kOneStep + kTight);
   }
   EXPECT_GE(corners_reached, 5);  // round the box and on
 }

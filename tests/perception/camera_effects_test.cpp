@@ -45,7 +45,7 @@ struct Level {
 
 // An effect at its strongest level must show: the median translation error at
 // least this many times the effect-off level's, or the detection rate below
-// the floor (measured at the strongest levels: 16x to 100x the median, or
+// the floor (measured at the strongest levels: 14x to 100x the median, or
 // rates of 0-27 %).  A sweep whose effect were not applied would fail here.
 constexpr double kDegradedFactor = 5.0;
 bool degraded(const Level& strong, const Level& off) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -25,7 +26,7 @@ namespace {
 
 // --- thresholds --------------------------------------------------------------
 // Issue "regression suite" / paper Sec. IV: the pre-grasp pose is reached to
-// within 5 mm and 1 deg (measured with ArUco: 2.0 mm, 0.32 deg).
+// within 5 mm and 1 deg (measured with ArUco: 1.8 mm, 0.30 deg).
 constexpr double kFinalTranslation = 0.005;
 constexpr double kFinalRotation = 1.0 * M_PI / 180.0;
 // Both markers detected and in view in at least 99 % of the frames (measured: 100 %).
@@ -54,7 +55,7 @@ constexpr double kGazeTransientS = 3.0;
 constexpr double kGazeEndShare = 0.10;
 // Fig. 11-12: the open-loop baseline misses by the calibration error it was
 // given: its final true error is the initial belief offset within 15 % of it
-// (measured with ArUco: 36.4 mm against 34.8 mm, 4 %).
+// (measured with ArUco: 36.4 mm against 34.8 mm, 4.6 %).
 constexpr double kOpenLoopMissShare = 0.15;
 // Paper Fig. 9c: without feed-forward the gaze error grows at the start; the
 // goal is a peak at least twice the one with feed-forward (measured
@@ -64,7 +65,7 @@ constexpr double kFeedForwardPeakRatio = 2.0;
 constexpr double kHalf = 0.5;
 // Paper Fig. 11-12: with the encoder biases the servo still ends within 5 mm
 // (kFinalTranslation) while the open-loop baseline misses by at least 2 cm
-// (measured 3.8 cm with ArUco) ...
+// (measured 3.6 cm with ArUco) ...
 constexpr double kOpenLoopMinMiss = 0.02;
 // ... because the biases put the believed hand at least 3 cm off (measured 3.5 cm).
 constexpr double kMinBeliefOffset = 0.03;
@@ -72,7 +73,8 @@ constexpr double kMinBeliefOffset = 0.03;
 constexpr double kAtLimit = 1e-3;
 // ||e|| "keeps decreasing": the share of control cycles where it rose beyond
 // noise (metrics norm_rise_fraction) stays below 5 % (measured with ArUco:
-// pregrasp 2.1 %, hand_only_joint_limit 0.7 %).
+// 0.0 % on pregrasp and hand_only_joint_limit since the edge-refined corners;
+// 2.1 % and 0.7 % before them).
 constexpr double kMaxNormRiseFraction = 0.05;
 // Two projectors "act alike" on a joint when its closest approach to the limit
 // differs by less than this (rad).
@@ -268,8 +270,8 @@ TEST(Regression, GazeFeedForwardHalvesThePeakGazeError) {
   EXPECT_GE(num(without, "gaze_peak_error_px"), kFeedForwardPeakRatio * num(with, "gaze_peak_error_px"))
       << "with " << num(with, "gaze_peak_error_px") << " px, without " << num(without, "gaze_peak_error_px") << " px";
   // Fig. 9c: without feed-forward the peak comes while the hand moves fastest,
-  // before its command has fallen to half its largest norm (measured with
-  // ArUco: the peak at 3.72 s, the command below half from 4.80 s): the gaze
+  // before its command has fallen to half its largest norm (measured, ideal
+  // perception: the peak at 3.72 s, the command below half from 4.80 s): the gaze
   // lags the hand's motion, which feed-forward would have anticipated.
   double peak = 0, peak_t = 0, fastest = 0, fastest_t = 0;
   for (const auto& row : without.r.trace) {
@@ -406,8 +408,10 @@ TEST(Regression, AcquisitionGivesUpAfterItsTimeOut) {
     s.robust.acquisition_timeout_s = 3;
   });
   EXPECT_EQ(x.r.status, RunStatus::Lost);
-  EXPECT_LT(x.r.sim_time_s, 3.0 + 2.0 / x.s.camera.rate_hz);
-  EXPECT_GT(x.r.sim_time_s, 3.0);
+  // It ends at the first cycle past the time-out: within two frames of it.
+  constexpr double kTimeOutSlackFrames = 2.0;
+  EXPECT_LT(x.r.sim_time_s, x.s.robust.acquisition_timeout_s + kTimeOutSlackFrames / x.s.camera.rate_hz);
+  EXPECT_GT(x.r.sim_time_s, x.s.robust.acquisition_timeout_s);
 }
 
 TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
@@ -652,6 +656,9 @@ std::pair<double, int> rememberedDisagreement(const RunResult& r, bool hand) {
 // drifts as the arm moves).  Asserted: 1 mm.  The detection takes over in the
 // first image after the event.  An offset applied on the wrong side fails it.
 constexpr double kRememberedHandAgreementM = 0.001;
+// The memory acts through the event (6-10 s, 100 cycles at 25 Hz: measured
+// 100 with and without the bias); a few cycles may move with the timing.
+constexpr int kRememberedHandMinCycles = 95;
 TEST(Regression, HandMemoryCarriesTheHandThroughAnOcclusion) {
   for (const double bias : {0.0, 0.03}) {
     const RunRecord x = run("occlusion", [bias](Scenario& s) {
@@ -661,7 +668,7 @@ TEST(Regression, HandMemoryCarriesTheHandThroughAnOcclusion) {
       if (bias != 0) s.encoders.bias["arm_right_2"] = bias;
     });
     const auto [worst, n] = rememberedDisagreement(x.r, true);
-    EXPECT_GT(n, 90) << "bias " << bias;  // 4 s at 25 Hz: 100 cycles
+    EXPECT_GE(n, kRememberedHandMinCycles) << "bias " << bias;
     EXPECT_LE(worst, kRememberedHandAgreementM) << "bias " << bias;
     const double frame = 1.0 / x.s.camera.rate_hz;
     bool moved = false;
@@ -690,6 +697,10 @@ TEST(Regression, HandMemoryCarriesTheHandThroughAnOcclusion) {
 // with head_1, head_2 and torso_2; 0.89 mm with the latency, 2.6 mm with the
 // latency and head_2.  Asserted: 3 mm.  Every run converges within 5 mm.
 constexpr double kRememberedObjectAgreementM = 0.003;
+// The lid is remembered while the hand covers it: measured 64-109 cycles over
+// the six cases (the fewest with the latency); below 50 the case would no
+// longer exercise the memory.
+constexpr int kRememberedLidMinCycles = 50;
 TEST(Regression, ObjectMemoryHoldsTheLidUnderBiasAndLatency) {
   struct Case {
     std::map<std::string, double> bias;
@@ -708,7 +719,8 @@ TEST(Regression, ObjectMemoryHoldsTheLidUnderBiasAndLatency) {
       s.camera.latency_s = c.latency_s;
     });
     const auto [worst, n] = rememberedDisagreement(x.r, false);
-    EXPECT_GT(n, 30) << c.bias.size() << " biases, latency " << c.latency_s << ": the lid was never remembered";
+    EXPECT_GE(n, kRememberedLidMinCycles) << c.bias.size() << " biases, latency " << c.latency_s
+                                          << ": the lid was hardly remembered";
     EXPECT_LE(worst, kRememberedObjectAgreementM) << c.bias.size() << " biases, latency " << c.latency_s;
     EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
     EXPECT_LE(num(x, "final_true_error_t_m"), kFinalTranslation);

@@ -4,8 +4,8 @@
     0.1), on the joints JLA acts on (the hand task's) and never on the neck;
   - one colour per joint, the same in every plot;
   - the cycles with no measured hand error (the paper's controller with the
-    object hidden by an event: it commands nothing, e = 0 in trace.csv) as
-    gaps, counted, never drawn as an error of zero.
+    object hidden by an event: it commands nothing, e_* empty in trace.csv)
+    as gaps, counted, never drawn as an error of zero.
   check_plots.py REEMVS_BINARY SOURCE_DIR
 """
 import os

@@ -28,7 +28,7 @@ namespace {
 // H.264 at x264's default quality (CRF 23) keeps a flat grey frame within a
 // grey level or two; a frame swapped or dropped would be off by at least the
 // step between frames, kGreyStep.  Measured when written: at most 1.0 level in
-// any channel (before SWS_ACCURATE_RND the conversion's rounding gave -4).
+// any channel, through the writer's colour conversion (OpenCV's BGR to I420).
 constexpr int kGreyStep = 8;
 constexpr double kGreyTolerance = 2.0;
 

@@ -164,9 +164,9 @@ TEST(MotorLoops, HoldStillAtStartPoseForTenSeconds) {
 TEST(MotorLoops, VelocityStepRiseTimeAndTorqueWithinEffort) {
   auto m = loadModel(scenePath());
   const VecX q0 = Scenario{}.initialQ();
-  // Measured rise times to 90 % of a 0.2 rad/s step are 0.03-0.12 s over the arm joints
-  // (printed below); 0.25 s bounds them with margin and is far below the 0.04 s x 5
-  // control periods the servo laws assume.
+  // Measured rise times to 90 % of a 0.2 rad/s step: 0.030-0.038 s over the arm
+  // joints (printed below; docs/measurements.md); 0.25 s bounds them with margin: a
+  // loop that slow would still settle within about 6 control periods of 0.04 s.
   constexpr double kMaxRiseTime = 0.25;
   for (int a = 4; a <= 10; ++a) {
     World w(m);
