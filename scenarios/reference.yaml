@@ -145,6 +145,8 @@ robust:                            # beyond the paper (control/acquisition.hpp);
   object_memory: true              # object not seen: its last detected pose, carried through the kinematic model
   hand_memory: true                # no hand marker seen: the model's hand, corrected by the offset last measured
   acquisition: true                # a marker not seen: hand waits, the head looks at the model's hand / scans for the object
+  acquisition_reach: true          # with acquisition: until the hand is first seen, the hand task servoes the model's
+                                   # hand toward its goal (status remembered), which brings it into view
   acquisition_timeout_s: 15.0      # 0 < T <= 1e5 s: not acquired for this long, the run ends lost
   scan_pan: [-0.9, 0.3]            # head_1 range of the scan (rad), min < max
   scan_tilt: [0.25, 0.7]           # head_2 range of the scan (rad), min < max

@@ -2,9 +2,12 @@
 # initial_grasp_pose_step1 (reem13_parameters.md), hand low and to the side,
 # torso upright.  The 2013 controller never sees a marker and ends lost:
 #   reemvs run scenarios/start_step1.yaml --set robust.acquisition=false
-# With acquisition (the default) the head turns to where the kinematic model
-# puts the hand (and scans for the can if it is not in view), the hand task
-# waits until both markers are seen, then servoes.
+# With acquisition (the default) the head scans for the can, the table first
+# (found at 0.5 s), and the hand task servoes the kinematic model's hand
+# toward its goal until the hand marker is seen (robust.acquisition_reach: at
+# 2.3 s), then the detections; converged at 28.7 s, inside the default 40 s.
+# Without the reach, the hand waits for the head to find it (both seen at 4.7 s):
+#   reemvs run scenarios/start_step1.yaml --set robust.acquisition_reach=false
 name: start_step1
 initial_q:
   torso_1: 0.0
@@ -18,5 +21,3 @@ initial_q:
   arm_right_5: 0.0
   arm_right_6: 0.0
   arm_right_7: 0.0
-stop:
-  duration_s: 60

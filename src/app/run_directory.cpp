@@ -25,12 +25,14 @@ namespace {
 std::string behaviour(const Scenario& s) {
   const RobustParams d{}, paper = paperBehaviour(), &r = s.robust;
   const auto switches = [](const RobustParams& p) {
-    return std::vector<bool>{p.limit_guard.enabled, p.object_memory, p.hand_memory, p.acquisition};
+    return std::vector<bool>{p.limit_guard.enabled, p.object_memory, p.hand_memory, p.acquisition,
+                             p.acquisition && p.acquisition_reach};
   };
-  if (switches(r) == switches(d)) return "robust (the defaults: limit guard, object and hand memory, acquisition)";
+  if (switches(r) == switches(d))
+    return "robust (the defaults: limit guard, object and hand memory, acquisition that reaches)";
   if (switches(r) == switches(paper)) return "the paper's (2013: every robust switch off)";
   std::string out = "robust with";
-  const char* names[] = {"limit guard", "object memory", "hand memory", "acquisition"};
+  const char* names[] = {"limit guard", "object memory", "hand memory", "acquisition", "acquisition reach"};
   const auto on = switches(r);
   for (size_t i = 0; i < on.size(); ++i) out += std::string(i ? ", " : " ") + names[i] + (on[i] ? " on" : " off");
   return out;

@@ -10,6 +10,7 @@ RobustParams paperBehaviour() {
   p.object_memory = false;
   p.hand_memory = false;
   p.acquisition = false;
+  p.acquisition_reach = false;
   return p;
 }
 
@@ -21,12 +22,13 @@ double RobustParams::guardMargin(const std::string& joint, bool neck) const {
 }
 
 Vec2 HeadScan::corner(int k) const {
-  // (pan min, tilt min) -> (pan max, tilt min) -> (pan max, tilt max) -> (pan min, tilt max)
+  // The table first: (pan min, tilt max) -> (pan max, tilt max), then the row
+  // above: (pan max, tilt min) -> (pan min, tilt min).
   switch (k % 4) {
-    case 0: return {pan_[0], tilt_[0]};
-    case 1: return {pan_[1], tilt_[0]};
-    case 2: return {pan_[1], tilt_[1]};
-    default: return {pan_[0], tilt_[1]};
+    case 0: return {pan_[0], tilt_[1]};
+    case 1: return {pan_[1], tilt_[1]};
+    case 2: return {pan_[1], tilt_[0]};
+    default: return {pan_[0], tilt_[0]};
   }
 }
 
@@ -34,8 +36,6 @@ Vec2 HeadScan::velocity(const Vec2& head, double vmax) {
   if (!started_) {
     started_ = true;
     next_ = 0;
-    for (int k = 1; k < 4; ++k)
-      if ((corner(k) - head).norm() < (corner(next_) - head).norm()) next_ = k;
   }
   if ((corner(next_) - head).norm() < kReached) next_ = (next_ + 1) % 4;
   const Vec2 d = corner(next_) - head;

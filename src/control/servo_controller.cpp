@@ -65,6 +65,14 @@ MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
 
 MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
   const MarkerObservation& ob = in.markers.hand;
+  hand_ever_seen_ |= ob.detected;
+  if (!hand_ever_seen_ && p_.robust.acquisition && p_.robust.acquisition_reach) {
+    // Never seen (acquisition_reach): the kinematic model's hand, good to a
+    // few cm, brings the hand toward its goal, which the gaze keeps in view,
+    // until a detection takes over.
+    cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose();
+    return MarkerStatus::Remembered;
+  }
   if (!p_.robust.hand_memory) {
     cMm = ob.cMx.cMx();
     return ob.status;

@@ -165,6 +165,7 @@ void visitRobust(A& r, RobustParams& rp) {
   r.boolean("object_memory", rp.object_memory);
   r.boolean("hand_memory", rp.hand_memory);
   r.boolean("acquisition", rp.acquisition);
+  r.boolean("acquisition_reach", rp.acquisition_reach);
   r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
   const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
   r.vector("scan_pan", rp.scan_pan, head);

@@ -728,22 +728,29 @@ TEST(Regression, ObjectMemoryHoldsTheLidUnderBiasAndLatency) {
 }
 
 // Acquisition from initial_grasp_pose_step1 (the arm out of view): both
-// markers seen within 15 s, then converged.  A regression bound on today's
-// behaviour (measured 12.68 s with ideal perception, 12.8 s with ArUco), not
-// a goal: the harder-world issue asks for 6 s, which today's acquisition
-// does not reach.
-constexpr double kStep1AcquiredWithinS = 15.0;
+// markers seen within 6 s (the harder-world issue's goal; measured 2.32 s with
+// ideal perception and with ArUco: the scan finds the can at 0.48 s, the
+// model's hand brought into view by acquisition_reach), then converged inside
+// the default 40 s (measured 28.7 s).  Without the reach the hand waits for
+// the head and both are seen later (measured 4.68 s).
+constexpr double kStep1AcquiredWithinS = 6.0;
+double firstBothVisible(const RunResult& r) {
+  for (const auto& row : r.trace)
+    if (row.both_visible) return row.t;
+  return -1;
+}
 TEST(Regression, AcquisitionFromStepOneSeesBothMarkers) {
   const RunRecord x = run("start_step1", idealPerception);
-  double first = -1;
-  for (const auto& row : x.r.trace)
-    if (row.both_visible) {
-      first = row.t;
-      break;
-    }
+  ASSERT_EQ(x.s.stop.duration_s, StopConfig{}.duration_s) << "the scenario is to run with the default duration";
+  const double first = firstBothVisible(x.r);
   EXPECT_GE(first, 0.0) << "both markers never seen";
   EXPECT_LE(first, kStep1AcquiredWithinS);
-  EXPECT_EQ(x.r.status, RunStatus::Converged) << x.r.message;
+  EXPECT_TRUE(converged(x)) << x.r.message;
+  const RunRecord waiting = run("start_step1", [](Scenario& s) {
+    idealPerception(s);
+    s.robust.acquisition_reach = false;
+  });
+  EXPECT_GT(firstBothVisible(waiting.r), first) << "reaching no longer brings the hand into view sooner";
 }
 
 }  // namespace

@@ -19,7 +19,9 @@
 //    time) the hand task waits (zero command) and the gaze task looks for it:
 //    at where the kinematic model puts the hand, and, for an object never
 //    seen, over a bounded head scan (HeadScan); the run ends `lost` only when
-//    the markers have not been acquired for acquisition_timeout_s.
+//    the markers have not been acquired for acquisition_timeout_s; with
+//    acquisition_reach, until the hand is first seen, the hand task servoes the
+//    model's hand toward the goal (which brings it into view).
 #include <map>
 #include <string>
 
@@ -44,6 +46,10 @@ struct RobustParams {
   bool object_memory = true;
   bool hand_memory = true;
   bool acquisition = true;
+  // Acquisition that acts: until the hand is first seen, the hand task runs on
+  // the kinematic model's hand (its status remembered), moving it toward its
+  // goal next to the object, in view, instead of waiting for the head to find it.
+  bool acquisition_reach = true;
   double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
   // The head scan's box (rad): head_1 (pan) and head_2 (tilt, + looks down).
   // The default covers the counter in front of and to the right of REEM
@@ -65,9 +71,11 @@ struct RobustParams {
 // The paper's behaviour: every switch off.
 RobustParams paperBehaviour();
 
-// A bounded head scan: back and forth over the pan range on two tilt rows,
-// corner to corner, at the velocity bound; from the corner nearest the head's
-// position when it starts.
+// A bounded head scan, in a coverage order that starts where a can is likely:
+// the box's lower row first (tilt max: the table in front of the robot), from
+// its pan-min end (REEM's right, the working arm's side, where the 2013
+// counter is), across to pan max; then the row above, back; and round again.
+// Corner to corner at the velocity bound.
 class HeadScan {
  public:
   explicit HeadScan(const RobustParams& p) : pan_(p.scan_pan), tilt_(p.scan_tilt) {}

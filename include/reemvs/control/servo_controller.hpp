@@ -61,6 +61,7 @@ class ServoController : public Controller {
   // with the gaze task's (neck) margins or the hand task's.
   VelocityBox guardBox(const JointSet& joints, double vmax, bool neck) const;
 
+  bool hand_ever_seen_ = false;  // a hand detection has come (acquisition_reach until then)
   ControlParams p_;
   ServoDiagnostics d_;
   std::vector<std::string> jla_columns_;  // kColumnJlaPrefix + each joint's name
