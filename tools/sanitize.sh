@@ -28,5 +28,7 @@ cd "$B"
 # module loads only into a python3 started with the sanitizer's runtime
 # preloaded, which would then report the interpreter's own allocations; and
 # the independent metrics check, which runs the same CLI runs as the tests
-# above and compares numbers (nothing a sanitizer would add to).
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.' "$@"
+# above and compares numbers (nothing a sanitizer would add to); and the noisy
+# camera's two 40 s ArUco runs (47 s plain, minutes here), whose code (the
+# image chain, the stop rule) the other tests run under the sanitizers.
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.NoisyCameraStopsConvergedWithTheMovingMean' "$@"
