@@ -112,10 +112,12 @@ install(TARGETS reemvs_lib reemvs_plugin EXPORT reemvsTargets ARCHIVE DESTINATIO
 # The installed API: what a program or a plugin needs (a scenario, a run,
 # a controller, a detector, observations, poses, the model and its
 # kinematics) and what those headers include; the kernels (noise, lens,
-# Bayer, occlusion, rendering), the world, the recorder, campaigns and the
+# Bayer, occlusion, rendering), the world, the recorder, campaigns (but the
+# feasibility oracle, whose verdict a run's result carries) and the
 # application layer stay private.  cli.install_and_consumer compiles every
 # installed header alone against the prefix.
 set(REEMVS_PUBLIC_HEADERS
+  include/reemvs/campaign/feasibility.hpp
   include/reemvs/control/acquisition.hpp
   include/reemvs/control/controller.hpp
   include/reemvs/control/controller_plugin.hpp

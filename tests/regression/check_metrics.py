@@ -53,6 +53,37 @@ def fit_rate(points):
     return -sum((p[0] - mt) * (p[1] - my) for p in pts) / sxx
 
 
+def judged_errors(t, hand, e, stop):
+    """Per cycle, the error the stop rule judges, or None."""
+    if stop.get("filter", "none") == "none":
+        return [ei if h else None for h, ei in zip(hand, e)]
+    w0, wmax = stop["filter_window_s"], stop["filter_max_window_s"]
+    thr = (stop["converged_translation_m"], stop["converged_rotation_rad"])
+    out, kept, start = [], [], None
+    for ti, h, ei in zip(t, hand, e):
+        if not h:
+            kept, start = [], None
+            out.append(None)
+            continue
+        if start is None:
+            start = ti
+        kept = [(tk, ek) for tk, ek in kept if tk > ti - wmax] + [(ti, ei)]
+        w, found = w0, None
+        while ti - start >= w:
+            window = [ek for tk, ek in kept if tk > ti - w]
+            n = len(window)
+            mean = [sum(x[c] for x in window) / n for c in range(6)]
+            var = [sum((x[c] - mean[c]) ** 2 for x in window) / max(n - 1, 1) / n for c in range(6)]
+            if math.sqrt(sum(var[:3])) < thr[0] and math.sqrt(sum(var[3:])) < thr[1]:
+                found = mean
+                break
+            if w >= wmax:
+                break
+            w = min(2 * w, wmax)
+        out.append(found)
+    return out
+
+
 def recompute(run_dir):
     with open(os.path.join(run_dir, "trace.csv")) as f:
         rows = list(csv.DictReader(f))
@@ -67,10 +98,15 @@ def recompute(run_dir):
     out = {}
     # Convergence: the controller's translation and rotation norms below the
     # stop thresholds, continuously for the hold time; the time they became so.
+    # The error judged: each cycle's (stop.filter none) or the moving mean
+    # over the shortest resolved window (moving_mean: README, "When a run
+    # counts as converged").
     stop = scen["stop"]
+    judged = judged_errors(t, hand, e, stop)
     since, ttc = None, None
-    for ti, h, ei in zip(t, hand, e):
-        small = h and math.hypot(*ei[:3]) < stop["converged_translation_m"] and math.hypot(*ei[3:]) < stop["converged_rotation_rad"]
+    for ti, ei in zip(t, judged):
+        small = ei is not None and math.hypot(*ei[:3]) < stop["converged_translation_m"] and \
+            math.hypot(*ei[3:]) < stop["converged_rotation_rad"]
         if not small:
             since = None
             continue

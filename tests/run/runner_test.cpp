@@ -142,9 +142,11 @@ TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBo
 }
 
 TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
-  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  // Every robust switch on but the reach (acquisition_reach: the test after this one).
+  const Scenario s = parseScenario("name: x\nrobust:\n  acquisition_reach: false\n",
+                                   fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const StartView v = startView(s);
-  ServoController cycle(v.model, controlParams(s, v.K, *v.model));  // the defaults: every robust switch on
+  ServoController cycle(v.model, controlParams(s, v.K, *v.model));
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
   const JointSet neck = JointSet::neck();
   const auto neckSpeed = [&](const ControlOutput& o) { return Vec2(o.qdot[neck[0]], o.qdot[neck[1]]).norm(); };
@@ -172,6 +174,26 @@ TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {
   // Same readings, same object pose: the same error (to rounding through the world frame).
   constexpr double kRoundTripTolerance = 1e-9;
   EXPECT_LT((remembered.e - both.e).norm(), kRoundTripTolerance);
+}
+
+// acquisition_reach (on by default): before the hand is first seen, the hand
+// task runs on the kinematic model's hand (status remembered), which with the
+// exact model and no bias is where the image shows it: the same command as
+// with the hand seen.  Once seen, a later miss is the hand memory's.
+TEST(ServoController, TheRobustReachesWithTheModelsHandBeforeItIsSeen) {
+  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  const StartView v = startView(s);
+  const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
+  ServoController reaching(v.model, controlParams(s, v.K, *v.model));
+  const ControlOutput blind = reaching.step(ControlInput{0.0, q, withLost(v.seen, &Observations::hand), true});
+  EXPECT_EQ(reaching.diagnostics().hand_source, MarkerStatus::Remembered);
+  EXPECT_TRUE(blind.hand_active);
+  EXPECT_FALSE(blind.acquiring);
+  ServoController seeing(v.model, controlParams(s, v.K, *v.model));
+  const ControlOutput seen = seeing.step(ControlInput{0.0, q, v.seen, true});
+  // The ideal observation against the exact model's hand: rounding through the frames.
+  constexpr double kSameCommand = 1e-9;
+  EXPECT_LT((blind.qdot - seen.qdot).norm(), kSameCommand);
 }
 
 TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
