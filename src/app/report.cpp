@@ -62,14 +62,12 @@ std::string valueText(const nlohmann::json& v) {
 }
 }  // namespace
 
-Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
+namespace {
+// The outcome by the run's own figures.
+Outcome byFigures(const nlohmann::json& m, const SuccessCriteria& c) {
   const std::string status = m.value("status", "");
-  if (status == "interrupted") return Outcome::Interrupted;
-  if (fieldAt(fieldAt(m, "feasibility"), "feasible").is_boolean() && !fieldAt(fieldAt(m, "feasibility"), "feasible").get<bool>())
-    return Outcome::Infeasible;
   if (status == "timeout") return Outcome::Timeout;
   if (status == "lost") return Outcome::Lost;
-  if (status == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
   if (status == "converged_remembered") return Outcome::Remembered;
   if (status != "converged") return Outcome::Fault;
   if (!(numberAt(m, "min_joint_limit_margin") > 0)) return Outcome::JointLimit;
@@ -78,6 +76,18 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
       !(numberAt(m, "final_true_error_r_rad") <= c.true_error_r_deg * M_PI / 180.0))
     return Outcome::Inaccurate;
   return Outcome::Success;
+}
+}  // namespace
+
+Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
+  if (m.value("status", "") == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
+  const Outcome o = byFigures(m, c);
+  // A success proves the draw feasible (the oracle's search can miss a narrow
+  // way: feasibility.hpp); any other outcome of a draw it found infeasible is
+  // no controller's failure.
+  const nlohmann::json& feasible = fieldAt(fieldAt(m, "feasibility"), "feasible");
+  if (o != Outcome::Success && feasible.is_boolean() && !feasible.get<bool>()) return Outcome::Infeasible;
+  return o;
 }
 
 std::string successDefinition(const SuccessCriteria& c) {
@@ -338,6 +348,7 @@ nlohmann::ordered_json failureOf(const RunRecord& r, const SuccessCriteria& c) {
     case Outcome::Missing:
     case Outcome::Interrupted:
     case Outcome::Incomplete:
+    case Outcome::Infeasible:  // no controller's failure: listed apart (summary.json "infeasible")
       return nullptr;
     case Outcome::Crash:
     case Outcome::Hung:

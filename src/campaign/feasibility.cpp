@@ -29,20 +29,34 @@ struct Box {
   VecX lo, hi;  // every joint's, rad
 };
 
-// Each joint's box: its limits less the limit guard's margin (none without the guard).
+// Each joint's box in truth: where the limit guard lets it go.  The guard
+// keeps the reading q + b inside the limits less its margin, so the true
+// joint inside them less the margin, shifted by the scenario's true bias b
+// (the oracle is the simulator's: it knows b), and never past the limits.
 Box jointBox(const Scenario& s, const Robot& robot) {
   RobustParams rp = s.robust;
   rp.bias_bound = s.encoderBiasBound();
+  const VecX bias = s.encoderBias();
   const auto& neck = s.gaze.params.joints.indices();
   Box b{robot.lower(), robot.upper()};
   for (int j = 0; j < robot.size(); ++j) {
+    if (!s.robust.limit_guard.enabled) continue;
     const bool is_neck = std::find(neck.begin(), neck.end(), j) != neck.end();
-    const double m = s.robust.limit_guard.enabled ? rp.guardMargin(robot.joint(j).name, is_neck) : 0.0;
-    b.lo[j] += m;
-    b.hi[j] -= m;
+    const double m = rp.guardMargin(robot.joint(j).name, is_neck);
+    b.lo[j] = std::max(robot.lower()[j], robot.lower()[j] + m - bias[j]);
+    b.hi[j] = std::min(robot.upper()[j], robot.upper()[j] - m - bias[j]);
     if (b.lo[j] > b.hi[j]) b.lo[j] = b.hi[j] = 0.5 * (b.lo[j] + b.hi[j]);
   }
   return b;
+}
+
+// The robot at q, the object where it was placed: positions and the
+// quantities the site Jacobian needs, nothing else (World::reset would also
+// put the object back at the model's pose).
+void place(World& w, const VecX& q) {
+  w.robot().setJointPositions(w.data(), q);
+  mj_kinematics(&w.model(), &w.data());
+  mj_comPos(&w.model(), &w.data());
 }
 
 // The hand-marker site's pose error against the goal: translation (m) and theta-u (rad), world frame.
@@ -59,7 +73,7 @@ Vec6 solveReach(World& w, VecX& q, const std::vector<int>& joints, const Box& bo
   std::vector<mjtNum> jacp(3 * static_cast<size_t>(m.nv)), jacr(3 * static_cast<size_t>(m.nv));
   Vec6 e = Vec6::Zero();
   for (int it = 0; it < kIterations; ++it) {
-    w.reset(q);
+    place(w, q);
     e = poseError(goal, w.siteWorldPose(site));
     if (e.head<3>().norm() < 0.1 * kReachTranslationM && e.tail<3>().norm() < 0.1 * kReachRotationRad) break;
     mj_jacSite(&m, &w.data(), jacp.data(), jacr.data(), site);
@@ -119,7 +133,7 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
     for (double a = box.lo[neck[0]]; a <= box.hi[neck[0]] + 1e-12; a += kNeckGridStepRad)
       for (double b = box.lo[neck[1]]; b <= box.hi[neck[1]] + 1e-12; b += kNeckGridStepRad) {
         q[neck[0]] = a, q[neck[1]] = b;
-        w.reset(q);
+        place(w, q);
         const Pose wMc = opticalCameraPose(w.data(), cam);
         if (!seen(wMc, object, w.siteWorldPose(object_site), object_occlusion)) continue;
         const Pose wMm = w.siteWorldPose(hand_site);

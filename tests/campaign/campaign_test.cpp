@@ -205,7 +205,12 @@ TEST(CampaignReport, SuccessIsConvergedAccurateInsideLimitsAndWithinBounds) {
   EXPECT_EQ(with("final_true_error_r_rad", 1.01 * M_PI / 180), Outcome::Inaccurate);
   // Never a success: converged on a memory; infeasible by the oracle, whatever the run did.
   EXPECT_EQ(with("status", "converged_remembered"), Outcome::Remembered);
-  EXPECT_EQ(with("feasibility", {{"feasible", false}, {"reason", "unreachable"}}), Outcome::Infeasible);
+  // A success proves the draw feasible, whatever the oracle's search found.
+  EXPECT_EQ(with("feasibility", {{"feasible", false}, {"reason", "not_in_view"}}), Outcome::Success);
+  nlohmann::json timed_out = m;
+  timed_out["status"] = "timeout";
+  timed_out["feasibility"] = {{"feasible", false}, {"reason", "unreachable"}};
+  EXPECT_EQ(classify(timed_out, c), Outcome::Infeasible);
   EXPECT_EQ(with("feasibility", {{"feasible", true}}), Outcome::Success);
   EXPECT_EQ(with("feasibility", nullptr), Outcome::Success);  // not checked
 }

@@ -32,8 +32,9 @@ constexpr bool isResult(Outcome o) {
 }
 
 // A run's class from its metrics.json: infeasible when the feasibility oracle
-// said so (whatever the run did: no test of a controller, left out of the
-// success rate); a run that did not converge is its status (timeout, lost,
+// said so and the run is not a success (a success proves the draw feasible;
+// anything else is no test of a controller, left out of the success rate); a
+// run that did not converge is its status (timeout, lost,
 // fault, converged_remembered: never a success, as its error was not
 // measured); a converged run is a success when every joint
 // stayed strictly inside its limits (min_joint_limit_margin > 0), no command

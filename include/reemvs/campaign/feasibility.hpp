@@ -1,9 +1,10 @@
 #pragma once
 // The feasibility oracle (harder-world issue): before a run, on the true
 // model (the simulator's, never a controller's), is there a joint
-// configuration of the hand task's joints inside their limits less the limit
-// guard's margins that puts the hand marker at the goal, and a neck pose
-// inside the neck's limits less its margins from which both markers are in
+// configuration of the hand task's joints inside the box the limit guard
+// lets them reach in truth (the limits less its margins, shifted by the
+// scenario's encoder bias) that puts the hand marker at the goal, and a neck
+// pose inside the neck's box from which both markers are in
 // the image with a margin, by the scenario's sight rules (perception.ideal:
 // incidence, size; occlusion by the scene's geometry, the robot's own
 // included)?  A draw that is not is no test of a controller: `report`
@@ -16,7 +17,11 @@
 // kReachRotationRad.  View: at each configuration reached, a grid over the
 // neck's box (kNeckGridStepRad); the first neck pose that sees both markers.
 // Both are sufficient tests of feasibility and necessary only up to the
-// search: a goal reached by none of the starts is called unreachable.
+// search: a goal reached by none of the starts is called unreachable, and a
+// view that only a narrow set of torso configurations gives can be missed
+// (hard.yaml, seed 29: 2 of 30 draws judged not_in_view converged with the
+// neck at its guard).  report therefore counts a success as a success
+// whatever the oracle said.
 #include <string>
 
 #include "reemvs/core/pose.hpp"
