@@ -50,13 +50,14 @@ Box jointBox(const Scenario& s, const Robot& robot) {
   return b;
 }
 
-// The robot at q, the object where it was placed: positions and the
-// quantities the site Jacobian needs, nothing else (World::reset would also
+// The robot at q, the object where it was placed: positions, the cameras and
+// the quantities the site Jacobian needs, nothing else (World::reset would also
 // put the object back at the model's pose).
 void place(World& w, const VecX& q) {
   w.robot().setJointPositions(w.data(), q);
   mj_kinematics(&w.model(), &w.data());
   mj_comPos(&w.model(), &w.data());
+  mj_camlight(&w.model(), &w.data());  // the cameras' poses: not mj_kinematics' work
 }
 
 // The hand-marker site's pose error against the goal: translation (m) and theta-u (rad), world frame.

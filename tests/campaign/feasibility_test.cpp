@@ -39,6 +39,19 @@ TEST(Feasibility, PregraspIsFeasibleAndItsConfigurationReachesTheGoal) {
   }
 }
 
+// The verdict is the scene's, not the start's: the head turned away at the
+// start (it can turn back) and the can moved along the counter change nothing.
+TEST(Feasibility, TheVerdictDoesNotDependOnWhereTheHeadStartsOrWhereTheCanIs) {
+  for (const char* head : {"initial_q.head_1=0.6", "initial_q.head_1=-1.0"}) {
+    const Scenario s = pregrasp({head});
+    const Feasibility f = checkFeasibility(s, *loadScenarioModel(s));
+    EXPECT_TRUE(f.feasible) << head << ": " << f.detail;
+  }
+  const Scenario moved = pregrasp({"object.position=[0.34, -0.15, 1.08]"});
+  const Feasibility f = checkFeasibility(moved, *loadScenarioModel(moved));
+  EXPECT_TRUE(f.feasible) << f.detail;
+}
+
 TEST(Feasibility, AGoalOutOfReachIsUnreachable) {
   // 60 cm in front of the lid and 30 cm above it: measured 300 mm from the closest configuration.
   const Scenario s = pregrasp({"goal.translation=[0.6, 0.0, 0.3]"});
