@@ -18,10 +18,10 @@
 // neck's box (kNeckGridStepRad); the first neck pose that sees both markers.
 // Both are sufficient tests of feasibility and necessary only up to the
 // search: a goal reached by none of the starts is called unreachable, and a
-// view that only a narrow set of torso configurations gives can be missed
-// (hard.yaml, seed 29: 2 of 30 draws judged not_in_view converged with the
-// neck at its guard).  report therefore counts a success as a success
-// whatever the oracle said.
+// view that only a narrow set of torso configurations gives could be missed.
+// report therefore counts a success as a success whatever the oracle said
+// (hard.yaml, seed 29: its 4 infeasible draws, all unreachable, timed out
+// 18-30 mm from the goal; no draw it called infeasible succeeded).
 #include <string>
 
 #include "reemvs/core/pose.hpp"
