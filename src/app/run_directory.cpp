@@ -34,7 +34,10 @@ std::string behaviour(const Scenario& s) {
   std::string out = "robust with";
   const char* names[] = {"limit guard", "object memory", "hand memory", "acquisition", "acquisition reach"};
   const auto on = switches(r);
-  for (size_t i = 0; i < on.size(); ++i) out += std::string(i ? ", " : " ") + names[i] + (on[i] ? " on" : " off");
+  for (size_t i = 0; i < on.size(); ++i) {
+    if (i == 4 && !on[3]) break;  // the reach is acquisition's: not named when acquisition is off
+    out += std::string(i ? ", " : " ") + names[i] + (on[i] ? " on" : " off");
+  }
   return out;
 }
 
