@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "reemvs/control/linalg.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -34,15 +33,12 @@ struct Box {
 // joint inside them less the margin, shifted by the scenario's true bias b
 // (the oracle is the simulator's: it knows b), and never past the limits.
 Box jointBox(const Scenario& s, const Robot& robot) {
-  RobustParams rp = s.robust;
-  rp.bias_bound = s.encoderBiasBound();
-  const VecX bias = s.encoderBias();
-  const auto& neck = s.gaze.params.joints.indices();
   Box b{robot.lower(), robot.upper()};
+  if (!s.robust.limit_guard.enabled) return b;
+  const RobustParams rp = s.robustParams();
+  const VecX bias = s.encoderBias();
   for (int j = 0; j < robot.size(); ++j) {
-    if (!s.robust.limit_guard.enabled) continue;
-    const bool is_neck = std::find(neck.begin(), neck.end(), j) != neck.end();
-    const double m = rp.guardMargin(robot.joint(j).name, is_neck);
+    const double m = rp.guardMargin(robot.joint(j).name, s.isGazeJoint(j));
     b.lo[j] = std::max(robot.lower()[j], robot.lower()[j] + m - bias[j]);
     b.hi[j] = std::min(robot.upper()[j], robot.upper()[j] - m - bias[j]);
     if (b.lo[j] > b.hi[j]) b.lo[j] = b.hi[j] = 0.5 * (b.lo[j] + b.hi[j]);

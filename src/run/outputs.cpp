@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "reemvs/core/errors.hpp"
-#include "reemvs/run/stop_rule.hpp"
 #include "reemvs/core/file_read.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/version.hpp"
+#include "reemvs/run/stop_rule.hpp"
 
 namespace reemvs {
 
@@ -311,19 +311,15 @@ nlohmann::json sightJson(const std::optional<MarkerSight>& miss, const std::vect
   return j;
 }
 
-// A joint "at its guard": its reading no farther from a limit than the limit
-// guard's margin and the motor loop's overshoot past it (kGuardOvershootRad).
-
-// The joints whose readings, at the end, were at their guard (robust.limit_guard).
+// The joints whose readings, at the end, were at their guard
+// (robust.limit_guard): no farther from a limit than the guard's margin and
+// the motor loop's overshoot past it (kGuardOvershootRad).
 std::vector<std::string> jointsAtGuard(const VecX& q_meas, const RunResult& r, const Scenario& s) {
   std::vector<std::string> out;
   if (!s.robust.limit_guard.enabled) return out;
-  const auto& neck = s.gaze.params.joints;
-  RobustParams robust = s.robust;
-  robust.bias_bound = s.encoderBiasBound();
+  const RobustParams robust = s.robustParams();
   for (int q = 0; q < q_meas.size() && q < r.lower.size(); ++q) {
-    const bool is_neck = std::find(neck.indices().begin(), neck.indices().end(), q) != neck.indices().end();
-    const double margin = robust.guardMargin(std::string(kReemJointNames[static_cast<size_t>(q)]), is_neck);
+    const double margin = robust.guardMargin(std::string(kReemJointNames[static_cast<size_t>(q)]), s.isGazeJoint(q));
     if (std::min(q_meas[q] - r.lower[q], r.upper[q] - q_meas[q]) <= margin + kGuardOvershootRad)
       out.emplace_back(kReemJointNames[static_cast<size_t>(q)]);
   }

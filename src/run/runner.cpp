@@ -122,8 +122,7 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed,
   p.oMmstar = s.goal();
   p.camera = s.camera.name;
   p.K = believed;
-  p.robust = s.robust;
-  p.robust.bias_bound = s.encoderBiasBound();
+  p.robust = s.robustParams();
   return p;
 }
 

@@ -70,6 +70,17 @@ std::map<std::string, double> Scenario::encoderBiasBound() const {
   return out;
 }
 
+RobustParams Scenario::robustParams() const {
+  RobustParams p = robust;
+  p.bias_bound = encoderBiasBound();
+  return p;
+}
+
+bool Scenario::isGazeJoint(int j) const {
+  const auto& neck = gaze.params.joints.indices();
+  return std::find(neck.begin(), neck.end(), j) != neck.end();
+}
+
 namespace {
 
 // ---------------------------------------------------------------------------

@@ -93,10 +93,16 @@ std::filesystem::path scenarioFile(const std::string& name) {
   return std::filesystem::path(kSourceDir) / "scenarios" / (name + ".yaml");
 }
 
+// The shipped scenario, tweaked.
+Scenario scenarioOf(const std::string& name, const std::function<void(Scenario&)>& tweak) {
+  Scenario s = loadScenario(scenarioFile(name));
+  if (tweak) tweak(s);
+  return s;
+}
+
 RunRecord run(const std::string& name, const std::function<void(Scenario&)>& tweak = {}) {
   RunRecord x;
-  x.s = loadScenario(scenarioFile(name));
-  if (tweak) tweak(x.s);
+  x.s = scenarioOf(name, tweak);
   x.r = runScenario(x.s);
   x.m = computeMetrics(x.r, x.s);
   // Every run of the suite: velocity scaling holds and nothing non-finite reached a joint;
@@ -429,9 +435,7 @@ TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {
 // --- the limit guard under encoder bias, at the stated bound ---------------------
 // A run without the suite's per-run checks (its joints may pass their limits).
 RunResult runUnchecked(const std::string& name, const std::function<void(Scenario&)>& tweak) {
-  Scenario s = loadScenario(scenarioFile(name));
-  tweak(s);
-  return runScenario(s);
+  return runScenario(scenarioOf(name, tweak));
 }
 
 // The worst case for the guard, which works on readings (q_meas = q_true + b):

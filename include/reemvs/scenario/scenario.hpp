@@ -105,7 +105,7 @@ struct Event {
 // (moving_mean) the mean of its recent cycles over the shortest of the windows
 // filter_window_s, 2x, 4x, ... up to filter_max_window_s whose mean is
 // resolved: its standard error (the cycles' sample spread over sqrt(n)) below
-// half of each threshold.  Noise on one image's pose then averages out (n
+// each threshold (run/stop_rule.hpp).  Noise on one image's pose then averages out (n
 // images leave 1/sqrt(n) of it) and a noisier estimate is judged over a longer
 // window; none resolved: not converged.
 enum class StopFilter { None, MovingMean };
@@ -122,7 +122,7 @@ struct StopConfig {
   // s: the moving mean's shortest window (a window counts once the hand task
   // has run that long without a break; 1 s: 25 images at REEM's rate, a fifth
   // of one image's noise) and its longest (8 s: the noisiest image_quality
-  // draw, 11 mm of spread per image, resolved to 1 mm).
+  // draw, 11 mm of spread per image, resolved to 0.8 mm).
   double filter_window_s = 1.0;
   double filter_max_window_s = 8.0;
   // Before the run, the feasibility oracle on the true model (campaign/feasibility.hpp):
@@ -178,6 +178,11 @@ struct Scenario {
   VecX encoderBias() const;  // full joint vector
   // The stated bias bound of every joint that has one (> 0), by name.
   std::map<std::string, double> encoderBiasBound() const;
+  // robust with the stated bias bound: what the controller is given (and
+  // what its limit guard's margins are made of: RobustParams::guardMargin).
+  RobustParams robustParams() const;
+  // Whether joint j (REEM's index) is one of the gaze task's (the neck's margins).
+  bool isGazeJoint(int j) const;
 };
 
 // Read and validate a scenario.  Throws InputError naming the file, key path and line.
