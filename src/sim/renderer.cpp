@@ -24,8 +24,11 @@ OsmesaContext::~OsmesaContext() {
 }
 
 void OsmesaContext::makeCurrent() {
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
-    throw std::runtime_error("OSMesaMakeCurrent failed");
+  if (!tryMakeCurrent()) throw std::runtime_error("OSMesaMakeCurrent failed");
+}
+
+bool OsmesaContext::tryMakeCurrent() noexcept {
+  return OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
 }
 
 OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
@@ -43,6 +46,11 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
+  if (part_fbo_ != 0 && gl_->tryMakeCurrent()) {
+    const GLuint ids[2] = {part_colour_, part_depth_};
+    glDeleteRenderbuffers(2, ids);
+    glDeleteFramebuffers(1, &part_fbo_);
+  }
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }
@@ -62,13 +70,9 @@ void OffscreenRenderer::checkSize(int width, int height) const {
                                 std::to_string(max_h_));
 }
 
-void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags) {
-  const int width = dst.cols, height = dst.rows;
-  checkSize(width, height);
-  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+void OffscreenRenderer::updateScene(const mjModel& m, mjData& d, int cam_id, const RenderFlags& flags) {
   if (cam_id < 0 || cam_id >= m.ncam) throw std::invalid_argument("render: bad camera id");
   gl_->makeCurrent();
-  const auto t0 = std::chrono::steady_clock::now();
   camera_.type = mjCAMERA_FIXED;
   camera_.fixedcamid = cam_id;
   for (int g = 0; g < mjNGROUP; ++g) option_.sitegroup[g] = flags.show_sites ? 1 : 0;
@@ -76,18 +80,100 @@ void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::
   scene_.flags[mjRND_SHADOW] = flags.shadows;
   scene_.flags[mjRND_REFLECTION] = flags.reflections;
   scene_.flags[mjRND_SKYBOX] = flags.skybox;
+}
+
+void OffscreenRenderer::toBgr(const unsigned char* rgba, cv::Mat& dst) {
+  // OpenGL rows are bottom-up: each row is converted (RGBA to BGR) straight
+  // into its flipped place in dst, one pass (0.12 ms against 0.31 ms for a
+  // flip and then a conversion, measured at 656 x 492).
+  const cv::Mat src(dst.rows, dst.cols, CV_8UC4, const_cast<unsigned char*>(rgba));
+  for (int y = 0; y < dst.rows; ++y) {
+    cv::Mat row = dst.row(y);
+    cv::cvtColor(src.row(dst.rows - 1 - y), row, cv::COLOR_RGBA2BGR);
+  }
+}
+
+void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags) {
+  const int width = dst.cols, height = dst.rows;
+  checkSize(width, height);
+  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+  const auto t0 = std::chrono::steady_clock::now();
+  updateScene(m, d, cam_id, flags);
   const mjrRect viewport{0, 0, width, height};
   mjr_render(viewport, &scene_, &context_);
   const auto t1 = std::chrono::steady_clock::now();
   readColour(width, height);
-  // OpenGL rows are bottom-up: each row is converted (RGBA to BGR) straight
-  // into its flipped place in dst, one pass (0.12 ms against 0.31 ms for a
-  // flip and then a conversion, measured at 656 x 492).
-  const cv::Mat rgba(height, width, CV_8UC4, rgba_.data());
-  for (int y = 0; y < height; ++y) {
-    cv::Mat row = dst.row(y);
-    cv::cvtColor(rgba.row(height - 1 - y), row, cv::COLOR_RGBA2BGR);
+  toBgr(rgba_.data(), dst);
+  const auto t2 = std::chrono::steady_clock::now();
+  last_draw_s_ = std::chrono::duration<double>(t1 - t0).count();
+  last_readback_s_ = std::chrono::duration<double>(t2 - t1).count();
+}
+
+void OffscreenRenderer::bindPartBuffer(int width, int height) {
+  if (part_fbo_ == 0) {
+    // The formats of MuJoCo's off-screen buffer, so that depth tests round alike.
+    GLint colour = 0, depth = 0, format_colour = GL_RGBA8, format_depth = GL_DEPTH24_STENCIL8;
+    glBindFramebuffer(GL_FRAMEBUFFER, context_.offFBO);
+    glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME, &colour);
+    glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME, &depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, static_cast<GLuint>(colour));
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_INTERNAL_FORMAT, &format_colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, static_cast<GLuint>(depth));
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_INTERNAL_FORMAT, &format_depth);
+    part_format_colour_ = format_colour;
+    part_format_depth_ = format_depth;
+    GLuint ids[2];
+    glGenFramebuffers(1, &part_fbo_);
+    glGenRenderbuffers(2, ids);
+    part_colour_ = ids[0];
+    part_depth_ = ids[1];
   }
+  glBindFramebuffer(GL_FRAMEBUFFER, part_fbo_);
+  if (width != part_w_ || height != part_h_) {
+    glBindRenderbuffer(GL_RENDERBUFFER, part_colour_);
+    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(part_format_colour_), width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, part_depth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(part_format_depth_), width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, part_colour_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, part_depth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+      throw std::runtime_error("render: the partial framebuffer is incomplete");
+    }
+    part_w_ = width;
+    part_h_ = height;
+  }
+}
+
+void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const cv::Rect& region,
+                                         const RenderFlags& flags) {
+  const int width = dst.cols, height = dst.rows;
+  checkSize(width, height);
+  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+  if (region.area() <= 0 || (region & cv::Rect(0, 0, width, height)) != region)
+    throw std::invalid_argument("render: the region must be a non-empty part of the image");
+  if (!rendersParts(flags)) {
+    renderInto(m, d, cam_id, dst, flags);
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  updateScene(m, d, cam_id, flags);
+  // OpenGL's rows count from the bottom: the region's far corner, in its terms,
+  // is (x + w, height - y); llvmpipe bins in 64 px tiles from the origin.
+  constexpr int kTile = 64;
+  const auto upToTile = [](int v, int cap) { return std::min(cap, (v + kTile - 1) / kTile * kTile); };
+  bindPartBuffer(upToTile(region.x + region.width, width), upToTile(height - region.y, height));
+  const mjrRect viewport{0, 0, width, height};
+  mjr_render(viewport, &scene_, &context_);
+  const auto t1 = std::chrono::steady_clock::now();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, part_fbo_);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(region.x, height - region.y - region.height, region.width, region.height, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba_.data());
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);  // MuJoCo's own binding, as renderInto leaves it
+  cv::Mat part = dst(region);
+  toBgr(rgba_.data(), part);
   const auto t2 = std::chrono::steady_clock::now();
   last_draw_s_ = std::chrono::duration<double>(t1 - t0).count();
   last_readback_s_ = std::chrono::duration<double>(t2 - t1).count();

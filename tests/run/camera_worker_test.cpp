@@ -71,3 +71,48 @@ TEST(CameraWorker, PipelinedRunGivesTheTraceOfTheRunRenderingInTheLoop) {
   EXPECT_EQ(a.frames, b.frames);
   EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
 }
+
+// The region render (OffscreenRenderer::renderRegionInto) is a speed-up only:
+// inside its region, every pixel is the whole frame's, whatever the region
+// (at the image's corners, its middle, one pixel, the whole frame) and the pose.
+TEST(RegionRender, PixelsInsideTheRegionAreTheWholeFramesPixels) {
+  const ModelPtr m = loadModel(scenePath());
+  World w(m);
+  const Scenario s;
+  w.reset(s.initialQ());
+  const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+  const int W = s.camera.width, H = s.camera.height;
+  OffscreenRenderer whole(*m), part(*m);
+  ASSERT_TRUE(part.rendersParts(s.camera.render));
+  const std::vector<cv::Rect> regions = {{0, 0, W, H},         {0, 0, 100, 80},          {W - 130, H - 90, 130, 90},
+                                         {200, 150, 250, 200}, {W / 2, H / 2, 1, 1},     {0, H - 64, W, 64},
+                                         {W - 64, 0, 64, H},   {313, 97, 171, 243}};
+  cv::Mat img(H, W, CV_8UC3);
+  int compared = 0;
+  for (int f = 0; f < 6; ++f) {
+    for (int k = 0; k < 60; ++k) {
+      w.data().ctrl[6] = 0.4;  // arm_right_3: the arm moves between frames
+      w.data().ctrl[2] = -0.3;  // head_1: so does the view
+      ASSERT_FALSE(w.step().has_value());
+    }
+    w.syncPositions();
+    const cv::Mat expected = whole.render(*m, w.data(), cam, W, H, s.camera.render).clone();
+    for (const cv::Rect& r : regions) {
+      img.setTo(cv::Scalar(255, 0, 255));
+      part.renderRegionInto(*m, w.data(), cam, img, r, s.camera.render);
+      ASSERT_EQ(cv::norm(img(r), expected(r), cv::NORM_INF), 0.0) << "frame " << f << " region " << r;
+      // Outside the region nothing was written.
+      cv::Mat outside = img.clone();
+      outside(r).setTo(cv::Scalar(255, 0, 255));
+      EXPECT_EQ(cv::norm(outside, cv::Mat(H, W, CV_8UC3, cv::Scalar(255, 0, 255)), cv::NORM_INF), 0.0) << "region " << r;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6 * static_cast<int>(regions.size()));
+  // And the whole renderer, used after regions, still renders the whole frame.
+  const cv::Mat after = part.render(*m, w.data(), cam, W, H, s.camera.render);
+  EXPECT_EQ(cv::norm(after, whole.render(*m, w.data(), cam, W, H, s.camera.render), cv::NORM_INF), 0.0);
+  cv::Mat bad(H, W, CV_8UC3);
+  EXPECT_THROW(part.renderRegionInto(*m, w.data(), cam, bad, cv::Rect(W - 10, 0, 20, 10), s.camera.render),
+               std::invalid_argument);
+}

@@ -19,6 +19,7 @@ class OsmesaContext {
   OsmesaContext(const OsmesaContext&) = delete;
   OsmesaContext& operator=(const OsmesaContext&) = delete;
   void makeCurrent();
+  bool tryMakeCurrent() noexcept;  // false where OSMesa refuses
 
  private:
   void* ctx_ = nullptr;  // OSMesaContext
@@ -44,6 +45,21 @@ class OffscreenRenderer {
   // larger image, as a pane of a video frame), without an intermediate copy.
   void renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags = {});
 
+  // The same image as renderInto inside `region` of dst (CV_8UC3, the whole
+  // frame's size), for less: OpenGL rasterises a framebuffer from its origin,
+  // so the scene is drawn, with the whole frame's projection and viewport,
+  // into a framebuffer that ends at region's far corner (rounded up to
+  // llvmpipe's 64 px tiles), and only region is read back.  The pixels in
+  // region equal a whole render's (tested: a smaller viewport or a shifted
+  // one would round vertices differently and move edge pixels); dst's others
+  // are left as they were.  Renders the whole frame where a part cannot be
+  // (shadows, whose pass binds MuJoCo's own framebuffer; multisampling).
+  // region must lie inside dst.
+  void renderRegionInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const cv::Rect& region,
+                        const RenderFlags& flags = {});
+  // Whether renderRegionInto renders a part with these flags (else the whole frame).
+  bool rendersParts(const RenderFlags& flags) const { return !flags.shadows && context_.offSamples == 0; }
+
   // The last render split in its two stages (for benchmarks), seconds.
   double lastDrawSeconds() const { return last_draw_s_; }
   double lastReadbackSeconds() const { return last_readback_s_; }
@@ -51,6 +67,16 @@ class OffscreenRenderer {
  private:
   void checkSize(int width, int height) const;
   void readColour(int width, int height);  // the off-screen colour buffer into rgba_
+  // The scene as mjv_updateScene makes it for camera cam_id with these flags.
+  void updateScene(const mjModel& m, mjData& d, int cam_id, const RenderFlags& flags);
+  // rgba_ (rows bottom-up, `rows` of them, dst.cols wide) into dst, flipped and converted.
+  static void toBgr(const unsigned char* rgba, cv::Mat& dst);
+  // The framebuffer of renderRegionInto, made at its first use with the
+  // formats of MuJoCo's off-screen one, resized to width x height.
+  void bindPartBuffer(int width, int height);
+  unsigned part_fbo_ = 0, part_colour_ = 0, part_depth_ = 0;
+  int part_w_ = 0, part_h_ = 0;
+  int part_format_colour_ = 0, part_format_depth_ = 0;
   std::unique_ptr<OsmesaContext> gl_;
   mjvScene scene_;
   mjrContext context_;
