@@ -379,6 +379,7 @@ class PySession {
     model_ = loadScenarioModel(s);
     checkScenarioAgainstModel(s, *model_);
     RunOptions opt;
+    opt.region_render = false;  // observe(image=True) gives the whole frame
     std::string name;
     chooseDetector(detector, opt.detector, name);
     session_ = std::make_unique<Session>(model_, s_, opt);

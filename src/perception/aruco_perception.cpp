@@ -43,21 +43,38 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   return hand && object;
 }
 
-Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
-  const cv::Rect full(0, 0, bgr.cols, bgr.rows);
+std::optional<cv::Rect> ArucoPerception::searchRegion(cv::Size image) const {
   // Region of interest: both markers' last corners, grown by kRoiGrowth of
-  // their extent and kRoiMarginPx; if either marker is not found there, the
-  // whole image is searched.
-  bool found = false;
-  if (roi_enabled_ && last_box_.area() > 0) {
-    const int grow_x = static_cast<int>(kRoiGrowth * last_box_.width) + kRoiMarginPx;
-    const int grow_y = static_cast<int>(kRoiGrowth * last_box_.height) + kRoiMarginPx;
-    const cv::Rect roi = cv::Rect(last_box_.x - grow_x, last_box_.y - grow_y, last_box_.width + 2 * grow_x,
-                                  last_box_.height + 2 * grow_y) & full;
-    found = roi.area() > 0 && roi != full && findBoth(bgr, roi);
-    if (found) ++roi_hits_;
-  }
-  if (!found) findBoth(bgr, full);
+  // their extent and kRoiMarginPx.
+  if (!roi_enabled_ || last_box_.area() <= 0) return std::nullopt;
+  const cv::Rect full(0, 0, image.width, image.height);
+  const int grow_x = static_cast<int>(kRoiGrowth * last_box_.width) + kRoiMarginPx;
+  const int grow_y = static_cast<int>(kRoiGrowth * last_box_.height) + kRoiMarginPx;
+  const cv::Rect roi = cv::Rect(last_box_.x - grow_x, last_box_.y - grow_y, last_box_.width + 2 * grow_x,
+                                last_box_.height + 2 * grow_y) & full;
+  if (roi.area() <= 0 || roi == full) return std::nullopt;
+  return roi;
+}
+
+Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
+  // The search region first; if either marker is not found there, the whole image.
+  if (std::optional<Observations> ob = detectInSearchRegion(bgr, stamp)) return *ob;
+  return detectInWholeImage(bgr, stamp);
+}
+
+std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat& bgr, double stamp) {
+  const std::optional<cv::Rect> roi = searchRegion(bgr.size());
+  if (!roi || !findBoth(bgr, *roi)) return std::nullopt;
+  ++roi_hits_;
+  return observationsFound(stamp);
+}
+
+Observations ArucoPerception::detectInWholeImage(const cv::Mat& bgr, double stamp) {
+  findBoth(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows));
+  return observationsFound(stamp);
+}
+
+Observations ArucoPerception::observationsFound(double stamp) {
   Observations out;
   out.object.id = object_.id;
   out.object.stamp = stamp;

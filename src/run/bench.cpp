@@ -21,7 +21,8 @@ namespace {
 // The figures whose spread over the rounds is reported.
 constexpr const char* kHeadline[] = {"rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only",
                                      "overhead_ratio", "irreducible_ratio", "ideal_over_physics",
-                                     "video_over_aruco", "rtf_aruco_pipelined"};
+                                     "video_over_aruco", "rtf_aruco_pipelined", "rtf_aruco_whole_frames",
+                                     "aruco_over_whole_frames", "aruco_over_physics"};
 
 double stageSum(const StageTimes& st) {
   return st.physics + st.motors + st.render + st.readback + st.image_effects + st.detection + st.control + st.recording +
@@ -29,12 +30,14 @@ double stageSum(const StageTimes& st) {
 }
 
 // A run that does not stop early: convergence would shorten it and skew the comparison.
-RunResult timedRun(const ModelPtr& model, Scenario s, double duration, PerceptionMode mode, bool video) {
+RunResult timedRun(const ModelPtr& model, Scenario s, double duration, PerceptionMode mode, bool video,
+                   bool region_render = true) {
   s.stop.duration_s = duration;
   s.stop.converged_hold_s = 1e9;
   s.perception.mode = mode;
   RunOptions opt;
   opt.video = video;
+  opt.region_render = region_render;
   const auto path = std::filesystem::temp_directory_path() / ("reemvs_bench_" + std::to_string(::getpid()) + ".mp4");
   opt.video_path = path;
   RunResult r = runScenario(model, s, opt);
@@ -63,6 +66,8 @@ constexpr int kShortRepeats = 3;
 nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchOptions& opt, const ModelPtr& physics) {
   nlohmann::json b;
   const RunResult aruco = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, false);
+  // The same with every frame rendered whole (RunOptions::region_render off): what the regions save.
+  const RunResult whole = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, false, false);
   const RunResult video = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, true);
   // The same with the camera's images a frame late (at least): rendered on a
   // thread of their own while the loop steps the physics (RunOptions::pipelined_camera).
@@ -83,6 +88,9 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
   b["rtf_ideal"] = ideal.sim_time_s / ideal.wall_time_s;
   b["rtf_physics_only"] = opt.duration_s / physics_wall;
   b["rtf_aruco_pipelined"] = piped.sim_time_s / piped.wall_time_s;
+  b["rtf_aruco_whole_frames"] = whole.sim_time_s / whole.wall_time_s;
+  b["aruco_over_whole_frames"] = b["rtf_aruco"].get<double>() / b["rtf_aruco_whole_frames"].get<double>();
+  b["aruco_over_physics"] = b["rtf_aruco"].get<double>() / b["rtf_physics_only"].get<double>();
   b["camera_latency_pipelined_s"] = late.camera.latency_s;
   b["video_over_aruco"] = b["rtf_aruco_video"].get<double>() / b["rtf_aruco"].get<double>();
   // The loop's ratios use the loop's own wall time: setup (model compile, GL
@@ -98,6 +106,8 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
                       {"motor_loops", 1e3 * aruco.stages.motors / physics_steps},
                       {"render", 1e3 * aruco.stages.render / frames},
                       {"readback", 1e3 * aruco.stages.readback / frames},
+                      {"render_whole_frames", 1e3 * whole.stages.render / std::max(1, whole.frames)},
+                      {"readback_whole_frames", 1e3 * whole.stages.readback / std::max(1, whole.frames)},
                       {"detection_and_pose", 1e3 * aruco.stages.detection / frames},
                       {"control", 1e3 * aruco.stages.control / frames},
                       {"video_frame", 1e3 * video.stages.video / std::max(1, video.frames)},
@@ -230,11 +240,15 @@ std::string benchTable(const nlohmann::json& b) {
   headline("aruco + video", "rtf_aruco_video", "x");
   headline("ideal perception", "rtf_ideal", "x");
   headline("physics only", "rtf_physics_only", "x");
+  headline("aruco, whole frames", "rtf_aruco_whole_frames", "x");
+  o << "    (every frame rendered whole: RunOptions::region_render off)\n";
   headline("aruco, pipelined camera", "rtf_aruco_pipelined", "x");
   std::snprintf(line, sizeof line, "    (images %.0f ms late, rendered while the loop steps)\n",
                 1e3 * b["camera_latency_pipelined_s"].get<double>());
   o << line;
   o << "ratios (each round's, side by side)\n";
+  headline("aruco / physics only", "aruco_over_physics", "");
+  headline("aruco / aruco whole frames", "aruco_over_whole_frames", "");
   headline("aruco + video / aruco", "video_over_aruco", "");
   headline("loop wall / sum of stages", "overhead_ratio", "");
   headline("loop wall / irreducible stages", "irreducible_ratio", "");

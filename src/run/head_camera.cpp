@@ -25,7 +25,7 @@ CameraIntrinsics withCalibrationError(CameraIntrinsics K, const CalibrationError
 
 HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const PerceptionConfig& perception,
                        const CameraSchedule& schedule, std::uint64_t seed, const DetectorFactory& detector,
-                       bool may_pipeline, bool need_images)
+                       bool may_pipeline, bool need_images, bool may_render_regions)
     : m_(m),
       c_(camera),
       p_(perception),
@@ -54,6 +54,9 @@ HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const Perce
   } else if (aruco || need_images) {
     renderer_ = std::make_unique<OffscreenRenderer>(m);
     render_every_frame_ = true;
+    if (may_render_regions && aruco && !need_images && chain_.empty() && sch_.exposure_steps == 0 &&
+        renderer_->rendersParts(camera.render))
+      region_detector_ = dynamic_cast<ArucoPerception*>(detector_.get());
   } else if (!perception.ideal.aruco_bands.empty()) {
     renderer_ = std::make_unique<OffscreenRenderer>(m);  // for the frames in a band only
   }
@@ -87,7 +90,19 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
     return exposeSubframe(k, world, st);
   }
   last_ = Capture{};
-  if (render_every_frame_) {
+  region_.reset();
+  if (region_detector_) {
+    region_ = region_detector_->searchRegion(cv::Size(c_.width, c_.height));
+    if (region_) {
+      frame_.create(c_.height, c_.width, CV_8UC3);
+      renderer_->renderRegionInto(m_, world.data(), cam_, frame_, *region_, c_.render);
+      ++region_frames_;
+      st.render += renderer_->lastDrawSeconds();
+      st.readback += renderer_->lastReadbackSeconds();
+      last_.image = &frame_;
+    }
+  }
+  if (render_every_frame_ && !region_) {
     last_.image = &renderNow(world, st);
     throughTheLens(last_.image, st);
   }
@@ -122,7 +137,21 @@ const HeadCamera::Capture* HeadCamera::exposeSubframe(long k, World& world, Stag
 }
 
 const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& world, StageTimes& st) {
-  if (p_.mode == PerceptionMode::Aruco) {
+  if (p_.mode == PerceptionMode::Aruco && region_) {
+    // Only the search region was rendered: detect there, or render the whole
+    // frame and search it, as detect() would have.
+    auto t1 = Clock::now();
+    std::optional<Observations> ob = region_detector_->detectInSearchRegion(*last_.image, stamp);
+    st.detection += since(t1);
+    if (!ob) {
+      ++region_misses_;
+      last_.image = &renderNow(world, st);
+      t1 = Clock::now();
+      ob = region_detector_->detectInWholeImage(*last_.image, stamp);
+      st.detection += since(t1);
+    }
+    last_.observations = *ob;
+  } else if (p_.mode == PerceptionMode::Aruco) {
     const auto t1 = Clock::now();
     last_.observations = detector_->detect(*last_.image, stamp);
     st.detection += since(t1);

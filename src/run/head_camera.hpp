@@ -28,6 +28,7 @@
 #include <optional>
 
 #include "camera_worker.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/detector.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/image_chain.hpp"
@@ -62,14 +63,27 @@ class HeadCamera {
 
   // m: the true world's model; `detector` empty: ArUco; seed: the run's
   // (the sensor's noise, ideal perception's).  may_pipeline: the run allows
-  // the camera's own thread; need_images: images are wanted in the loop (the
-  // video) even with ideal perception.
+  // the camera's own thread; need_images: whole images are wanted in the loop
+  // (the video, a Python session's) even with ideal perception;
+  // may_render_regions: the run allows rendering only ArUco's search region
+  // (below).
   HeadCamera(const mjModel& m, const CameraConfig& camera, const PerceptionConfig& perception,
              const CameraSchedule& schedule, std::uint64_t seed, const DetectorFactory& detector, bool may_pipeline,
-             bool need_images);
+             bool need_images, bool may_render_regions = true);
   ~HeadCamera();
 
   bool pipelined() const { return worker_ != nullptr; }
+  // Frames are rendered only where the built-in ArUco searches first
+  // (ArucoPerception::searchRegion, OffscreenRenderer::renderRegionInto), and
+  // whole when it finds nothing there: in the loop, with the pinhole image as
+  // rendered (no camera effect, whose pixels depend on their neighbours' and
+  // on the noise drawn for the whole frame), no exposure, no image wanted
+  // whole, and a renderer that can.  The detections are those of whole
+  // frames (the trace hashes are unchanged); the image outside the region is
+  // an earlier frame's.
+  bool rendersRegions() const { return region_detector_ != nullptr; }
+  int regionFrames() const { return region_frames_; }
+  int wholeRendersAfterARegion() const { return region_misses_; }
   // The true intrinsics (rendering, ideal perception, recording): never a controller's.
   const CameraIntrinsics& intrinsics() const { return K_; }
   // What the robot believes them to be: the true ones with the scenario's
@@ -122,6 +136,10 @@ class HeadCamera {
   std::unique_ptr<CameraWorker> worker_;
   std::unique_ptr<OffscreenRenderer> renderer_;
   bool render_every_frame_ = false;  // ArUco or a video; else renderer_ (if any) serves arucoInBands only
+  ArucoPerception* region_detector_ = nullptr;  // the detector, when frames are rendered by regions
+  std::optional<cv::Rect> region_;  // this frame's, when only it was rendered
+  cv::Mat frame_;                   // the frame rendered by regions
+  int region_frames_ = 0, region_misses_ = 0;
   // The world's image from the head camera now, its render and readback timed into st.
   const cv::Mat& renderNow(World& world, StageTimes& st);
   ImageChain chain_;  // the render to what the detector sees

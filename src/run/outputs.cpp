@@ -521,6 +521,8 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   j["frames"] = r.frames;
   j["camera_pipelined"] = r.camera_pipelined;
+  j["camera_region_frames"] = r.camera_region_frames;
+  j["camera_region_misses"] = r.camera_region_misses;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   j["failure"] = failureJson(j, r, s, a.last_jla, a.last_q_meas, a.have_hand, a.mean_e.resolvedMean());

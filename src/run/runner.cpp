@@ -184,7 +184,7 @@ struct Rig {
         motors(world.robot(), s.motors),
         encoders(world.robot().size(), encoderParams(s), Rng(s.seed, kStreamEncoders)),
         camera(world.model(), s.camera, s.perception, cameraSchedule(s), s.seed, opt.detector, opt.pipelined_camera,
-               opt.video),
+               opt.video, opt.region_render),
         events(s.events),
         tracker(s.perception.hold_time_s),
         recorder(hand_site, requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(),
@@ -574,6 +574,8 @@ RunResult Session::finish() {
     res.message = "a marker was lost at the end of the run";
   }
   res.frames = m.rig.camera.frames();
+  res.camera_region_frames = m.rig.camera.regionFrames();
+  res.camera_region_misses = m.rig.camera.wholeRendersAfterARegion();
   m.rig.camera.finish(res.stages);
   if (m.rig.video) {
     m.rig.video->finish();

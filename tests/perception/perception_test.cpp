@@ -163,6 +163,61 @@ AccuracySample accuracyOver50Poses(MarkerRig& rig, ArucoPerception& aruco, const
   return out;
 }
 
+// Why ArucoPerception keeps OpenCV's classic candidate search (issue 33
+// asked for ArUco3 where the rig's accuracy holds): on the rig's 50 poses
+// per marker, OpenCV 4.6's ArUco3 search (useAruco3Detection, SUBPIX as
+// ours) finds far fewer markers, whatever its minimum marker length.
+// Measured: the classic search finds 99 of the 100; ArUco3 65 at ratio 0
+// (no down-scaling) and 30 at 0.02 (the full pipeline, edge refinement
+// included, missed 17 + 18 of 50 at 0, 27 + 31 at 0.01, 33 + 37 at 0.02).  If an OpenCV update closes
+// the gap, this fails: measure its accuracy and speed then.
+TEST(Aruco, Aruco3SearchMissesRigPosesTheClassicSearchFinds) {
+  MarkerRig rig;
+  const cv::Ptr<cv::aruco::Dictionary> dict = markerDictionary();
+  const auto found = [&](bool aruco3, float ratio, int* classic_found) {
+    Rng rng(2013, 0);
+    int n = 0, c = 0;
+    for (const char* body : {"hand", "object"}) {
+      rig.park("occluder");
+      rig.park("ball");
+      rig.park("hand");
+      rig.park("object");
+      const int id = std::string(body) == "hand" ? rig.handSpec().id : rig.objectSpec().id;
+      for (int i = 0; i < 50; ++i) {  // the poses of accuracyOver50Poses
+        const double z = 0.4 + 0.8 * rng.uniform();
+        const double x = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kWidth / rig.intrinsics().fx * z;
+        const double y = (rng.uniform() - 0.5) * 0.6 * MarkerRig::kHeight / rig.intrinsics().fy * z;
+        const double tilt = (M_PI / 3.0) * rng.uniform();
+        rig.place(body, facingPose(Vec3(x, y, z), tilt, 2 * M_PI * rng.uniform(), 2 * M_PI * rng.uniform()));
+        cv::Mat gray;
+        cv::cvtColor(rig.render(), gray, cv::COLOR_BGR2GRAY);
+        for (const bool a3 : {false, aruco3}) {
+          cv::Ptr<cv::aruco::DetectorParameters> p = cv::aruco::DetectorParameters::create();
+          p->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+          p->cornerRefinementWinSize = 2;  // ArucoPerception's
+          p->useAruco3Detection = a3;
+          p->minMarkerLengthRatioOriginalImg = ratio;
+          std::vector<std::vector<cv::Point2f>> corners, rejected;
+          std::vector<int> ids;
+          cv::aruco::detectMarkers(gray, dict, corners, ids, p, rejected);
+          const bool hit = std::find(ids.begin(), ids.end(), id) != ids.end();
+          (a3 ? n : c) += hit ? 1 : 0;
+        }
+      }
+    }
+    *classic_found = c;
+    return n;
+  };
+  for (const float ratio : {0.0f, 0.02f}) {
+    int classic = 0;
+    const int aruco3 = found(true, ratio, &classic);
+    std::printf("ArUco3 (minMarkerLengthRatioOriginalImg %.2f) found %d of 100 rig markers, the classic search %d\n",
+                ratio, aruco3, classic);
+    EXPECT_GE(classic, 98);
+    EXPECT_LT(aruco3, classic - 10) << "ArUco3 now finds (nearly) what the classic search finds: measure it";
+  }
+}
+
 TEST(Aruco, EdgeRefinementAtLeastHalvesTheMedianPoseError) {
   // What the refinement is for, side by side on the same 50 poses (measured:
   // 0.47 -> 0.008 % and 0.44 -> 0.034 deg on the hand marker).

@@ -72,6 +72,25 @@ TEST(CameraWorker, PipelinedRunGivesTheTraceOfTheRunRenderingInTheLoop) {
   EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
 }
 
+// Rendering only ArUco's search region changes nothing but the speed: the
+// trace is byte for byte that of whole frames, region frames were made, and
+// a region that missed a marker was rendered whole again (occlusion_by_hand:
+// the palm passes over the lid; measured: 570 region frames of 679, 1 miss).
+// The trace hashes (tools/trace_hashes.sh) hold the same for every shipped scenario.
+TEST(RegionRender, RunGivesTheTraceOfWholeFrames) {
+  const Scenario s = loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "occlusion_by_hand.yaml");
+  ASSERT_EQ(s.perception.mode, PerceptionMode::Aruco);
+  RunOptions whole;
+  whole.region_render = false;
+  const RunResult a = runScenario(s, whole);
+  const RunResult b = runScenario(s);  // regions: the default
+  EXPECT_EQ(a.camera_region_frames, 0);
+  EXPECT_GT(b.camera_region_frames, b.frames / 2);
+  EXPECT_GT(b.camera_region_misses, 0);
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
+}
+
 // The region render (OffscreenRenderer::renderRegionInto) is a speed-up only:
 // inside its region, every pixel is the whole frame's, whatever the region
 // (at the image's corners, its middle, one pixel, the whole frame) and the pose.

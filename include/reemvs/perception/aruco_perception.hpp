@@ -71,6 +71,16 @@ class ArucoPerception : public Detector {
 
   // Forget the previous estimates (the ambiguity memory and the search region).
   void reset() override;
+  // detect() in two halves, for a camera that renders only the search region
+  // (run/head_camera.cpp): detect(img) is detectInSearchRegion(img), or, when
+  // that gives nothing, detectInWholeImage(img).
+  // The part of the next image searched first (nothing: the whole image is).
+  std::optional<cv::Rect> searchRegion(cv::Size image) const;
+  // Both markers found in the search region (reading no pixel outside it), or
+  // nothing, with nothing remembered, when either is not found there.
+  std::optional<Observations> detectInSearchRegion(const cv::Mat& bgr, double stamp);
+  // The whole image searched.
+  Observations detectInWholeImage(const cv::Mat& bgr, double stamp);
   // Search first around where both markers were in the previous image (on by
   // default; the whole image when either is not found there).
   void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }
@@ -87,6 +97,8 @@ class ArucoPerception : public Detector {
   // the object and a hand marker were found.
   bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
   bool wanted(int id) const { return id == object_.id || hand_.find(id) >= 0; }
+  // The observations from the markers findBoth found, remembered for the next image.
+  Observations observationsFound(double stamp);
   // The hand observation from the members seen (index into hand_.members, observation).
   MarkerObservation fuseHand(const std::vector<std::pair<int, MarkerObservation>>& seen, double stamp) const;
 

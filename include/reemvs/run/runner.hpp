@@ -57,6 +57,9 @@ struct RunResult {
   VecX lower, upper;     // joint limits (rad), from the model
   int frames = 0;
   bool camera_pipelined = false;  // the head camera was rendered on its own thread
+  // Frames rendered only in ArUco's search region (RunOptions::region_render),
+  // and of those, the ones rendered whole again because a marker was not found there.
+  int camera_region_frames = 0, camera_region_misses = 0;
   std::vector<std::string> body_names;  // the true world's bodies by index (MarkerSight::occluder_body)
 };
 
@@ -66,6 +69,11 @@ struct RunOptions {
   // steps the physics of that latency; false renders in the loop.  The trace
   // is the same either way (tested); only the speed differs.
   bool pipelined_camera = true;
+  // In the loop, render only where the built-in ArUco searches first
+  // (HeadCamera::rendersRegions); false renders every frame whole.  The
+  // trace is the same either way (tested); only the speed differs.  A Python
+  // session, which may ask for the image, renders whole frames.
+  bool region_render = true;
   bool video = false;
   std::filesystem::path video_path;  // required with video
   // The controller of the run; empty: the built-in one (ServoController).
