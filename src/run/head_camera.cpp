@@ -68,9 +68,13 @@ HeadCamera::~HeadCamera() = default;
 
 const cv::Mat& HeadCamera::renderNow(World& world, StageTimes& st) {
   const cv::Mat& img = renderer_->render(m_, world.data(), cam_, c_.width, c_.height, c_.render);
+  chargeRender(st);
+  return img;
+}
+
+void HeadCamera::chargeRender(StageTimes& st) const {
   st.render += renderer_->lastDrawSeconds();
   st.readback += renderer_->lastReadbackSeconds();
-  return img;
 }
 
 const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, StageTimes& st) {
@@ -97,8 +101,7 @@ const HeadCamera::Capture* HeadCamera::capture(long k, double t, World& world, S
       frame_.create(c_.height, c_.width, CV_8UC3);
       renderer_->renderRegionInto(m_, world.data(), cam_, frame_, *region_, c_.render);
       ++region_frames_;
-      st.render += renderer_->lastDrawSeconds();
-      st.readback += renderer_->lastReadbackSeconds();
+      chargeRender(st);
       last_.image = &frame_;
     }
   }

@@ -80,10 +80,10 @@ class HeadCamera {
   // on the noise drawn for the whole frame), no exposure, no image wanted
   // whole, and a renderer that can.  The detections are those of whole
   // frames (the trace hashes are unchanged); the image outside the region is
-  // an earlier frame's.
-  bool rendersRegions() const { return region_detector_ != nullptr; }
+  // an earlier frame's.  The frames so rendered, and of those the ones
+  // rendered whole again (a marker not found in the region).
   int regionFrames() const { return region_frames_; }
-  int wholeRendersAfterARegion() const { return region_misses_; }
+  int regionMisses() const { return region_misses_; }
   // The true intrinsics (rendering, ideal perception, recording): never a controller's.
   const CameraIntrinsics& intrinsics() const { return K_; }
   // What the robot believes them to be: the true ones with the scenario's
@@ -142,6 +142,7 @@ class HeadCamera {
   int region_frames_ = 0, region_misses_ = 0;
   // The world's image from the head camera now, its render and readback timed into st.
   const cv::Mat& renderNow(World& world, StageTimes& st);
+  void chargeRender(StageTimes& st) const;  // the renderer's last render and readback into st
   ImageChain chain_;  // the render to what the detector sees
   // Through the chain; `img` is replaced by what the detector sees.
   void throughTheLens(const cv::Mat*& img, StageTimes& st);

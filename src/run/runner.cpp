@@ -575,7 +575,7 @@ RunResult Session::finish() {
   }
   res.frames = m.rig.camera.frames();
   res.camera_region_frames = m.rig.camera.regionFrames();
-  res.camera_region_misses = m.rig.camera.wholeRendersAfterARegion();
+  res.camera_region_misses = m.rig.camera.regionMisses();
   m.rig.camera.finish(res.stages);
   if (m.rig.video) {
     m.rig.video->finish();

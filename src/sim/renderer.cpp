@@ -70,6 +70,11 @@ void OffscreenRenderer::checkSize(int width, int height) const {
                                 std::to_string(max_h_));
 }
 
+void OffscreenRenderer::checkDestination(const cv::Mat& dst) const {
+  checkSize(dst.cols, dst.rows);
+  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+}
+
 void OffscreenRenderer::updateScene(const mjModel& m, mjData& d, int cam_id, const RenderFlags& flags) {
   if (cam_id < 0 || cam_id >= m.ncam) throw std::invalid_argument("render: bad camera id");
   gl_->makeCurrent();
@@ -95,8 +100,7 @@ void OffscreenRenderer::toBgr(const unsigned char* rgba, cv::Mat& dst) {
 
 void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const RenderFlags& flags) {
   const int width = dst.cols, height = dst.rows;
-  checkSize(width, height);
-  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+  checkDestination(dst);
   const auto t0 = std::chrono::steady_clock::now();
   updateScene(m, d, cam_id, flags);
   const mjrRect viewport{0, 0, width, height};
@@ -148,8 +152,7 @@ void OffscreenRenderer::bindPartBuffer(int width, int height) {
 void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const cv::Rect& region,
                                          const RenderFlags& flags) {
   const int width = dst.cols, height = dst.rows;
-  checkSize(width, height);
-  if (dst.type() != CV_8UC3) throw std::invalid_argument("render: destination must be CV_8UC3");
+  checkDestination(dst);
   if (region.area() <= 0 || (region & cv::Rect(0, 0, width, height)) != region)
     throw std::invalid_argument("render: the region must be a non-empty part of the image");
   if (!rendersParts(flags)) {
@@ -166,12 +169,7 @@ void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id
   const mjrRect viewport{0, 0, width, height};
   mjr_render(viewport, &scene_, &context_);
   const auto t1 = std::chrono::steady_clock::now();
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, part_fbo_);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(region.x, height - region.y - region.height, region.width, region.height, GL_RGBA, GL_UNSIGNED_BYTE,
-               rgba_.data());
-  mjr_setBuffer(mjFB_OFFSCREEN, &context_);  // MuJoCo's own binding, as renderInto leaves it
+  readPixels(part_fbo_, region.x, height - region.y - region.height, region.width, region.height);
   cv::Mat part = dst(region);
   toBgr(rgba_.data(), part);
   const auto t2 = std::chrono::steady_clock::now();
@@ -190,10 +188,14 @@ void OffscreenRenderer::readColour(int width, int height) {
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     source = context_.offFBO_r;
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+  readPixels(source, 0, 0, width, height);
+}
+
+void OffscreenRenderer::readPixels(unsigned fbo, int x, int y, int width, int height) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
+  glReadPixels(x, y, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);  // MuJoCo's own binding, as it left it
 }
 

@@ -70,7 +70,7 @@ struct RunOptions {
   // is the same either way (tested); only the speed differs.
   bool pipelined_camera = true;
   // In the loop, render only where the built-in ArUco searches first
-  // (HeadCamera::rendersRegions); false renders every frame whole.  The
+  // (HeadCamera::regionFrames, run/head_camera.hpp); false renders every frame whole.  The
   // trace is the same either way (tested); only the speed differs.  A Python
   // session, which may ask for the image, renders whole frames.
   bool region_render = true;

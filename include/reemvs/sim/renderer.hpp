@@ -66,7 +66,10 @@ class OffscreenRenderer {
 
  private:
   void checkSize(int width, int height) const;
+  void checkDestination(const cv::Mat& dst) const;  // CV_8UC3, of a size the buffer holds
   void readColour(int width, int height);  // the off-screen colour buffer into rgba_
+  // The rectangle (OpenGL's coordinates, rows from the bottom) of framebuffer fbo's colour into rgba_.
+  void readPixels(unsigned fbo, int x, int y, int width, int height);
   // The scene as mjv_updateScene makes it for camera cam_id with these flags.
   void updateScene(const mjModel& m, mjData& d, int cam_id, const RenderFlags& flags);
   // rgba_ (rows bottom-up, `rows` of them, dst.cols wide) into dst, flipped and converted.
