@@ -148,6 +148,8 @@ robust:                            # beyond the paper (control/acquisition.hpp);
   acquisition_reach: true          # with acquisition: until the hand is first seen, the hand task servoes the model's
                                    # hand toward its goal (status remembered), which brings it into view
   acquisition_timeout_s: 15.0      # 0 < T <= 1e5 s: not acquired for this long, the run ends lost
+  acquisition_timeout_from_scan: true  # the time-out raised to a whole head scan from the neck's start (at the gaze's
+                                   # max_velocity, round scan_pan x scan_tilt) plus 5 s for the hand: 24.9 s from pregrasp's start
   scan_pan: [-0.9, 0.3]            # head_1 range of the scan (rad), min < max
   scan_tilt: [0.25, 0.7]           # head_2 range of the scan (rad), min < max
 

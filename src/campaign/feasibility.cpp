@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "reemvs/core/rng.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
 #include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/observation.hpp"
@@ -107,6 +108,9 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
   const int object_site = requireId(m, mjOBJ_SITE, object.site);
   const int cam = requireId(m, mjOBJ_CAMERA, s.camera.name);
   const CameraIntrinsics K = intrinsicsFromModel(m, cam, s.camera.width, s.camera.height);
+  // The built-in ArUco does not use a member of a set seen beyond its gate
+  // (aruco_perception.hpp), so neither does the view test.
+  const bool set_gate = s.perception.mode == PerceptionMode::Aruco && hand_set.members.size() > 1;
   std::vector<OcclusionTest> hand_occlusion;
   for (const HandMarker& h : hand_set.members) hand_occlusion.emplace_back(m, h.spec);
   const OcclusionTest object_occlusion(m, object);
@@ -134,8 +138,11 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
         const Pose wMc = opticalCameraPose(w.data(), cam);
         if (!seen(wMc, object, w.siteWorldPose(object_site), object_occlusion)) continue;
         const Pose wMm = w.siteWorldPose(hand_site);
-        for (size_t k = 0; k < hand_set.members.size(); ++k)
-          if (seen(wMc, hand_set.members[k].spec, wMm * hand_set.members[k].mMx, hand_occlusion[k])) return true;
+        for (size_t k = 0; k < hand_set.members.size(); ++k) {
+          const Pose wMx = wMm * hand_set.members[k].mMx;
+          if (set_gate && incidenceDeg(wMc.inverse() * wMx) > ArucoPerception::kMaxSetIncidenceDeg) continue;
+          if (seen(wMc, hand_set.members[k].spec, wMx, hand_occlusion[k])) return true;
+        }
       }
     return false;
   };
@@ -178,8 +185,8 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
     f.reason = "not_in_view";
     std::snprintf(buf, sizeof buf,
                   "the hand reaches the goal, but from no neck pose inside its limits less the guard's margins are "
-                  "both markers in the image (%.0f px inside, within the sight rules)",
-                  kViewMarginPx);
+                  "both markers in the image (%.0f px inside, within the sight rules%s)",
+                  kViewMarginPx, set_gate ? "; a hand set member within ArUco's set gate" : "");
   }
   f.detail = buf;
   return f;

@@ -1,6 +1,7 @@
 #include "reemvs/control/acquisition.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace reemvs {
 
@@ -44,6 +45,29 @@ Vec2 HeadScan::velocity(const Vec2& head, double vmax) {
   // Straight to the corner, the leading joint at vmax (slowing within the last 0.1 rad).
   const double speed = std::min(vmax, vmax * m / 0.1);
   return d / m * speed;
+}
+
+double HeadScan::coverageTime(const Vec2& head, double vmax) const {
+  if (!(vmax > 0) || !head.allFinite()) return 0;
+  HeadScan scan(*this);
+  scan.reset();
+  Vec2 q = head;
+  double t = 0;
+  // Bounded: the longest path round the box, at a tenth of the bound, with the slow approach to each corner.
+  const double longest = 2 * ((pan_[1] - pan_[0]) + (tilt_[1] - tilt_[0])) + (q - corner(0)).cwiseAbs().sum();
+  const double t_max = 10 * longest / vmax + 60;
+  for (int corners = 0; corners < 5 && t < t_max; t += kCoverageStepS) {
+    const int before = scan.next_;
+    q += scan.velocity(q, vmax) * kCoverageStepS;
+    if (scan.next_ != before) ++corners;  // reached the corner it was heading for
+  }
+  return t;
+}
+
+double acquisitionTimeout(const RobustParams& p, const Vec2& head, double vmax) {
+  if (!p.acquisition_timeout_from_scan) return p.acquisition_timeout_s;
+  const HeadScan scan(p);
+  return std::max(p.acquisition_timeout_s, scan.coverageTime(head, vmax) + kHandAfterScanS);
 }
 
 }  // namespace reemvs

@@ -310,7 +310,10 @@ bool finiteRow(const TraceRow& r) {
 // acquired for the acquisition time-out (lost), or converged.
 class StopRules {
  public:
-  explicit StopRules(const Scenario& s) : converged_(s.stop), given_up_(s.robust.acquisition_timeout_s) {}
+  explicit StopRules(const Scenario& s) : converged_(s.stop),
+        configured_s_(s.robust.acquisition_timeout_s),
+        timeout_s_(acquisitionTimeoutOf(s)),
+        given_up_(timeout_s_) {}
   bool update(const TraceRow& row, bool acquiring, RunResult& res) {
     if (!finiteRow(row)) {
       res.status = RunStatus::Fault;
@@ -319,7 +322,11 @@ class StopRules {
     }
     if (given_up_.update(row.t, acquiring)) {
       res.status = RunStatus::Lost;
-      res.message = "the markers were not acquired within robust.acquisition_timeout_s";
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "the markers were not acquired within the acquisition time-out, %.1f s (%s)",
+                    timeout_s_, timeout_s_ > configured_s_ ? "a whole head scan from the start, then the hand"
+                                                        : "robust.acquisition_timeout_s");
+      res.message = buf;
       return true;
     }
     if (converged_.update(row)) {
@@ -333,7 +340,16 @@ class StopRules {
   }
 
  private:
+  // The time-out a run is given: the configured one, or a whole head scan
+  // from the neck's start (acquisition.hpp), when the scan applies.
+  static double acquisitionTimeoutOf(const Scenario& s) {
+    const auto& neck = s.gaze.params.joints.indices();
+    if (!s.robust.acquisition || !s.gaze.enabled || neck.size() != 2) return s.robust.acquisition_timeout_s;
+    const VecX q = s.initialQ();
+    return acquisitionTimeout(s.robust, Vec2(q[neck[0]], q[neck[1]]), s.gaze.params.max_velocity);
+  }
   ConvergenceCheck converged_;
+  double configured_s_, timeout_s_;
   AcquisitionTimeout given_up_;
 };
 

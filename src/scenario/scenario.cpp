@@ -178,6 +178,7 @@ void visitRobust(A& r, RobustParams& rp) {
   r.boolean("acquisition", rp.acquisition);
   r.boolean("acquisition_reach", rp.acquisition_reach);
   r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
+  r.boolean("acquisition_timeout_from_scan", rp.acquisition_timeout_from_scan);
   const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
   r.vector("scan_pan", rp.scan_pan, head);
   r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");

@@ -69,3 +69,25 @@ TEST(Feasibility, AGoalWithThePlateTurnedAwayIsNotInView) {
   EXPECT_EQ(f.reason, "not_in_view") << f.detail;
   EXPECT_LT(f.reach_error_t_m, kReachTranslationM);
 }
+
+// A goal at which every face of the hand marker set is seen beyond the set's
+// gate from every configuration the search finds: pregrasp's goal turned
+// 40 deg about the plate's y axis (found by turning it in 10 deg steps about
+// each axis: the one turn where the gate decides).  With the built-in ArUco,
+// which does not use a member beyond the gate, the draw is not in view; ideal
+// perception's rules (to 78 deg) pass it.
+TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco) {
+  const std::vector<std::string> draw = {"perception.hand_markers=set",
+                                         "goal.quaternion_xyzw=[-0.631239, 0.268229, -0.182443, 0.704489]"};
+  std::vector<std::string> aruco = draw, ideal = draw;
+  aruco.push_back("perception.mode=aruco");
+  ideal.push_back("perception.mode=ideal");
+  const Scenario sa = pregrasp(aruco), si = pregrasp(ideal);
+  const Feasibility fa = checkFeasibility(sa, *loadScenarioModel(sa));
+  EXPECT_FALSE(fa.feasible);
+  EXPECT_EQ(fa.reason, "not_in_view") << fa.detail;
+  EXPECT_NE(fa.detail.find("set gate"), std::string::npos) << fa.detail;
+  EXPECT_LT(fa.reach_error_t_m, kReachTranslationM);
+  const Feasibility fi = checkFeasibility(si, *loadScenarioModel(si));
+  EXPECT_TRUE(fi.feasible) << fi.detail;
+}

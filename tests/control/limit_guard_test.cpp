@@ -128,3 +128,32 @@ TEST(HeadScan, VisitsTheFourCornersOfItsBoxInTurn) {
   }
   EXPECT_GE(corners_reached, 5);  // round the box and on
 }
+
+TEST(HeadScan, CoverageTimeIsTheLoopRoundItsBoxAtTheBound) {
+  // From its first corner, round the box back to it: the perimeter at the
+  // velocity bound (each leg moves one joint, at vmax), plus the slow approach
+  // to each of the five corners reached (within 0.1 rad the speed is
+  // proportional to the distance: at most (0.1 / vmax) ln(0.1 / kReached)
+  // more per corner).
+  RobustParams p;
+  const HeadScan scan(p);
+  constexpr double vmax = 0.2;
+  const double perimeter = 2 * ((p.scan_pan[1] - p.scan_pan[0]) + (p.scan_tilt[1] - p.scan_tilt[0]));
+  const Vec2 first(p.scan_pan[0], p.scan_tilt[1]);
+  const double slow = 0.1 / vmax * std::log(0.1 / HeadScan::kReached);
+  const double t0 = scan.coverageTime(first, vmax);
+  EXPECT_GE(t0, (perimeter - 5 * HeadScan::kReached) / vmax);
+  EXPECT_LE(t0, perimeter / vmax + 5 * slow);
+  // From farther away it first travels to that corner, at the bound.
+  const Vec2 away = first + Vec2(0.6, 0);
+  EXPECT_NEAR(scan.coverageTime(away, vmax) - t0, 0.6 / vmax, slow);
+  // Twice the bound, half the time (to the integration step).
+  EXPECT_NEAR(scan.coverageTime(first, 2 * vmax), t0 / 2, 2 * HeadScan::kCoverageStepS);
+  // The run's time-out: the scan and the hand's allowance, never below the configured one.
+  EXPECT_DOUBLE_EQ(acquisitionTimeout(p, first, vmax), std::max(p.acquisition_timeout_s, t0 + kHandAfterScanS));
+  p.acquisition_timeout_from_scan = false;
+  EXPECT_DOUBLE_EQ(acquisitionTimeout(p, first, vmax), p.acquisition_timeout_s);
+  p.acquisition_timeout_from_scan = true;
+  p.acquisition_timeout_s = 1000;
+  EXPECT_DOUBLE_EQ(acquisitionTimeout(p, first, vmax), 1000);
+}

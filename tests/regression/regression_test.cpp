@@ -412,12 +412,34 @@ TEST(Regression, AcquisitionGivesUpAfterItsTimeOut) {
     s.robust.scan_pan = Vec2(1.0, 1.2);
     s.robust.scan_tilt = Vec2(-0.2, -0.1);
     s.robust.acquisition_timeout_s = 3;
+    s.robust.acquisition_timeout_from_scan = false;
   });
   EXPECT_EQ(x.r.status, RunStatus::Lost);
   // It ends at the first cycle past the time-out: within two frames of it.
   constexpr double kTimeOutSlackFrames = 2.0;
   EXPECT_LT(x.r.sim_time_s, x.s.robust.acquisition_timeout_s + kTimeOutSlackFrames / x.s.camera.rate_hz);
   EXPECT_GT(x.r.sim_time_s, x.s.robust.acquisition_timeout_s);
+}
+
+TEST(Regression, AcquisitionScansItsWholeBoxBeforeGivingUp) {
+  // The can taken off the counter, behind the robot: it is never found, and
+  // the run ends lost only once the scan has gone round its box from the start
+  // and the hand's allowance has passed, later than the fixed time-out, which
+  // would have given up with part of the box unseen.
+  const RunRecord x = run("start_step1", [](Scenario& s) {
+    idealPerception(s);
+    s.object_position = Vec3(-1.5, 0.0, 0.8);
+  });
+  EXPECT_EQ(x.r.status, RunStatus::Lost);
+  const VecX q0 = x.s.initialQ();
+  const auto& neck = x.s.gaze.params.joints.indices();
+  const Vec2 head(q0[neck[0]], q0[neck[1]]);
+  const double scan_s = HeadScan(x.s.robust).coverageTime(head, x.s.gaze.params.max_velocity);
+  EXPECT_GT(scan_s, x.s.robust.acquisition_timeout_s);
+  constexpr double kTimeOutSlackFrames = 2.0;
+  EXPECT_GT(x.r.sim_time_s, scan_s + kHandAfterScanS);
+  EXPECT_LT(x.r.sim_time_s, scan_s + kHandAfterScanS + kTimeOutSlackFrames / x.s.camera.rate_hz);
+  EXPECT_NE(x.r.message.find("a whole head scan"), std::string::npos) << x.r.message;
 }
 
 TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {

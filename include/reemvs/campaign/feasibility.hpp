@@ -7,7 +7,9 @@
 // pose inside the neck's box from which both markers are in
 // the image with a margin, by the scenario's sight rules (perception.ideal:
 // incidence, size; occlusion by the scene's geometry, the robot's own
-// included)?  A draw that is not is no test of a controller: `report`
+// included; with ArUco and a hand marker set, a member counts only within
+// the set's gate, ArucoPerception::kMaxSetIncidenceDeg, which the built-in
+// detector applies)?  A draw that is not is no test of a controller: `report`
 // counts it apart and computes the success rate over the feasible draws.
 //
 // Reach: damped least squares on the hand-marker site's pose (MuJoCo's site

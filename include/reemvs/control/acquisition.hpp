@@ -51,6 +51,10 @@ struct RobustParams {
   // goal next to the object, in view, instead of waiting for the head to find it.
   bool acquisition_reach = true;
   double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
+  // ... raised, when set, to the time the head scan takes to cover its box
+  // once from the start (HeadScan::coverageTime) plus kHandAfterScanS: a run
+  // does not give up before the scan has looked everywhere it would.
+  bool acquisition_timeout_from_scan = true;
   // The head scan's box (rad): head_1 (pan) and head_2 (tilt, + looks down).
   // The default covers the counter in front of and to the right of REEM
   // from the 2013 poses (head_1 -0.3/-0.4, head_2 0.47).
@@ -71,6 +75,17 @@ struct RobustParams {
 // The paper's behaviour: every switch off.
 RobustParams paperBehaviour();
 
+// After the scan has found the object, the time allowed to see the hand too
+// (s): from the step1 start the hand is seen 1.84 s after the can
+// (Regression.AcquisitionFromStepOneSeesBothMarkers: 0.48 s, then 2.32 s),
+// allowed 2.5 times that, rounded up.
+inline constexpr double kHandAfterScanS = 5.0;
+
+// The acquisition time-out a run is given (s): robust.acquisition_timeout_s,
+// raised with acquisition_timeout_from_scan to a whole scan from the neck's
+// start `head` (head_1, head_2) at the gaze's velocity bound plus kHandAfterScanS.
+double acquisitionTimeout(const RobustParams& p, const Vec2& head, double vmax);
+
 // A bounded head scan, in a coverage order that starts where a can is likely:
 // the box's lower row first (tilt max: the table in front of the robot), from
 // its pan-min end (REEM's right, the working arm's side, where the 2013
@@ -86,6 +101,13 @@ class HeadScan {
   void reset() { started_ = false; }
 
   static constexpr double kReached = 0.02;  // rad: a corner counts as reached (a tenth of the 0.2 rad/s bound x 1 s)
+
+  // How long this scan takes, from neck position `head` at the velocity
+  // bound vmax, to reach its first corner and go round all four back to it:
+  // its own law (velocity()) integrated at kCoverageStepS.  The scan itself is
+  // not advanced.
+  double coverageTime(const Vec2& head, double vmax) const;
+  static constexpr double kCoverageStepS = 0.002;  // s: the control period of 500 Hz
 
  private:
   Vec2 corner(int k) const;
