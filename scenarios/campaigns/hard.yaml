@@ -7,8 +7,10 @@
 # report counts infeasible draws apart.
 #   reemvs sweep scenarios/campaigns/hard.yaml --out campaigns/hard --jobs 2
 #   reemvs report campaigns/hard
-# Not drawn yet (the issue asks for them): starts near initial_grasp_pose_step1
-# (start_step1.yaml is that case alone), distractor objects and markers of
+# The arm starts near initial_grasp_pose_step2 (the hand over the table) or
+# near initial_grasp_pose_step1 (the arm down, out of view: start_step1.yaml's
+# case), one of the two per draw (start.around: 0 step1, 1 step2).
+# Not drawn yet (the issue asks for them): distractor objects and markers of
 # other ids on the table, the table's and the object's appearance, the
 # lights' direction and number.
 name: hard
@@ -32,7 +34,7 @@ factors:
     yaw_deg: {uniform: [-60, 120]}
   goal_turn_deg: {uniform: [-40, 40]}
   start_perturbation:
-    around: initial_grasp_pose_step2
+    around: [initial_grasp_pose_step1, initial_grasp_pose_step2]
     joints: [arm_right_1, arm_right_2, arm_right_3, arm_right_4, arm_right_5, arm_right_6, arm_right_7]
     delta: {uniform: [-0.15, 0.15]}
   initial_q.torso_2: {uniform: [0.0, 0.3]}

@@ -206,9 +206,16 @@ Factor readFactor(const std::string& name, const Node& n) {
     bool have_joints = false, have_delta = false;
     for (const auto& [k, v] : n.entries({"around", "joints", "delta"})) {
       if (k == "around") {
-        f.around = v.text();
-        if (f.around != "base" && f.around != "initial_grasp_pose_step1" && f.around != "initial_grasp_pose_step2")
-          v.fail("unknown value '" + f.around + "' (expected one of: base, initial_grasp_pose_step1, initial_grasp_pose_step2)");
+        // One configuration, or a list of them, one drawn uniformly per draw.
+        f.around.clear();
+        const std::vector<Node> names = v.yaml().IsSequence() ? v.list(1) : std::vector<Node>{v};
+        for (const Node& a : names) {
+          const std::string name = a.text();
+          if (name != "base" && name != "initial_grasp_pose_step1" && name != "initial_grasp_pose_step2")
+            a.fail("unknown value '" + name + "' (expected one of: base, initial_grasp_pose_step1, initial_grasp_pose_step2)");
+          if (std::find(f.around.begin(), f.around.end(), name) != f.around.end()) a.fail("'" + name + "' listed twice");
+          f.around.push_back(name);
+        }
       } else if (k == "joints") {
         f.joints = readJoints(v), have_joints = true;
       } else {
@@ -430,9 +437,18 @@ std::string flowMap(const std::vector<std::pair<std::string, double>>& entries) 
 }
 
 void drawStartPerturbation(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
-  std::map<std::string, double> q = f.around == "base"                       ? base.initial_q
-                                    : f.around == "initial_grasp_pose_step1" ? initialGraspPoseStep1()
-                                                                             : initialGraspPoseStep2();
+  // Which configuration: the only one, or one of the list drawn uniformly
+  // (recorded as start.around, its index in the list; one name draws nothing,
+  // so campaigns that name one keep their draws).
+  size_t which = 0;
+  if (f.around.size() > 1) {
+    which = std::min(f.around.size() - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(f.around.size())));
+    d.values["start.around"] = static_cast<double>(which);
+  }
+  const std::string& around = f.around[which];
+  std::map<std::string, double> q = around == "base"                       ? base.initial_q
+                                    : around == "initial_grasp_pose_step1" ? initialGraspPoseStep1()
+                                                                           : initialGraspPoseStep2();
   for (const std::string& j : f.joints) {
     const double delta = sampleNumber(f.dist, rng);
     q[j] += delta;

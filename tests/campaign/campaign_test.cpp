@@ -249,3 +249,38 @@ TEST(Campaign, ARelativeBaseOutOfTheTreeIsTheShippedScenario) {
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST(Campaign, AStartPerturbationAroundSeveralConfigurationsDrawsOneOfThemEachTime) {
+  const std::string yaml = "base: ../pregrasp.yaml\nseed: 3\ndraws: 40\n"
+                           "factors:\n"
+                           "  start_perturbation: {around: [initial_grasp_pose_step1, initial_grasp_pose_step2],"
+                           " joints: [arm_right_4], delta: {uniform: [-0.01, 0.01]}}\n";
+  const Campaign c = parseCampaign(yaml, campaignFile());
+  int drawn[2] = {0, 0};
+  std::map<int, std::set<double>> shoulder;  // arm_right_1 (not perturbed) by configuration drawn
+  for (const Draw& d : makeDraws(c)) {
+    const Scenario s = drawScenario(c, d);
+    const int k = static_cast<int>(d.values["start.around"].get<double>());
+    ASSERT_TRUE(k == 0 || k == 1);
+    ++drawn[k];
+    shoulder[k].insert(s.initial_q.at("arm_right_1"));
+  }
+  // Each index is one configuration, and the two differ (step1 holds the arm down, step2 over the table).
+  ASSERT_EQ(shoulder[0].size(), 1u);
+  ASSERT_EQ(shoulder[1].size(), 1u);
+  EXPECT_NE(*shoulder[0].begin(), *shoulder[1].begin());
+  // Both drawn (40 fair draws: each at least 10 times, a bound missed with probability below 1e-3).
+  EXPECT_GE(drawn[0], 10);
+  EXPECT_GE(drawn[1], 10);
+  // A name listed twice, or not a configuration: the file, key and line.
+  for (const char* bad : {"[initial_grasp_pose_step1, initial_grasp_pose_step1]", "[initial_grasp_pose_step3]"}) {
+    const std::string y = kHead + "factors:\n  start_perturbation: {around: " + bad +
+                          ", joints: [arm_right_4], delta: {uniform: [-0.01, 0.01]}}\n";
+    try {
+      parseCampaign(y, campaignFile());
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("factors.start_perturbation.around["), std::string::npos) << e.what();
+    }
+  }
+}

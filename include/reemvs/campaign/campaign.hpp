@@ -56,7 +56,8 @@ struct Factor {
   std::map<std::string, Distribution> parts;
   // StartPerturbation / EncoderBias.
   std::vector<std::string> joints;
-  std::string around = "base";  // StartPerturbation: base | initial_grasp_pose_step2 | initial_grasp_pose_step1
+  // StartPerturbation: base | initial_grasp_pose_step2 | initial_grasp_pose_step1, or several (one drawn per draw)
+  std::vector<std::string> around{"base"};
   int count = 0;                // EncoderBias: joints drawn from the list (0: all)
   int line = 0;
 };
