@@ -15,7 +15,9 @@
 #include "reemvs/core/errors.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/rng.hpp"
+#include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/yaml_input.hpp"
+#include "reemvs/sim/robot.hpp"
 
 namespace reemvs {
 
@@ -436,7 +438,29 @@ std::string flowMap(const std::vector<std::pair<std::string, double>>& entries) 
   return map + "}";
 }
 
-void drawStartPerturbation(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
+// The base model's joint ranges, by name.
+using JointRanges = std::map<std::string, std::pair<double, double>>;
+
+JointRanges jointRanges(const Scenario& base) {
+  const ModelPtr m = loadScenarioModel(base);
+  const Robot robot(*m);
+  JointRanges out;
+  for (int j = 0; j < robot.size(); ++j) out[robot.joint(j).name] = {robot.joint(j).lower, robot.joint(j).upper};
+  return out;
+}
+
+// A perturbed joint that would leave its range is folded back inside from the
+// limit it crossed (a start 0.035 rad from arm_right_1's lower limit, as
+// step1's, perturbed by up to 0.15 rad), by kFoldInsideRad at least.
+constexpr double kFoldInsideRad = 1e-3;
+double foldInside(double q, const std::pair<double, double>& range) {
+  const auto [lo, hi] = range;
+  if (q < lo) q = lo + (lo - q);
+  if (q > hi) q = hi - (q - hi);
+  return std::clamp(q, lo + kFoldInsideRad, hi - kFoldInsideRad);
+}
+
+void drawStartPerturbation(const Factor& f, const Scenario& base, const JointRanges& ranges, Rng& rng, Draw& d) {
   // Which configuration: the only one, or one of the list drawn uniformly
   // (recorded as start.around, its index in the list; one name draws nothing,
   // so campaigns that name one keep their draws).
@@ -450,8 +474,14 @@ void drawStartPerturbation(const Factor& f, const Scenario& base, Rng& rng, Draw
                                     : around == "initial_grasp_pose_step1" ? initialGraspPoseStep1()
                                                                            : initialGraspPoseStep2();
   for (const std::string& j : f.joints) {
-    const double delta = sampleNumber(f.dist, rng);
+    const double from = q[j];
+    double delta = sampleNumber(f.dist, rng);
     q[j] += delta;
+    const auto r = ranges.find(j);
+    if (r != ranges.end() && (q[j] < r->second.first || q[j] > r->second.second)) {
+      q[j] = foldInside(q[j], r->second);
+      delta = q[j] - from;  // the perturbation applied
+    }
     d.values["start." + j] = delta;
   }
   d.overrides.push_back("initial_q=" + flowMap({q.begin(), q.end()}));
@@ -486,6 +516,9 @@ std::vector<Draw> makeDraws(const Campaign& c) {
   size_t cells = 1;
   for (const Factor* g : grids) cells *= g->dist.values.size();
   const Scenario base = loadScenario(c.base, c.set);
+  const bool perturbs = std::any_of(c.factors.begin(), c.factors.end(),
+                                    [](const Factor& f) { return f.kind == Factor::Kind::StartPerturbation; });
+  const JointRanges ranges = perturbs ? jointRanges(base) : JointRanges{};
 
   std::vector<Draw> out;
   const size_t total = cells * static_cast<size_t>(c.draws);
@@ -512,7 +545,7 @@ std::vector<Draw> makeDraws(const Campaign& c) {
         }
         case Factor::Kind::CanOnTable: drawCanOnTable(f, base, rng, d); break;
         case Factor::Kind::GoalTurn: drawGoalTurn(f, base, rng, d); break;
-        case Factor::Kind::StartPerturbation: drawStartPerturbation(f, base, rng, d); break;
+        case Factor::Kind::StartPerturbation: drawStartPerturbation(f, base, ranges, rng, d); break;
         case Factor::Kind::EncoderBias: drawEncoderBias(f, rng, d); break;
       }
     }

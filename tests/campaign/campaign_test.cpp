@@ -272,6 +272,20 @@ TEST(Campaign, AStartPerturbationAroundSeveralConfigurationsDrawsOneOfThemEachTi
   // Both drawn (40 fair draws: each at least 10 times, a bound missed with probability below 1e-3).
   EXPECT_GE(drawn[0], 10);
   EXPECT_GE(drawn[1], 10);
+  // Step1's arm_right_1 is 0.035 rad above its lower limit (-pi/4): moved down
+  // by 0.1-0.15 rad it is folded back inside from the limit, and the move
+  // recorded is the one applied.
+  const std::string fold = "base: ../pregrasp.yaml\nseed: 3\ndraws: 10\nfactors:\n"
+                           "  start_perturbation: {around: initial_grasp_pose_step1, joints: [arm_right_1],"
+                           " delta: {uniform: [-0.15, -0.1]}}\n";
+  const Campaign cf = parseCampaign(fold, campaignFile());
+  for (const Draw& d : makeDraws(cf)) {
+    const Scenario s = drawScenario(cf, d);
+    const double q = s.initial_q.at("arm_right_1"), lower = -M_PI / 4;
+    EXPECT_GT(q, lower);
+    EXPECT_LT(q, lower + 0.15 - 0.035 + 1e-9);  // folded: at most the overshoot above the limit
+    EXPECT_NEAR(q, -0.75 + d.values["start.arm_right_1"].get<double>(), 1e-12);
+  }
   // A name listed twice, or not a configuration: the file, key and line.
   for (const char* bad : {"[initial_grasp_pose_step1, initial_grasp_pose_step1]", "[initial_grasp_pose_step3]"}) {
     const std::string y = kHead + "factors:\n  start_perturbation: {around: " + bad +
