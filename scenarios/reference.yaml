@@ -150,6 +150,11 @@ robust:                            # beyond the paper (control/acquisition.hpp);
   acquisition_timeout_s: 15.0      # 0 < T <= 1e5 s: not acquired for this long, the run ends lost
   acquisition_timeout_from_scan: true  # the time-out raised to a whole head scan from the neck's start (at the gaze's
                                    # max_velocity, round scan_pan x scan_tilt) plus 5 s for the hand: 24.9 s from pregrasp's start
+  memory_gate: true                # a memory takes a detection only when within 3 cm / 10 deg of what it holds, or
+                                   # when 3 in a row agree (a pose flipped for one image is not remembered)
+  hand_view: false                 # the hand's best marker turned toward the camera through the hand task's null space
+  hand_view_deg: 45.0              # 0..89 deg: ... when seen beyond this from its normal
+  hand_view_gain: 2.0              # 0..100 1/s
   scan_pan: [-0.9, 0.3]            # head_1 range of the scan (rad), min < max
   scan_tilt: [0.25, 0.7]           # head_2 range of the scan (rad), min < max
 

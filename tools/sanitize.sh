@@ -30,5 +30,7 @@ cd "$B"
 # the independent metrics check, which runs the same CLI runs as the tests
 # above and compares numbers (nothing a sanitizer would add to); and the noisy
 # camera's two 40 s ArUco runs (47 s plain, minutes here), whose code (the
-# image chain, the stop rule) the other tests run under the sanitizers.
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.NoisyCameraStopsConvergedWithTheMovingMean' "$@"
+# image chain, the stop rule) the other tests run under the sanitizers; and the
+# hand view's two 25 s ArUco runs through the realistic camera, whose code (the
+# view's descent, the memory gate) the control unit tests run here.
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal)' "$@"

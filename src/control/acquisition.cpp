@@ -15,6 +15,33 @@ RobustParams paperBehaviour() {
   return p;
 }
 
+namespace {
+bool agree(const Pose& a, const Pose& b) {
+  return (a.translation() - b.translation()).norm() <= MarkerMemory::kAgreeM &&
+         rotationAngle(a.linear().transpose() * b.linear()) <= MarkerMemory::kAgreeRad;
+}
+}  // namespace
+
+bool MarkerMemory::offer(const Pose& x, bool gate) {
+  if (!gate || !value_ || agree(*value_, x)) {
+    value_ = x;
+    candidate_.reset();
+    candidate_count_ = 0;
+    return true;
+  }
+  if (candidate_ && agree(*candidate_, x)) {
+    ++candidate_count_;
+  } else {
+    candidate_count_ = 1;
+  }
+  candidate_ = x;
+  if (candidate_count_ < kConfirmDetections) return false;
+  value_ = x;
+  candidate_.reset();
+  candidate_count_ = 0;
+  return true;
+}
+
 double RobustParams::guardMargin(const std::string& joint, bool neck) const {
   const double configured = neck ? neck_limit_margin : limit_guard.margin;
   const auto b = bias_bound.find(joint);

@@ -9,7 +9,8 @@ MatX handTaskJacobian(const PbvsError& err, const KinematicModel& model, const J
   return err.L * model.markerFromHandTwist() * model.handJacobian(joints);
 }
 
-HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model, const HandTaskParams& p) {
+HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model, const HandTaskParams& p,
+                               const VecX& descent) {
   HandCommand out;
   const int n = p.joints.size();
   const PbvsError err = pbvsError(mstarMm);
@@ -35,6 +36,7 @@ HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model,
     out.qdot_secondary = jla.qdot2;
     out.jla_activation = jla.activation;
   }
+  if (descent.size() == n) out.qdot_secondary -= descent - Jp * (out.J * descent);
   const ScaledVelocity s = scaleToBounds(out.qdot_primary + out.qdot_secondary, VecX::Constant(n, p.max_velocity));
   out.qdot = s.qdot;
   out.scale = s.factor;

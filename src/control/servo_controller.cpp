@@ -6,6 +6,7 @@
 
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/hand_task.hpp"
+#include "reemvs/control/hand_view.hpp"
 
 namespace reemvs {
 
@@ -52,14 +53,14 @@ MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
     cMo = ob.cMx.cMx();
     return ob.status;
   }
-  if (ob.detected) {
-    // The can is static: its pose in the world, through the camera pose at the image's readings.
-    wMo_remembered_ = cameraPoseAt(ob.stamp) * ob.cMx.cMx();
+  // The can is static: its pose in the world, through the camera pose at the
+  // image's readings; a detection the memory does not take is not acted on.
+  if (ob.detected && object_memory_.offer(cameraPoseAt(ob.stamp) * ob.cMx.cMx(), p_.robust.memory_gate)) {
     cMo = ob.cMx.cMx();
     return MarkerStatus::Fresh;
   }
-  if (!wMo_remembered_) return MarkerStatus::Lost;
-  cMo = belief_.cameraPose().inverse() * *wMo_remembered_;
+  if (!object_memory_.value()) return MarkerStatus::Lost;
+  cMo = belief_.cameraPose().inverse() * *object_memory_.value();
   return MarkerStatus::Remembered;
 }
 
@@ -80,12 +81,13 @@ MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
   if (ob.detected) {
     // The calibration error, measured: the hand seen, in the frame where the model put it at the image's readings.
     const Pose wMc = cameraPoseAt(ob.stamp);
-    hand_offset_ = past_.handMarkerPose().inverse() * wMc * ob.cMx.cMx();
-    cMm = ob.cMx.cMx();
-    return MarkerStatus::Fresh;
+    if (hand_offset_.offer(past_.handMarkerPose().inverse() * wMc * ob.cMx.cMx(), p_.robust.memory_gate)) {
+      cMm = ob.cMx.cMx();
+      return MarkerStatus::Fresh;
+    }
   }
-  if (!hand_offset_) return MarkerStatus::Lost;
-  cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose() * *hand_offset_;
+  if (!hand_offset_.value()) return MarkerStatus::Lost;
+  cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose() * *hand_offset_.value();
   return MarkerStatus::Remembered;
 }
 
@@ -130,7 +132,18 @@ ControlOutput ServoController::step(const ControlInput& in) {
   if (p_.hand.enabled && servo_ok) {
     const Pose mstarMm = kinematic ? Pose(wMmstar_believed_.inverse() * belief_.handMarkerPose())
                                    : relativeToGoal(p_.oMmstar, cMo, cMm);
-    const HandCommand hc = computeHandCommand(mstarMm, belief_, hp);
+    VecX descent;
+    // The view kept while both markers are seen (a face beyond the set's gate
+    // is not: the face then turns back toward the camera before it is lost);
+    // on remembered poses it would drive the torso on an estimate that no
+    // image corrects, and push the neck against its limits (hard.yaml draw 11).
+    if (p_.robust.hand_view && !kinematic && d_.hand_source == MarkerStatus::Fresh &&
+        d_.object_source == MarkerStatus::Fresh) {
+      const double theta0 = p_.robust.hand_view_deg * M_PI / 180;
+      const HandView v = handViewGradient(cMm, p_.hand_faces, belief_, hp.joints, theta0);
+      descent = p_.robust.hand_view_gain * (v.gradient + markerViewGradient(cMo, belief_, hp.joints, theta0));
+    }
+    const HandCommand hc = computeHandCommand(mstarMm, belief_, hp, descent);
     if (!hc.finite) {
       out.qdot.setZero();
       out.fault = "non-finite hand command; robot stopped";

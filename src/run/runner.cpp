@@ -117,6 +117,8 @@ ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
 ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed, const mjModel& m) {
   ControlParams p;
   p.hand_marker_frame = handMarkerSpec(m).site;
+  p.hand_faces.clear();
+  for (const HandMarker& h : handMarkers(m, s.perception.hand_markers).members) p.hand_faces.push_back(h.mMx);
   p.hand = s.hand;
   p.gaze = s.gaze;
   p.oMmstar = s.goal();

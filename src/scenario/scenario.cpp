@@ -179,6 +179,10 @@ void visitRobust(A& r, RobustParams& rp) {
   r.boolean("acquisition_reach", rp.acquisition_reach);
   r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
   r.boolean("acquisition_timeout_from_scan", rp.acquisition_timeout_from_scan);
+  r.boolean("memory_gate", rp.memory_gate);
+  r.boolean("hand_view", rp.hand_view);
+  r.number("hand_view_deg", rp.hand_view_deg, between(0, 89, "0..89 deg"));
+  r.number("hand_view_gain", rp.hand_view_gain, between(0, 100, "0..100 1/s"));
   const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
   r.vector("scan_pan", rp.scan_pan, head);
   r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");

@@ -23,6 +23,7 @@
 //    acquisition_reach, until the hand is first seen, the hand task servoes the
 //    model's hand toward the goal (which brings it into view).
 #include <map>
+#include <optional>
 #include <string>
 
 #include "reemvs/core/pose.hpp"
@@ -60,6 +61,24 @@ struct RobustParams {
   // from the 2013 poses (head_1 -0.3/-0.4, head_2 0.47).
   Vec2 scan_pan{-0.9, 0.3};
   Vec2 scan_tilt{0.25, 0.7};
+  // The hand's markers kept facing the camera through the hand task's
+  // redundancy (hand_view.hpp): when the best face is seen beyond
+  // hand_view_deg from its normal, the torso and arm move in the hand task's
+  // null space at hand_view_gain (1/s) to bring it back.  Off by default: it
+  // changes the configuration every run converges to.  hand_view_deg: below
+  // the set's 60 deg gate with room for the approach (faces at 45-55 deg keep
+  // the rig's accuracy, aruco_perception.hpp).  The gain: the null space keeps
+  // about a tenth of the gradient (tests/control/hand_view_test.cpp), so it is
+  // high; on hard.yaml's draws 13 and 27 gain 2 converged on detections (1.7
+  // and 4.0 mm from the goal in truth) where without it the hand was
+  // remembered, and gain 8 took 53 s instead of 28 s on draw 27.
+  // A memory (object_memory, hand_memory) takes a detection only when it
+  // agrees with what it holds (MarkerMemory); one that does not is taken once
+  // kConfirmDetections in a row agree with each other.
+  bool memory_gate = true;
+  bool hand_view = false;
+  double hand_view_deg = 45.0;
+  double hand_view_gain = 2.0;
   // The encoder calibration tolerance the robot is told (encoders.bias_bound_rad
   // and bias_bound_by_joint_rad; rad, by joint name, absent = none stated): a
   // specification, like the nominal model, not the true bias.
@@ -70,6 +89,32 @@ struct RobustParams {
   // kGuardOvershootRad where a bound is stated.  With a bias |b| <= bound the
   // true joint then stays at least (margin - |b| - overshoot) >= 0 inside.
   double guardMargin(const std::string& joint, bool neck) const;
+};
+
+// A remembered pose (the object in the believed world frame, or the hand's
+// offset from the model) updated from detections that can be trusted: one
+// that disagrees with the memory by more than kAgreeM or kAgreeRad (a pose
+// flipped by the planar ambiguity for one image, a marker half covered by the
+// hand as it enters it: hard.yaml draw 23 kept a lid pose 61 deg off from one
+// image and converged 89 mm from the goal in truth) is not taken; the memory
+// stands in for it, until kConfirmDetections consecutive detections agree
+// with each other (the marker did move, or the memory was the wrong one).
+class MarkerMemory {
+ public:
+  // 3 cm and 10 deg: far above what the believed camera pose drifts between
+  // two images (a few mm at the 0.2 rad/s bound), far below a flip (30-90 deg).
+  static constexpr double kAgreeM = 0.03;
+  static constexpr double kAgreeRad = 10.0 * M_PI / 180.0;
+  static constexpr int kConfirmDetections = 3;  // 0.12 s at 25 Hz
+
+  // A detection's pose; true when the memory took it.  With gate false every
+  // detection is taken (the memory is the last detection).
+  bool offer(const Pose& x, bool gate);
+  const std::optional<Pose>& value() const { return value_; }
+
+ private:
+  std::optional<Pose> value_, candidate_;
+  int candidate_count_ = 0;
 };
 
 // The paper's behaviour: every switch off.

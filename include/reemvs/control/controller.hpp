@@ -115,6 +115,9 @@ struct ControlParams {
   std::string hand_frame = "arm_right_tool";
   std::string hand_marker_frame = "hand_marker";
   RobustParams robust{};             // beyond the paper; paperBehaviour() for the 2013 controller
+  // Each hand marker's pose in {m}, as the nominal model places them (the
+  // set's members, the plate first; the paper's plate alone: identity).
+  std::vector<Pose> hand_faces{Pose::Identity()};
 };
 
 class Controller {

@@ -35,6 +35,10 @@ struct HandCommand {
 // J_h of eq. 7 at the model's current configuration.
 MatX handTaskJacobian(const PbvsError& err, const KinematicModel& model, const JointSet& joints);
 
-HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model, const HandTaskParams& params);
+// `descent`, when given (one per joint of params.joints): a secondary
+// task's gradient, scaled by its gain; -(I - J^+ J) descent is added to the
+// secondary command, in the hand task's exact null space (hand_view.hpp).
+HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model, const HandTaskParams& params,
+                               const VecX& descent = VecX());
 
 }  // namespace reemvs

@@ -69,8 +69,8 @@ class ServoController : public Controller {
   KinematicModel past_;  // the belief at an earlier image's readings (object memory)
   bool kinematic_goal_set_ = false;
   Pose wMmstar_believed_ = Pose::Identity();  // open loop: the goal, fixed at the first look at the object
-  std::optional<Pose> wMo_remembered_;  // the object, at its last detection, in the (believed) world frame
-  std::optional<Pose> hand_offset_;     // the hand last seen, in the frame where the model put it then
+  MarkerMemory object_memory_;  // the object, at its last detection taken, in the (believed) world frame
+  MarkerMemory hand_offset_;    // the hand last seen, in the frame where the model put it then
   double past_t_ = -1;                  // s: the time past_ was last set to (-1: never)
   Pose past_wMc_ = Pose::Identity();    // the believed camera pose then
   std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
