@@ -22,7 +22,19 @@ namespace {
 
 // Which controller behaviour a scenario runs: the robust default, the
 // paper's (every robust switch off), or the switches that differ.
+std::string switchesNamed(const Scenario& s);
+
+// ... and, named only where they differ from their defaults, the harder-world
+// switches (the memory gate, the hand view).
 std::string behaviour(const Scenario& s) {
+  const RobustParams d{};
+  std::string out = switchesNamed(s);
+  if (s.robust.memory_gate != d.memory_gate) out += std::string("; memory gate ") + (s.robust.memory_gate ? "on" : "off");
+  if (s.robust.hand_view != d.hand_view) out += std::string("; hand view ") + (s.robust.hand_view ? "on" : "off");
+  return out;
+}
+
+std::string switchesNamed(const Scenario& s) {
   const RobustParams d{}, paper = paperBehaviour(), &r = s.robust;
   const auto switches = [](const RobustParams& p) {
     return std::vector<bool>{p.limit_guard.enabled, p.object_memory, p.hand_memory, p.acquisition,

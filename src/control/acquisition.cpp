@@ -12,6 +12,9 @@ RobustParams paperBehaviour() {
   p.hand_memory = false;
   p.acquisition = false;
   p.acquisition_reach = false;
+  p.acquisition_timeout_from_scan = false;
+  p.memory_gate = false;
+  p.hand_view = false;
   return p;
 }
 
@@ -80,9 +83,11 @@ double HeadScan::coverageTime(const Vec2& head, double vmax) const {
   scan.reset();
   Vec2 q = head;
   double t = 0;
-  // Bounded: the longest path round the box, at a tenth of the bound, with the slow approach to each corner.
+  // Bounded, for a box the law could not go round (it cannot happen with
+  // min < max, which the schema requires): ten times the path at the bound,
+  // and kCoverageSlackS for the slow approach to the corners.
   const double longest = 2 * ((pan_[1] - pan_[0]) + (tilt_[1] - tilt_[0])) + (q - corner(0)).cwiseAbs().sum();
-  const double t_max = 10 * longest / vmax + 60;
+  const double t_max = 10 * longest / vmax + kCoverageSlackS;
   for (int corners = 0; corners < 5 && t < t_max; t += kCoverageStepS) {
     const int before = scan.next_;
     q += scan.velocity(q, vmax) * kCoverageStepS;

@@ -1,5 +1,8 @@
 #include "reemvs/control/hand_task.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/control/velocity_scaling.hpp"
 
@@ -36,6 +39,9 @@ HandCommand computeHandCommand(const Pose& mstarMm, const KinematicModel& model,
     out.qdot_secondary = jla.qdot2;
     out.jla_activation = jla.activation;
   }
+  if (descent.size() != 0 && descent.size() != n)
+    throw std::invalid_argument("computeHandCommand: descent has " + std::to_string(descent.size()) +
+                                " entries for " + std::to_string(n) + " joints");
   if (descent.size() == n) out.qdot_secondary -= descent - Jp * (out.J * descent);
   const ScaledVelocity s = scaleToBounds(out.qdot_primary + out.qdot_secondary, VecX::Constant(n, p.max_velocity));
   out.qdot = s.qdot;

@@ -6,6 +6,22 @@
 namespace reemvs {
 
 namespace {
+// A marker at cMx: its normal n, the unit vector d to the camera, their
+// distance r and the incidence; false when it sits at the camera's centre.
+constexpr double kAtTheCameraM = 1e-6;  // closer than a micrometre: no line of sight to speak of
+struct Sight {
+  Vec3 n, d;
+  double r, theta;
+};
+bool sightOf(const Pose& cMx, Sight& s) {
+  s.r = cMx.translation().norm();
+  if (!(s.r > kAtTheCameraM)) return false;
+  s.d = -cMx.translation() / s.r;
+  s.n = cMx.linear().col(2);
+  s.theta = std::acos(std::clamp(s.n.dot(s.d), -1.0, 1.0));
+  return true;
+}
+
 // grad of 1/2 max(0, theta - theta0)^2 for one marker (normal n, unit vector
 // d to the camera, distance r, all in {c}); zero below the threshold, and for
 // a marker that does not face the camera (theta >= 90 deg: its gradient would
@@ -25,30 +41,22 @@ HandView handViewGradient(const Pose& cMm, const std::vector<Pose>& faces, const
   HandView out;
   out.gradient = VecX::Zero(joints.size());
   out.incidence_rad = M_PI;
-  Vec3 n = Vec3::Zero(), d = Vec3::Zero();
-  double r = 0;
+  Sight best{};
   for (size_t k = 0; k < faces.size(); ++k) {
-    const Pose cMx = cMm * faces[k];
-    const double dist = cMx.translation().norm();
-    if (!(dist > 1e-6)) continue;
-    const Vec3 to_camera = -cMx.translation() / dist;
-    const Vec3 normal = cMx.linear().col(2);
-    const double theta = std::acos(std::clamp(normal.dot(to_camera), -1.0, 1.0));
-    if (theta < out.incidence_rad) {
-      out.incidence_rad = theta, out.face = static_cast<int>(k);
-      n = normal, d = to_camera, r = dist;
+    Sight s{};
+    if (sightOf(cMm * faces[k], s) && s.theta < out.incidence_rad) {
+      out.incidence_rad = s.theta, out.face = static_cast<int>(k);
+      best = s;
     }
   }
-  if (out.face >= 0) out.gradient = incidenceDescent(out.incidence_rad, n, d, r, model, joints, threshold_rad);
+  if (out.face >= 0) out.gradient = incidenceDescent(best.theta, best.n, best.d, best.r, model, joints, threshold_rad);
   return out;
 }
 
 VecX markerViewGradient(const Pose& cMx, const KinematicModel& model, const JointSet& joints, double threshold_rad) {
-  const double r = cMx.translation().norm();
-  if (!(r > 1e-6)) return VecX::Zero(joints.size());
-  const Vec3 d = -cMx.translation() / r, n = cMx.linear().col(2);
-  const double theta = std::acos(std::clamp(n.dot(d), -1.0, 1.0));
-  return incidenceDescent(theta, n, d, r, model, joints, threshold_rad);
+  Sight s{};
+  if (!sightOf(cMx, s)) return VecX::Zero(joints.size());
+  return incidenceDescent(s.theta, s.n, s.d, s.r, model, joints, threshold_rad);
 }
 
 }  // namespace reemvs

@@ -440,6 +440,17 @@ TEST(Regression, AcquisitionScansItsWholeBoxBeforeGivingUp) {
   EXPECT_GT(x.r.sim_time_s, scan_s + kHandAfterScanS);
   EXPECT_LT(x.r.sim_time_s, scan_s + kHandAfterScanS + kTimeOutSlackFrames / x.s.camera.rate_hz);
   EXPECT_NE(x.r.message.find("a whole head scan"), std::string::npos) << x.r.message;
+  // Independently of coverageTime: the true head went to each of the box's
+  // four corners before the run gave up (the motor loop lags the command; a
+  // corner counts within the scan's own kReached of it, in truth).
+  constexpr double kCornerReachedRad = 2 * HeadScan::kReached;
+  const Vec2 pan = x.s.robust.scan_pan, tilt = x.s.robust.scan_tilt;
+  for (const Vec2& c : {Vec2(pan[0], tilt[1]), Vec2(pan[1], tilt[1]), Vec2(pan[1], tilt[0]), Vec2(pan[0], tilt[0])}) {
+    double nearest = 1e9;
+    for (const TraceRow& row : x.r.trace)
+      nearest = std::min(nearest, (Vec2(row.q_true[neck[0]], row.q_true[neck[1]]) - c).norm());
+    EXPECT_LT(nearest, kCornerReachedRad) << "corner (" << c.x() << ", " << c.y() << ") not reached";
+  }
 }
 
 TEST(Regression, LimitGuardStopsTheNeckShortOfItsLimit) {

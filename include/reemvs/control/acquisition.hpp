@@ -54,7 +54,11 @@ struct RobustParams {
   double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
   // ... raised, when set, to the time the head scan takes to cover its box
   // once from the start (HeadScan::coverageTime) plus kHandAfterScanS: a run
-  // does not give up before the scan has looked everywhere it would.
+  // does not give up before the scan has looked everywhere it would.  It is
+  // computed once, from the neck's start: a later search (a marker lost with
+  // its memory off) that starts elsewhere may need up to a leg more (6 s with
+  // the default box), and a controller of your own is given the same time.
+  // (The trace's head readings show where the scan went.)
   bool acquisition_timeout_from_scan = true;
   // The head scan's box (rad): head_1 (pan) and head_2 (tilt, + looks down).
   // The default covers the counter in front of and to the right of REEM
@@ -69,9 +73,12 @@ struct RobustParams {
   // the set's 60 deg gate with room for the approach (faces at 45-55 deg keep
   // the rig's accuracy, aruco_perception.hpp).  The gain: the null space keeps
   // about a tenth of the gradient (tests/control/hand_view_test.cpp), so it is
-  // high; on hard.yaml's draws 13 and 27 gain 2 converged on detections (1.7
-  // and 4.0 mm from the goal in truth) where without it the hand was
-  // remembered, and gain 8 took 53 s instead of 28 s on draw 27.
+  // high; on hard.yaml's draw 13 (scenarios/hand_view.yaml) gain 2 converges
+  // on detections (1.7 mm from the goal in truth) where without it the hand is
+  // remembered, and gain 8 took 53 s instead of 28 s on draw 27 (an earlier
+  // variant; docs/measurements.md).  The descent shares the velocity bound
+  // with the hand's command (scaleToBounds scales them together), so a large
+  // gain slows the hand task too.
   // A memory (object_memory, hand_memory) takes a detection only when it
   // agrees with what it holds (MarkerMemory); one that does not is taken once
   // kConfirmDetections in a row agree with each other.
@@ -99,6 +106,11 @@ struct RobustParams {
 // image and converged 89 mm from the goal in truth) is not taken; the memory
 // stands in for it, until kConfirmDetections consecutive detections agree
 // with each other (the marker did move, or the memory was the wrong one).
+// After an occlusion under torso bias the first detections may be refused
+// too (the lid's memory measured 24-34 mm off on hard.yaml): they are taken
+// at the third, 0.12 s later.  Nothing ages a memory: a marker whose
+// detections scatter beyond kAgreeM from image to image is held at the last
+// one taken until three agree.
 class MarkerMemory {
  public:
   // 3 cm and 10 deg: far above what the believed camera pose drifts between
@@ -143,7 +155,7 @@ class HeadScan {
   // position `head` (rad), at most vmax per joint; moves on to the next
   // corner when within kReached of it.
   Vec2 velocity(const Vec2& head, double vmax);
-  void reset() { started_ = false; }
+  void reset() { started_ = false, next_ = 0; }
 
   static constexpr double kReached = 0.02;  // rad: a corner counts as reached (a tenth of the 0.2 rad/s bound x 1 s)
 
@@ -152,7 +164,11 @@ class HeadScan {
   // its own law (velocity()) integrated at kCoverageStepS.  The scan itself is
   // not advanced.
   double coverageTime(const Vec2& head, double vmax) const;
-  static constexpr double kCoverageStepS = 0.002;  // s: the control period of 500 Hz
+  // s: 2 ms, twice the default physics step; a corner counts within kReached
+  // (0.02 rad, 0.1 s of travel at the 0.2 rad/s bound), far above a step's
+  // 0.4 mrad.
+  static constexpr double kCoverageStepS = 0.002;
+  static constexpr double kCoverageSlackS = 60.0;  // s: the bound's room for the corners' approach (4 x 0.8 s at most)
 
  private:
   Vec2 corner(int k) const;

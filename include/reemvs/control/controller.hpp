@@ -93,8 +93,9 @@ struct ControlOutput {
   // for its hold time.
   bool hand_active = false;
   Vec6 e = Vec6::Zero();
-  // The controller is looking for a marker: for longer than the scenario's
-  // robust.acquisition_timeout_s, the run ends lost.
+  // The controller is looking for a marker: for longer than the run's
+  // acquisition time-out (robust.acquisition_timeout_s, raised to a whole head
+  // scan with acquisition_timeout_from_scan), the run ends lost.
   bool acquiring = false;
   TraceColumns columns;  // for the record
 };

@@ -33,7 +33,7 @@ namespace reemvs {
 // observation types or ControllerPluginInfo change: a plugin built with
 // another value is refused.  Between releases the version check (kVersion)
 // refuses any other build.
-inline constexpr int kControllerPluginAbi = 2;
+inline constexpr int kControllerPluginAbi = 3;  // 3: ControlParams::hand_faces, RobustParams' harder-world switches
 
 // What a plugin's entry point returns.
 struct ControllerPluginInfo {

@@ -10,8 +10,8 @@
 //
 // Cost h(q) = 1/2 max(0, theta(q) - theta0)^2, theta the smallest incidence
 // (the angle between a face's normal and its line of sight to the camera) over
-// the hand's faces, at the hand pose estimated (seen or remembered) and the
-// camera of the kinematic model.  Within the hand task's null space the hand
+// the hand's faces, at the hand pose detected (the controller applies it only
+// while both markers are seen) and the camera of the kinematic model.  Within the hand task's null space the hand
 // and its faces do not move, so theta changes only with the camera's position
 // c:  d cos(theta) = n^T (I - d d^T) dc / r  (n the face's normal, d the unit
 // vector from the face to the camera, r their distance; the camera's rotation
@@ -19,7 +19,8 @@
 //     grad theta = -(1 / (r sin theta)) J_v^T (I - d d^T) n,
 // J_v the camera origin's linear-velocity Jacobian in {c}.  The hand task
 // adds -gain (I - J^+ J) grad h to its command (hand_task.hpp): the classical
-// projector's exact null space, so the hand's error decays as without it.
+// projector's exact null space, so the hand's error decays as without it, as
+// long as velocity scaling (which scales both together) does not act.
 #include <vector>
 
 #include "reemvs/core/joints.hpp"
@@ -31,7 +32,7 @@ namespace reemvs {
 struct HandView {
   VecX gradient;             // grad h over the joints (zero when theta <= theta0)
   double incidence_rad = 0;  // theta: the best face's incidence
-  int face = -1;             // which face (index into the faces given); -1: none faces the camera
+  int face = -1;             // which face (index into the faces given) has the smallest incidence; -1: none given
 };
 
 // cMm: the hand marker {m} in the camera's optical frame; faces: each hand
