@@ -20,20 +20,8 @@ namespace reemvs {
 
 namespace {
 
-// Which controller behaviour a scenario runs: the robust default, the
-// paper's (every robust switch off), or the switches that differ.
-std::string switchesNamed(const Scenario& s);
-
-// ... and, named only where they differ from their defaults, the harder-world
-// switches (the memory gate, the hand view).
-std::string behaviour(const Scenario& s) {
-  const RobustParams d{};
-  std::string out = switchesNamed(s);
-  if (s.robust.memory_gate != d.memory_gate) out += std::string("; memory gate ") + (s.robust.memory_gate ? "on" : "off");
-  if (s.robust.hand_view != d.hand_view) out += std::string("; hand view ") + (s.robust.hand_view ? "on" : "off");
-  return out;
-}
-
+// The robust switches a scenario runs, in words: the defaults, the paper's
+// (every robust switch off), or the switches that differ.
 std::string switchesNamed(const Scenario& s) {
   const RobustParams d{}, paper = paperBehaviour(), &r = s.robust;
   const auto switches = [](const RobustParams& p) {
@@ -50,6 +38,17 @@ std::string switchesNamed(const Scenario& s) {
     if (i == 4 && !on[3]) break;  // the reach is acquisition's: not named when acquisition is off
     out += std::string(i ? ", " : " ") + names[i] + (on[i] ? " on" : " off");
   }
+  return out;
+}
+
+// Which controller behaviour a scenario runs: those switches and, named only
+// where they differ from their defaults, the harder-world ones (the memory
+// gate, the hand view).
+std::string behaviour(const Scenario& s) {
+  const RobustParams d{};
+  std::string out = switchesNamed(s);
+  if (s.robust.memory_gate != d.memory_gate) out += std::string("; memory gate ") + (s.robust.memory_gate ? "on" : "off");
+  if (s.robust.hand_view != d.hand_view) out += std::string("; hand view ") + (s.robust.hand_view ? "on" : "off");
   return out;
 }
 

@@ -26,19 +26,12 @@ bool agree(const Pose& a, const Pose& b) {
 }  // namespace
 
 bool MarkerMemory::offer(const Pose& x, bool gate) {
-  if (!gate || !value_ || agree(*value_, x)) {
-    value_ = x;
-    candidate_.reset();
-    candidate_count_ = 0;
-    return true;
+  if (gate && value_ && !agree(*value_, x)) {
+    // Disagrees with the memory: one more of a run of agreeing candidates, or the first of a new run.
+    candidate_count_ = candidate_ && agree(*candidate_, x) ? candidate_count_ + 1 : 1;
+    candidate_ = x;
+    if (candidate_count_ < kConfirmDetections) return false;
   }
-  if (candidate_ && agree(*candidate_, x)) {
-    ++candidate_count_;
-  } else {
-    candidate_count_ = 1;
-  }
-  candidate_ = x;
-  if (candidate_count_ < kConfirmDetections) return false;
   value_ = x;
   candidate_.reset();
   candidate_count_ = 0;
