@@ -27,6 +27,13 @@
     <!-- ArUco id 26, DICT_ARUCO_ORIGINAL, made by reemvs_make_markers. -->
     <texture name="aruco_26" type="2d" file="aruco_26.png"/>
     <material name="aruco_26" texture="aruco_26" specular="0" shininess="0" reflectance="0"/>
+    <!-- Markers of other ids for the distractors (scenario key distractors[].marker_id). -->
+    <texture name="aruco_100" type="2d" file="aruco_100.png"/>
+    <material name="aruco_100" texture="aruco_100" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_213" type="2d" file="aruco_213.png"/>
+    <material name="aruco_213" texture="aruco_213" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_444" type="2d" file="aruco_444.png"/>
+    <material name="aruco_444" texture="aruco_444" specular="0" shininess="0" reflectance="0"/>
   </asset>
 
   <worldbody>
@@ -55,6 +62,36 @@
       <site name="object_marker" pos="0 0 0.002" size="0.005" group="4"/>
       <geom name="object_marker_plate" type="box" size="0.0514286 0.0514286 0.001" pos="0 0 0.001"
             material="aruco_26" rgba="1 1 1 1" contype="0" conaffinity="0"/>
+    </body>
+
+    <!-- Distractor slots (scenario key distractors; run/runner.cpp trueWorldModel): mocap
+         bodies whose frame is the centre of the distractor's base, parked far below the
+         floor (beyond the far plane) and hidden in group 3 until a scenario uses them.
+         The run sets each used slot's shape, size, colour and marker plate.  Seen, never
+         touched: no contacts. -->
+    <body name="distractor_1" mocap="true" pos="0 0 -1000">
+      <geom name="distractor_1_shape" type="box" size="0.04 0.04 0.04" pos="0 0 0.04" rgba="0.5 0.5 0.5 1"
+            group="3" contype="0" conaffinity="0"/>
+      <geom name="distractor_1_plate" type="box" size="0.03 0.03 0.001" pos="0 0 0.081" material="aruco_100"
+            rgba="1 1 1 1" group="3" contype="0" conaffinity="0"/>
+    </body>
+    <body name="distractor_2" mocap="true" pos="0 0 -1000">
+      <geom name="distractor_2_shape" type="box" size="0.04 0.04 0.04" pos="0 0 0.04" rgba="0.5 0.5 0.5 1"
+            group="3" contype="0" conaffinity="0"/>
+      <geom name="distractor_2_plate" type="box" size="0.03 0.03 0.001" pos="0 0 0.081" material="aruco_100"
+            rgba="1 1 1 1" group="3" contype="0" conaffinity="0"/>
+    </body>
+    <body name="distractor_3" mocap="true" pos="0 0 -1000">
+      <geom name="distractor_3_shape" type="box" size="0.04 0.04 0.04" pos="0 0 0.04" rgba="0.5 0.5 0.5 1"
+            group="3" contype="0" conaffinity="0"/>
+      <geom name="distractor_3_plate" type="box" size="0.03 0.03 0.001" pos="0 0 0.081" material="aruco_100"
+            rgba="1 1 1 1" group="3" contype="0" conaffinity="0"/>
+    </body>
+    <body name="distractor_4" mocap="true" pos="0 0 -1000">
+      <geom name="distractor_4_shape" type="box" size="0.04 0.04 0.04" pos="0 0 0.04" rgba="0.5 0.5 0.5 1"
+            group="3" contype="0" conaffinity="0"/>
+      <geom name="distractor_4_plate" type="box" size="0.03 0.03 0.001" pos="0 0 0.081" material="aruco_100"
+            rgba="1 1 1 1" group="3" contype="0" conaffinity="0"/>
     </body>
 
     <!-- Third-person view for videos: front-left of the robot, looking at robot, table and can. -->

@@ -70,6 +70,27 @@ lighting:                          # the scene's lights against the MJCF's (rend
   scale: 1.0                       # 0..10: every light's diffuse and specular term
   colour: [1, 1, 1]                # 0..10 per channel (r, g, b)
   ambient_scale: 1.0               # 0..10: the ambient term
+  turn_deg: 0                      # |turn| <= 360 deg: every light turned about the vertical through the object
+  count: 100                       # 0..100: how many of the model's lights are on, in its order (100: all)
+
+appearance:                        # the scene's colours: each multiplies the model's material colour (clamped to 1)
+  table_colour: [1, 1, 1]          # 0..10 per channel: material wood
+  object_colour: [1, 1, 1]         # 0..10 per channel: material can (the can's body)
+  floor_colour: [1, 1, 1]          # 0..10 per channel: materials floor_light and floor_dark
+
+# Objects on the table that the camera sees (and that can hide a marker or
+# show one of another id), never touched; each takes one of the model's
+# slots (scene_pregrasp.xml: 4).  Every key of an entry is optional:
+#   - shape: box                   # box | cylinder
+#     size_m: [0.08, 0.08, 0.15]   # 0.005..1 m: a box's sides x, y, z; a cylinder's [diameter, diameter, height]
+#     position: [0.45, -0.3, 0.85] # |x| <= 10 m: the centre of its base in the world (the table's top: z 0.85)
+#     yaw_deg: 0                   # about the vertical
+#     colour: [0.25, 0.4, 0.75]    # 0..1 per channel
+#     marker_id: -1                # an ArUco id on its top face (the model's material aruco_<id>:
+#                                  # 100, 213, 444); -1: none; not the scene's own 26, 582, 300, 700
+#     from_s: 0                    # on the table over [from_s, until_s) of the run, parked away otherwise
+#     until_s: 1e5
+distractors: []
 
 perception:
   mode: aruco                      # aruco (rendered images) | ideal (ground truth + noise)

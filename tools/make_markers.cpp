@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   std::vector<int> ids = {reemvs::kHandMarkerId, reemvs::kObjectMarkerId};
   ids.insert(ids.end(), std::begin(reemvs::kHandSetMarkerIds), std::end(reemvs::kHandSetMarkerIds));
+  ids.insert(ids.end(), std::begin(reemvs::kDistractorMarkerIds), std::end(reemvs::kDistractorMarkerIds));
   for (int id : ids) {
     const auto path = dir / reemvs::markerTextureFile(id);
     if (!cv::imwrite(path.string(), reemvs::makeMarkerTexture(id))) {

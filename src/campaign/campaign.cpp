@@ -241,6 +241,29 @@ Factor readFactor(const std::string& name, const Node& n) {
                                                                      : 0.0;
     if (worst > kMaxEncoderBias)
       n.fail("biases beyond " + numberText(kMaxEncoderBias) + " rad (the scenario's bound)");
+  } else if (name == "distractors") {
+    f.kind = Factor::Kind::Distractors;
+    for (const auto& [k, v] : n.entries({"count", "x", "y", "yaw_deg", "width_m", "depth_m", "height_m", "shapes",
+                                         "marker_ids", "marker_share"})) {
+      if (k == "shapes") {
+        f.shapes.clear();
+        for (const Node& x : v.list(1)) {
+          const std::string shape = x.text();
+          if (!enumFromName<DistractorShape>(shape)) x.fail("unknown shape '" + shape + "' (expected box or cylinder)");
+          f.shapes.push_back(shape);
+        }
+      } else if (k == "marker_ids") {
+        for (const Node& x : v.list(1)) f.marker_ids.push_back(static_cast<int>(x.integer(0, 1023)));
+      } else if (v.yaml().IsScalar()) {  // a constant
+        Distribution c;
+        c.kind = Distribution::Kind::Uniform, c.a = c.b = v.number();
+        f.parts[k] = c;
+      } else {
+        f.parts[k] = readNumeric(v);
+      }
+    }
+    if (!f.parts.count("count")) n.fail("expected count (how many distractors a draw puts on the table)");
+    if (f.parts.count("marker_share") && f.marker_ids.empty()) n.fail("marker_share needs marker_ids to draw from");
   } else {
     if (!isScenarioLeaf(name))
       throw InputError("", "factors." + name, f.line, "not a scenario key (the key paths of scenarios/reference.yaml)");
@@ -506,6 +529,70 @@ void drawEncoderBias(const Factor& f, Rng& rng, Draw& d) {
   d.overrides.push_back("encoders.bias=" + flowMap(set));
 }
 
+// The base's table top and the can, for placing distractors: a footprint
+// (bounding circle) on the table, clear of the can and of each other.
+constexpr double kTableTopZ = 0.85;          // m, models/scene_pregrasp.xml's counter
+constexpr double kCanRadiusM = 0.0375;       // m, the can's body (scene_pregrasp.xml)
+constexpr double kClearanceM = 0.01;         // m, the least gap between footprints
+constexpr int kPlacementTries = 100;         // draws of a position before a distractor is left out
+
+// Draw defaults: a distractor the size of kitchen clutter on the counter of
+// scene_pregrasp.xml, in front of the robot.
+Distribution uniformOf(double a, double b) {
+  Distribution d;
+  d.kind = Distribution::Kind::Uniform, d.a = a, d.b = b;
+  return d;
+}
+
+void drawDistractors(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
+  const auto part = [&](const char* name, double lo, double hi) {
+    const auto it = f.parts.find(name);
+    return sampleNumber(it == f.parts.end() ? uniformOf(lo, hi) : it->second, rng);
+  };
+  // The can where this draw put it (can_on_table, drawn before in the file's order), else the base's.
+  Vec3 can = base.object_position;
+  for (const std::string& o : d.overrides)
+    if (o.rfind("object.position=", 0) == 0) {
+      const YAML::Node p = YAML::Load(o.substr(16));
+      can = Vec3(p[0].as<double>(), p[1].as<double>(), p[2].as<double>());
+    }
+  const int count = std::max(0, static_cast<int>(std::lround(part("count", 0, 0))));
+  std::vector<std::pair<Vec2, double>> placed = {{Vec2(can.x(), can.y()), kCanRadiusM}};  // footprint centre, radius
+  std::string list = "[";
+  int n = 0, with_marker = 0;
+  for (int i = 0; i < count; ++i) {
+    const std::string shape = f.shapes[std::min(f.shapes.size() - 1, static_cast<size_t>(rng.uniform() * f.shapes.size()))];
+    const double width = part("width_m", 0.05, 0.12), height = part("height_m", 0.05, 0.3);
+    const double depth = shape == "cylinder" ? width : part("depth_m", 0.05, 0.12);
+    const double yaw = part("yaw_deg", 0, 360);
+    const Vec3 colour(rng.uniform(), rng.uniform(), rng.uniform());
+    int marker = -1;
+    if (!f.marker_ids.empty() && rng.uniform() < part("marker_share", 0.5, 0.5))
+      marker = f.marker_ids[std::min(f.marker_ids.size() - 1, static_cast<size_t>(rng.uniform() * f.marker_ids.size()))];
+    const double radius = std::hypot(width, depth) / 2;
+    std::optional<Vec2> at;
+    for (int t = 0; t < kPlacementTries && !at; ++t) {
+      const Vec2 c(part("x", 0.15, 0.6), part("y", -0.55, 0.2));
+      if (std::all_of(placed.begin(), placed.end(), [&](const auto& p) {
+            return (p.first - c).norm() >= p.second + radius + kClearanceM;
+          }))
+        at = c;
+    }
+    if (!at) continue;  // no room left: fewer distractors this draw
+    placed.emplace_back(*at, radius);
+    list += std::string(n ? ", " : "") + "{shape: " + shape + ", size_m: [" + numberText(width) + ", " +
+            numberText(depth) + ", " + numberText(height) + "], position: [" + numberText(at->x()) + ", " +
+            numberText(at->y()) + ", " + numberText(kTableTopZ) + "], yaw_deg: " + numberText(yaw) + ", colour: [" +
+            numberText(colour.x()) + ", " + numberText(colour.y()) + ", " + numberText(colour.z()) +
+            "], marker_id: " + std::to_string(marker) + "}";
+    ++n;
+    with_marker += marker >= 0;
+  }
+  d.overrides.push_back("distractors=" + list + "]");
+  d.values[f.name + ".count"] = n;
+  d.values[f.name + ".with_marker"] = with_marker;
+}
+
 }  // namespace
 
 std::vector<Draw> makeDraws(const Campaign& c) {
@@ -547,6 +634,7 @@ std::vector<Draw> makeDraws(const Campaign& c) {
         case Factor::Kind::GoalTurn: drawGoalTurn(f, base, rng, d); break;
         case Factor::Kind::StartPerturbation: drawStartPerturbation(f, base, ranges, rng, d); break;
         case Factor::Kind::EncoderBias: drawEncoderBias(f, rng, d); break;
+        case Factor::Kind::Distractors: drawDistractors(f, base, rng, d); break;
       }
     }
     out.push_back(std::move(d));

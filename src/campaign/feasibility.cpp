@@ -1,5 +1,7 @@
 #include "reemvs/campaign/feasibility.hpp"
 
+#include "reemvs/run/scene.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,12 @@
 #include "reemvs/sim/world.hpp"
 
 namespace reemvs {
+
+namespace {
+// The share of the run's duration at which the oracle places the
+// distractors: just before its end (a presence is [from_s, until_s)).
+constexpr double kEndOfRun = 1.0 - 1e-9;
+}  // namespace
 
 namespace {
 
@@ -118,6 +126,9 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
   VecX q0 = s.initialQ().cwiseMax(box.lo).cwiseMin(box.hi);
   w.reset(q0);
   w.setObjectPose(s.objectPose());
+  // The distractors as they stand at the run's end, where the goal is judged.
+  w.setMocapSchedule(distractorSchedule(m, s));
+  w.showMocapScheduleAt(s.stop.duration_s * kEndOfRun);
   const Pose goal = w.siteWorldPose(object_site) * s.goal();
 
   // A marker is seen when the sight rules pass and its corners are inside the image with the margin.

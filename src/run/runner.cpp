@@ -7,6 +7,7 @@
 
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
+#include "reemvs/run/scene.hpp"
 #include "reemvs/run/stop_rule.hpp"
 #include "reemvs/sim/robot.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -39,6 +40,7 @@ void checkScenarioAgainstModel(const Scenario& s, const mjModel& m, bool video, 
   } catch (const ModelError& e) {
     throw s.errorAt("model", std::string(e.what()) + " (" + s.modelPath().string() + ")");
   }
+  checkSceneAgainstModel(s, m);
   if (video && mj_name2id(&m, mjOBJ_CAMERA, "external_camera") < 0)
     throw s.errorAt("model", "--video needs a camera named 'external_camera' in " + s.modelPath().string());
   if (mj_name2id(&m, mjOBJ_CAMERA, s.camera.name.c_str()) < 0)
@@ -111,6 +113,7 @@ ModelPtr trueWorldModel(const mjModel& compiled, const Scenario& s) {
     m->vis.headlight.specular[c] *= direct;
     m->vis.headlight.ambient[c] *= ambient;
   }
+  dressScene(*m, s);
   return m;
 }
 
@@ -191,6 +194,7 @@ struct Rig {
         tracker(s.perception.hold_time_s),
         recorder(hand_site, requireId(world.model(), mjOBJ_SITE, objectMarkerSpec(world.model()).site), s.goal(),
                  s.camera.width, s.camera.height, model) {
+    world.setMocapSchedule(distractorSchedule(world.model(), s));
     world.reset(s.initialQ());
     world.setObjectPose(s.objectPose());
     motors.startHolding(world.model(), world.data());

@@ -99,6 +99,12 @@ namespace {
 // Lists a scenario may hold: a file is written by hand or a script, not a log.
 constexpr size_t kMaxListEntries = 1000;
 
+// An id the scene's own markers use: the object's, the hand plate's and the hand set's.
+bool sceneMarkerId(int id) {
+  return id == kObjectMarkerId || id == kHandMarkerId ||
+         std::find(std::begin(kHandSetMarkerIds), std::end(kHandSetMarkerIds), id) != std::end(kHandSetMarkerIds);
+}
+
 template <class A>
 void visitGain(A& a, GainParams& g) {
   const Range gain = above(0, 100, "0 < lambda <= 100 1/s");
@@ -214,6 +220,29 @@ void visitSchema(A& a, Scenario& s) {
     l.number("scale", s.lighting.scale, between(0, 10, "0..10"));
     l.vector("colour", s.lighting.colour, between(0, 10, "0..10 per channel"));
     l.number("ambient_scale", s.lighting.ambient_scale, between(0, 10, "0..10"));
+    l.number("turn_deg", s.lighting.turn_deg, between(-360, 360, "|turn| <= 360 deg"));
+    l.integer("count", s.lighting.count, between(0, LightingConfig::kAllLights, "0..100"));
+  });
+  a.section("appearance", [&](auto& ap) {
+    const Range scale = between(0, 10, "0..10 per channel");
+    ap.vector("table_colour", s.appearance.table_colour, scale);
+    ap.vector("object_colour", s.appearance.object_colour, scale);
+    ap.vector("floor_colour", s.appearance.floor_colour, scale);
+  });
+  a.list("distractors", s.distractors, [&](auto& e, Distractor& x) {
+    e.choice("shape", x.shape);
+    e.vector("size_m", x.size_m, between(0.005, 1, "0.005..1 m"));
+    e.require("size_m", x.shape != DistractorShape::Cylinder || x.size_m.x() == x.size_m.y(),
+              "a cylinder's size is [diameter, diameter, height]: x and y equal");
+    e.vector("position", x.position, between(-10, 10, "|x| <= 10 m"));
+    e.number("yaw_deg", x.yaw_deg, between(-3600, 3600, "|yaw| <= 3600 deg"));
+    e.vector("colour", x.colour, between(0, 1, "0..1 per channel"));
+    e.integer("marker_id", x.marker_id, between(-1, 1023, "-1 (none) or an ArUco id, 0..1023"));
+    e.require("marker_id", !sceneMarkerId(x.marker_id),
+              "the object's and the hand's ids are the scene's own markers: a distractor shows another id");
+    e.number("from_s", x.from_s, between(0, 1e5, "0..1e5 s"));
+    e.number("until_s", x.until_s, between(0, 1e5, "0..1e5 s"));
+    e.require("until_s", x.until_s > x.from_s, "until_s must exceed from_s", /*at_mapping=*/true);
   });
   a.section("perception", [&](auto& p) { visitPerception(p, s.perception); });
   a.section("encoders", [&](auto& e) {
@@ -623,6 +652,10 @@ class KeyList {
 };
 
 void recordKeyLines(const YAML::Node& node, const std::string& prefix, std::map<std::string, int>& out) {
+  if (node.IsSequence()) {  // a list's mappings: "distractors[0].marker_id"
+    for (size_t i = 0; i < node.size(); ++i) recordKeyLines(node[i], prefix + "[" + std::to_string(i) + "]", out);
+    return;
+  }
   if (!node.IsMap()) return;
   for (const auto& kv : node) {
     const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
@@ -638,7 +671,7 @@ void recordKeyLines(const YAML::Node& node, const std::string& prefix, std::map<
 const std::string* overrideOf(const std::map<std::string, std::string>& overrides, const std::string& key) {
   const std::string* found = nullptr;
   for (const auto& [k, arg] : overrides)
-    if (key == k || key.rfind(k + ".", 0) == 0 || k.rfind(key + ".", 0) == 0) found = &arg;
+    if (key == k || key.rfind(k + ".", 0) == 0 || key.rfind(k + "[", 0) == 0 || k.rfind(key + ".", 0) == 0) found = &arg;
   return found;
 }
 

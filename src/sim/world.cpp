@@ -13,6 +13,7 @@ World::World(ModelPtr model) : model_(std::move(model)), robot_(*model_), data_(
 void World::reset(const VecX& q) {
   mj_resetData(model_.get(), data_.get());
   robot_.setJointPositions(*data_, q);
+  applySchedule(data_->time);
   mj_forward(model_.get(), data_.get());
   positions_stale_ = false;
   warnings_before_.fill(0);
@@ -30,6 +31,31 @@ void World::setObjectPose(const Pose& wMo) {
   positions_stale_ = false;
 }
 
+void World::setMocapSchedule(std::vector<MocapPresence> schedule) {
+  for (const MocapPresence& p : schedule)
+    if (p.mocap < 0 || p.mocap >= model_->nmocap) throw ModelError("mocap schedule: no mocap body " + std::to_string(p.mocap));
+  schedule_ = std::move(schedule);
+  showMocapScheduleAt(data_->time);
+}
+
+void World::showMocapScheduleAt(double t) {
+  applySchedule(t);
+  mj_forward(model_.get(), data_.get());
+  positions_stale_ = false;
+}
+
+void World::applySchedule(double t) {
+  for (const MocapPresence& p : schedule_) {
+    const bool here = p.presentAt(t);
+    const Vec3 x = here ? Vec3(p.pose.translation()) : kParkedPosition;
+    const Eigen::Quaterniond q(here ? Mat3(p.pose.linear()) : Mat3::Identity());
+    double* pos = data_->mocap_pos + 3 * p.mocap;
+    double* quat = data_->mocap_quat + 4 * p.mocap;
+    pos[0] = x.x(), pos[1] = x.y(), pos[2] = x.z();
+    quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
+  }
+}
+
 void World::refreshPositions() const {
   if (!positions_stale_) return;
   computePositions(*model_, *data_);
@@ -41,6 +67,7 @@ std::optional<std::string> World::step() {
   try {
     mj_step(model_.get(), data_.get());
     positions_stale_ = true;
+    if (!schedule_.empty()) applySchedule(data_->time);
   } catch (const MujocoError& e) {
     return std::string(e.what());
   }

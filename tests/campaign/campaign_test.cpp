@@ -298,3 +298,58 @@ TEST(Campaign, AStartPerturbationAroundSeveralConfigurationsDrawsOneOfThemEachTi
     }
   }
 }
+
+TEST(Campaign, DistractorsAreDrawnOnTheTableClearOfTheCanAndOfEachOther) {
+  const std::string yaml = "base: ../pregrasp.yaml\nseed: 5\ndraws: 30\n"
+                           "factors:\n"
+                           "  can_on_table: {x: {uniform: [0.3, 0.45]}, y: {uniform: [-0.2, 0.05]}}\n"
+                           "  distractors: {count: {choice: [0, 2, 4]}, x: {uniform: [0.2, 0.55]},"
+                           " y: {uniform: [-0.4, 0.15]}, shapes: [box, cylinder], marker_ids: [100, 213],"
+                           " marker_share: 0.5}\n";
+  const Campaign c = parseCampaign(yaml, campaignFile());
+  const std::vector<Draw> draws = makeDraws(c);
+  std::set<int> counts, ids;
+  int cylinders = 0, boxes = 0;
+  for (const Draw& d : draws) {
+    const Scenario s = drawScenario(c, d);
+    const int n = static_cast<int>(s.distractors.size());
+    EXPECT_EQ(n, static_cast<int>(d.values["distractors.count"].get<double>()));
+    counts.insert(n);
+    int with_marker = 0;
+    for (size_t i = 0; i < s.distractors.size(); ++i) {
+      const Distractor& a = s.distractors[i];
+      EXPECT_GE(a.position.x(), 0.2);
+      EXPECT_LE(a.position.x(), 0.55);
+      EXPECT_GE(a.position.y(), -0.4);
+      EXPECT_LE(a.position.y(), 0.15);
+      EXPECT_DOUBLE_EQ(a.position.z(), 0.85) << "on the table's top";
+      const double ra = std::hypot(a.size_m.x(), a.size_m.y()) / 2;
+      // Clear of the can (where this draw put it: 0.0375 m across its body) and of the others.
+      const Vec2 can(s.object_position.x(), s.object_position.y());
+      EXPECT_GE((Vec2(a.position.x(), a.position.y()) - can).norm(), ra + 0.0375);
+      for (size_t j = 0; j < i; ++j) {
+        const Distractor& b = s.distractors[j];
+        const double rb = std::hypot(b.size_m.x(), b.size_m.y()) / 2;
+        EXPECT_GE((a.position - b.position).norm(), ra + rb);
+      }
+      if (a.shape == DistractorShape::Cylinder) EXPECT_EQ(a.size_m.x(), a.size_m.y());
+      (a.shape == DistractorShape::Cylinder ? cylinders : boxes)++;
+      if (a.marker_id >= 0) ids.insert(a.marker_id), ++with_marker;
+    }
+    EXPECT_EQ(with_marker, static_cast<int>(d.values["distractors.with_marker"].get<double>()));
+  }
+  EXPECT_EQ(counts, (std::set<int>{0, 2, 4})) << "each count drawn, every distractor placed";
+  EXPECT_EQ(ids, (std::set<int>{100, 213}));
+  EXPECT_GT(cylinders, 0);
+  EXPECT_GT(boxes, 0);
+  // The same campaign draws the same scenes.
+  const std::vector<Draw> again = makeDraws(c);
+  for (size_t i = 0; i < draws.size(); ++i) EXPECT_EQ(draws[i].overrides, again[i].overrides);
+  // A bad part: the file, key and line.
+  try {
+    parseCampaign(kHead + "factors:\n  distractors: {count: 1, shapes: [sphere]}\n", campaignFile());
+    ADD_FAILURE() << "a sphere was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("factors.distractors.shapes[0]"), std::string::npos) << e.what();
+  }
+}

@@ -91,3 +91,18 @@ TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco)
   const Feasibility fi = checkFeasibility(si, *loadScenarioModel(si));
   EXPECT_TRUE(fi.feasible) << fi.detail;
 }
+
+// A box over the whole can (its lid inside): the lid is hidden from every
+// configuration, so the goal is not in view; the same box taken away before
+// the run's end does not count, the oracle judging the scene at the end.
+TEST(Feasibility, ADistractorHidingTheLidToTheEndIsNotInView) {
+  const std::string box = "distractors=[{shape: box, size_m: [0.2, 0.2, 0.35], position: [0.38, -0.05, 0.85]";
+  const Scenario hidden = pregrasp({box + "}]"});
+  const Feasibility f = checkFeasibility(hidden, *loadScenarioModel(hidden));
+  EXPECT_FALSE(f.feasible);
+  EXPECT_EQ(f.reason, "not_in_view") << f.detail;
+  const Scenario gone = pregrasp({box + ", until_s: 30}]"});
+  ASSERT_LT(30.0, gone.stop.duration_s);
+  const Feasibility g = checkFeasibility(gone, *loadScenarioModel(gone));
+  EXPECT_TRUE(g.feasible) << g.detail;
+}

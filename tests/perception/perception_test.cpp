@@ -119,7 +119,8 @@ TEST(Renderer, RowsAreTopDown) {
 }
 
 TEST(Aruco, CommittedTexturesAreTheGeneratedOnes) {
-  for (int id : {kHandMarkerId, kObjectMarkerId, kHandSetMarkerIds[0], kHandSetMarkerIds[1]}) {
+  for (int id : {kHandMarkerId, kObjectMarkerId, kHandSetMarkerIds[0], kHandSetMarkerIds[1], kDistractorMarkerIds[0],
+                 kDistractorMarkerIds[1], kDistractorMarkerIds[2]}) {
     const cv::Mat file = cv::imread(std::string(kSourceDir) + "/models/markers/" + markerTextureFile(id), cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(file.empty()) << markerTextureFile(id);
     const cv::Mat made = makeMarkerTexture(id);

@@ -12,11 +12,16 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
+#include "reemvs/perception/aruco_perception.hpp"
+#include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/run/outputs.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
@@ -805,6 +810,89 @@ TEST(Regression, AcquisitionFromStepOneSeesBothMarkers) {
     s.robust.acquisition_reach = false;
   });
   EXPECT_GT(firstBothVisible(waiting.r), first) << "reaching no longer brings the hand into view sooner";
+}
+
+// --- clutter: distractors on the table (the harder-world issue) ---------------
+// A box set down between the head camera and the can at 5 s and left there
+// (scenarios/distractor_hides_lid.yaml): it covers the lid's near corners.
+// Measured (ArUco): with the object memory the servo goes on, on the lid's
+// remembered pose for 1.2 s until the robot's motion shows the lid past the
+// box, and converges at 26.3 s, 1.79 mm / 0.30 deg; the 2013 controller stops
+// at the loss and ends lost 114 mm from the goal, the loss blamed on the box.
+TEST(Regression, ObjectMemoryCarriesTheServoPastADistractorHidingTheLid) {
+  const RunRecord fixed = run("distractor_hides_lid");
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
+  int remembered = 0;
+  for (const auto& row : fixed.r.trace) remembered += row.object_status == MarkerStatus::Remembered;
+  EXPECT_GT(remembered, 0) << "the box never hid the lid: the scenario no longer shows the failure";
+  const RunRecord paper = run("distractor_hides_lid", thePapersSwitches);
+  EXPECT_EQ(paper.r.status, RunStatus::Lost) << paper.r.message;
+  EXPECT_GT(num(paper, "final_true_error_t_m"), kStoppedFarFromTheGoal);
+  ASSERT_TRUE(paper.m["failure"].is_object());
+  EXPECT_EQ(paper.m["failure"]["cause"], "object_lost:occluded");
+  EXPECT_EQ(paper.m["failure"]["sight"]["occluder"], "distractor_1") << "the loss is not blamed on the box";
+}
+
+// ArUco as the run uses it, that also decodes every marker of the whole image
+// with OpenCV's own search and counts, by id, the frames each was found in:
+// the proof, independent of the detector under test, that the other markers
+// were in view and readable.
+class ArucoCountingEveryId : public Detector {
+ public:
+  ArucoCountingEveryId(const DetectorParams& p, std::map<int, int>& frames_with, int& frames)
+      : inner_(p.K, p.hand, p.object), frames_with_(frames_with), frames_(frames) {}
+  Observations detect(const cv::Mat& bgr, double stamp) override {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(gray, markerDictionary(), corners, ids);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (int id : ids) ++frames_with_[id];
+    ++frames_;
+    return inner_.detect(bgr, stamp);
+  }
+  void reset() override { inner_.reset(); }
+
+ private:
+  ArucoPerception inner_;
+  std::map<int, int>& frames_with_;
+  int& frames_;
+};
+
+// Markers of other ids in every image: at least this share of the frames
+// shows each (measured: 213 in 671 of 671 frames, 444 in 654).
+constexpr double kForeignMarkersInViewShare = 0.9;
+
+// Another can bearing id 213 beside the real one and a box bearing id 444
+// (scenarios/foreign_markers.yaml).  Perception identifies markers by id
+// (aruco_perception.cpp), so no change was needed; this guards it: a detector
+// that took another id's marker for the lid or the hand would send the hand
+// to the wrong can or the wrong pose, and the run would miss in truth.
+// Measured: converged at 26.3 s, 1.80 mm / 0.30 deg.  A mutation of
+// aruco_perception.cpp that takes id 213 for the lid fails it (not converged
+// in the 60 s).
+TEST(Regression, MarkersOfOtherIdsInViewAreIgnored) {
+  std::map<int, int> frames_with;
+  int frames = 0;
+  RunRecord x;
+  x.s = scenarioOf("foreign_markers", {});
+  RunOptions opt;
+  opt.detector = [&](const DetectorParams& p) { return std::make_unique<ArucoCountingEveryId>(p, frames_with, frames); };
+  x.r = runScenario(x.s, opt);
+  x.m = computeMetrics(x.r, x.s);
+  EXPECT_TRUE(converged(x)) << x.r.message << " " << num(x, "final_true_error_t_m");
+  ASSERT_GT(frames, 0);
+  std::set<int> foreign;
+  for (const Distractor& d : x.s.distractors)
+    if (d.marker_id >= 0) foreign.insert(d.marker_id);
+  ASSERT_EQ(foreign.size(), 2u) << "the scenario no longer shows two markers of other ids";
+  for (int id : foreign) {
+    const double share = static_cast<double>(frames_with[id]) / frames;
+    std::printf("marker %d decoded in %d of %d frames (%.3f)\n", id, frames_with[id], frames, share);
+    EXPECT_GE(share, kForeignMarkersInViewShare) << "marker " << id << " was not in view: the test would pass vacuously";
+  }
 }
 
 }  // namespace

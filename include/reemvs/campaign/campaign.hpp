@@ -48,7 +48,7 @@ struct Distribution {
 };
 
 struct Factor {
-  enum class Kind { Key, CanOnTable, GoalTurn, StartPerturbation, EncoderBias };
+  enum class Kind { Key, CanOnTable, GoalTurn, StartPerturbation, EncoderBias, Distractors };
   Kind kind = Kind::Key;
   std::string name;            // the key as written: a scenario key path or a derived factor's name
   Distribution dist;           // Key, GoalTurn
@@ -59,6 +59,10 @@ struct Factor {
   // StartPerturbation: base | initial_grasp_pose_step2 | initial_grasp_pose_step1, or several (one drawn per draw)
   std::vector<std::string> around{"base"};
   int count = 0;                // EncoderBias: joints drawn from the list (0: all)
+  // Distractors: parts count, x, y, yaw_deg, width_m, depth_m, height_m,
+  // marker_share (numeric); the shapes and marker ids drawn from.
+  std::vector<std::string> shapes{"box", "cylinder"};
+  std::vector<int> marker_ids;
   int line = 0;
 };
 

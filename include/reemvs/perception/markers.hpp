@@ -16,6 +16,10 @@ inline constexpr int kObjectMarkerId = 26;
 // The hand marker set's further markers (models/reem_upper_body.xml), for the
 // texture generator; the detector reads them from the model's textures.
 inline constexpr int kHandSetMarkerIds[] = {300, 700};
+// Markers of other ids from the same dictionary, for the scene's distractors
+// (scenario key distractors[].marker_id; models/scene_pregrasp.xml): what a
+// detector must ignore.
+inline constexpr int kDistractorMarkerIds[] = {100, 213, 444};
 
 // A marker as the model places it: its site (the ArUco frame) and its plate geom.
 struct MarkerSpec {

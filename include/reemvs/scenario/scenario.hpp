@@ -44,6 +44,51 @@ struct LightingConfig {
   double scale = 1.0;               // every light's diffuse and specular term
   Vec3 colour{1.0, 1.0, 1.0};       // their colour (r, g, b), multiplied in
   double ambient_scale = 1.0;       // the ambient term (lights' and headlight's)
+  // Every light turned about the vertical through the object (its position and
+  // direction), deg: the light from another side.
+  double turn_deg = 0.0;
+  // How many of the model's lights are on, in the model's order (the first
+  // `count`); the headlight stays.  kAllLights: every one.
+  int count = kAllLights;
+  static constexpr int kAllLights = 100;  // mjMAXLIGHT (MuJoCo 2.2.2), the most a scene holds
+};
+
+// The scene's colours against the model's: each multiplies the model's
+// material colour per channel (r, g, b), clamped to 1.  The materials of
+// models/scene_pregrasp.xml: wood (the table), can (the object's body),
+// floor_light and floor_dark (the floor).
+struct AppearanceConfig {
+  Vec3 table_colour{1.0, 1.0, 1.0};
+  Vec3 object_colour{1.0, 1.0, 1.0};
+  Vec3 floor_colour{1.0, 1.0, 1.0};
+  bool identity() const {
+    return table_colour == Vec3::Ones() && object_colour == Vec3::Ones() && floor_colour == Vec3::Ones();
+  }
+};
+
+// A distractor: an object on the table that the camera sees and that can hide
+// a marker or show one of another id; never touched (no contacts).  It takes
+// one of the model's slots (bodies distractor_1, distractor_2, ... of
+// models/scene_pregrasp.xml), in the list's order.
+enum class DistractorShape { Box, Cylinder };
+inline constexpr EnumName<DistractorShape> kDistractorShapeNames[] = {{DistractorShape::Box, "box"},
+                                                                      {DistractorShape::Cylinder, "cylinder"}};
+constexpr const auto& enumNames(DistractorShape) { return kDistractorShapeNames; }
+
+struct Distractor {
+  DistractorShape shape = DistractorShape::Box;
+  // m: a box's sides (x, y, z in its own frame); a cylinder's diameter (x = y) and height.
+  Vec3 size_m{0.08, 0.08, 0.15};
+  Vec3 position{0.45, -0.3, 0.85};  // m, the centre of its base in the world (the table's top: z 0.85)
+  double yaw_deg = 0.0;             // about the vertical
+  Vec3 colour{0.25, 0.4, 0.75};     // r, g, b
+  // An ArUco marker (DICT_ARUCO_ORIGINAL) on its top face, filling it less a
+  // white border of a ninth; -1: none.  The model must hold its texture, as
+  // material aruco_<id> (scene_pregrasp.xml: 100, 213, 444).
+  int marker_id = -1;
+  // s: on the table over [from_s, until_s) of the run; elsewhere (parked
+  // beyond the far plane) before and after.
+  double from_s = 0.0, until_s = 1e5;
 };
 
 // What the detector believes about the camera, against the truth: the
@@ -151,6 +196,8 @@ struct Scenario {
                                        0.7537430182826};
   CameraConfig camera{};
   LightingConfig lighting{};
+  AppearanceConfig appearance{};
+  std::vector<Distractor> distractors;
   PerceptionConfig perception{};
   EncoderConfig encoders{};
   MotorLoopParams motors{};

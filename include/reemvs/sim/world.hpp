@@ -5,12 +5,25 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "reemvs/core/pose.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/robot.hpp"
 
 namespace reemvs {
+
+// A mocap body placed at `pose` over [from_s, until_s) of the simulated time
+// and parked at kParkedPosition otherwise (a distractor that comes and goes).
+struct MocapPresence {
+  int mocap = -1;  // index into mjData::mocap_pos
+  Pose pose = Pose::Identity();
+  double from_s = 0.0, until_s = 0.0;
+  bool presentAt(double t) const { return t >= from_s && t < until_s; }
+};
+// m, in the world: far below the floor and beyond any camera's far plane, so
+// neither drawn nor in the way of a ray.
+inline const Vec3 kParkedPosition(0.0, 0.0, -1000.0);
 
 class World {
  public:
@@ -29,6 +42,13 @@ class World {
   void reset(const VecX& q);
   // Place the object (the mocap body "object") at wMo and recompute positions.
   void setObjectPose(const Pose& wMo);
+
+  // Mocap bodies that come and go with the time (applied now, on reset and
+  // after every step).
+  void setMocapSchedule(std::vector<MocapPresence> schedule);
+  // Place the scheduled bodies as they are at time t without stepping (the
+  // feasibility oracle's look at the end of a run).
+  void showMocapScheduleAt(double t);
 
   // One physics step.  Returns a fault description if MuJoCo warned (instability,
   // full buffers) or raised an error during the step; the state is then not to be trusted.
@@ -53,10 +73,12 @@ class World {
   // mjData's derived positions (never the state: qpos, qvel, time) once per
   // step, so a const World answers for the current qpos.
   void refreshPositions() const;
+  void applySchedule(double t);
   ModelPtr model_;
   Robot robot_;
   DataPtr data_;
   int object_mocap_ = -1;
+  std::vector<MocapPresence> schedule_;
   mutable bool positions_stale_ = false;  // a step has run since positions were computed
   std::array<int, mjNWARNING> warnings_before_{};
 };
