@@ -32,5 +32,8 @@ cd "$B"
 # camera's two 40 s ArUco runs (47 s plain, minutes here), whose code (the
 # image chain, the stop rule) the other tests run under the sanitizers; and the
 # hand view's two 25 s ArUco runs through the realistic camera, whose code (the
-# view's descent, the memory gate) the control unit tests run here.
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal)' "$@"
+# view's descent, the memory gate) the control unit tests run here; and the
+# clutter's three 26-60 s ArUco runs (a distractor hiding the lid, markers of
+# other ids), whose code (the scene's slots, the mocap schedule, the oracle's
+# view of them) Scene.*, Feasibility.* and Campaign.* run here.
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal|ObjectMemoryCarriesTheServoPastADistractorHidingTheLid|MarkersOfOtherIdsInViewAreIgnored)' "$@"

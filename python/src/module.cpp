@@ -526,6 +526,10 @@ PYBIND11_MODULE(_reemvs, m) {
       LoadedController l;
       chooseController(controller, l.factory, l.name);
       so.controller = l;
+      // A Python controller is one object: each run gets it fresh in a
+      // process of its own, as the docstring promises (a worker that ran
+      // draw after draw would hand it the last run's state).
+      so.reuse_workers = py::isinstance<py::str>(controller);
     }
     const SweepResult r = runSweep(c, so);
     py::dict d;

@@ -10,9 +10,11 @@
 # The arm starts near initial_grasp_pose_step2 (the hand over the table) or
 # near initial_grasp_pose_step1 (the arm down, out of view: start_step1.yaml's
 # case), one of the two per draw (start.around: 0 step1, 1 step2).
-# Not drawn yet (the issue asks for them): distractor objects and markers of
-# other ids on the table, the table's and the object's appearance, the
-# lights' direction and number.
+# The counter is cluttered: up to four boxes and cylinders, half of them
+# bearing an ArUco marker of another id (100, 213, 444), placed clear of the
+# can; they can hide either marker and put other markers in view (seen,
+# never touched).  The table's, the can's and the floor's colours, the
+# lights' direction and number are drawn too.
 name: hard
 base: ../realistic_camera.yaml
 seed: 29
@@ -50,3 +52,19 @@ factors:
   perception.calibration.focal_scale: {uniform: [0.995, 1.01]}
   lighting.scale: {uniform: [0.5, 1.6]}
   camera.latency_s: {uniform: [0, 0.06]}
+  distractors:                     # clutter on the counter, clear of the can
+    count: {choice: [0, 1, 2, 3, 4]}
+    x: {uniform: [0.12, 0.62]}
+    y: {uniform: [-0.6, 0.22]}
+    yaw_deg: {uniform: [0, 360]}
+    width_m: {uniform: [0.04, 0.12]}
+    depth_m: {uniform: [0.04, 0.12]}
+    height_m: {uniform: [0.04, 0.3]}
+    shapes: [box, cylinder]
+    marker_ids: [100, 213, 444]
+    marker_share: 0.5
+  appearance.table_colour: {choice: [[1, 1, 1], [0.5, 0.5, 0.5], [1.4, 1.3, 1.2], [0.6, 0.9, 1.5]]}
+  appearance.object_colour: {choice: [[1, 1, 1], [0.3, 4, 1], [1, 6, 8]]}
+  appearance.floor_colour: {choice: [[1, 1, 1], [0.6, 0.6, 0.6], [1.5, 1.4, 1.2]]}
+  lighting.turn_deg: {uniform: [-180, 180]}
+  lighting.count: {choice: [1, 2]}

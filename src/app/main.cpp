@@ -179,7 +179,7 @@ struct SweepArgs {
   bool seed_given = false;
   int jobs = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   int raster_threads = 0;
-  bool emit = false, quiet = false, force = false;
+  bool emit = false, quiet = false, force = false, process_per_run = false;
 };
 
 // reemvs sweep: the campaign's draws run (or written as jobs), a line of counts.
@@ -195,6 +195,7 @@ int sweepCommand(const SweepArgs& a) {
   so.progress = !a.quiet;
   so.raster_threads = a.raster_threads;
   so.force = a.force;
+  so.reuse_workers = !a.process_per_run;
   so.injected_faults = injectedSweepFaults();
   if (!a.controller.empty()) so.controller = reemvs::loadControllerPlugin(a.controller);
   if (!a.detector.empty()) so.detector = reemvs::loadDetectorPlugin(a.detector);
@@ -234,6 +235,9 @@ CLI::App* declareSweep(CLI::App& app, SweepArgs& a) {
                     "llvmpipe threads per worker, LP_NUM_THREADS (default 0: cores / jobs with more than one job)")
       ->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet", a.quiet, "no progress (default: a line per finished run on stderr)");
+  sweep->add_flag("--process-per-run", a.process_per_run,
+                  "each draw in a fresh process, for a plugin that keeps state from one run to the next (default: each "
+                  "of the --jobs workers runs draw after draw and keeps its GL context; the traces are the same)");
   sweep->add_option("--controller", a.controller,
                     "PLUGIN.so: every draw's controller, as run --controller (default: the built-in one)");
   sweep->add_option("--detector", a.detector, "PLUGIN.so: every draw's detector, as run --detector (default: ArUco)");

@@ -7,7 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -25,6 +28,7 @@
 #include "reemvs/app/run_directory.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/yaml_input.hpp"
+#include "reemvs/sim/renderer.hpp"
 
 namespace reemvs {
 
@@ -57,16 +61,9 @@ std::string shellQuote(const std::string& s) {
 // output it could not write (the message is on the sweep's stderr): a crash.
 constexpr int kExitWorkerError = 4;
 
-// The worker: one run in a forked child, which inherits the compiled model
-// (no compile, no exec per run) and writes the run directory as `reemvs run` does.
-[[noreturn]] void workerMain(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
-                             int raster_threads, const SweepOptions& opt,
-                             const std::string& fault) {
-  if (raster_threads > 0) setenv("LP_NUM_THREADS", std::to_string(raster_threads).c_str(), 1);
-  if (fault == "crash") std::abort();
-  if (fault == "hang")
-    for (;;) pause();
-  int code = kExitWorkerError;
+// One run in a worker: the exit code a process running it alone would have.
+int runOne(const ModelPtr& model, const fs::path& scenario, const fs::path& out, const std::string& id,
+           const SweepOptions& opt) {
   try {
     const Scenario s = loadScenario(scenario);
     RunDirectoryOptions o;
@@ -80,15 +77,23 @@ constexpr int kExitWorkerError = 4;
       o.detector = opt.detector->factory;
       o.detector_name = opt.detector->name;
     }
-    code = runToDirectory(model, s, out, o);
+    return runToDirectory(model, s, out, o);
   } catch (const InputError& e) {
     std::fprintf(stderr, "reemvs sweep: run %s: %s\n", id.c_str(), e.what());
-    code = 2;
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "reemvs sweep: run %s: error: %s\n", id.c_str(), e.what());
   }
-  std::fflush(nullptr);
-  _exit(code);
+  return kExitWorkerError;
+}
+
+// A test's injected fault for run `id`: the worker aborts, or never finishes.
+void injectFault(const SweepOptions& opt, const std::string& id) {
+  const auto f = opt.injected_faults.find(id);
+  if (f == opt.injected_faults.end()) return;
+  if (f->second == "crash") std::abort();
+  if (f->second == "hang")
+    for (;;) pause();
 }
 
 void writeOutcome(const fs::path& run, Outcome o, const std::string& detail) {
@@ -134,10 +139,73 @@ void writeJobFiles(const Campaign& c, const std::vector<Draw>& draws, const Swee
                   fs::perm_options::add);
 }
 
-// Starts the worker for p: its own process group (a signal to the sweep's
-// group, Ctrl-C at a terminal, reaches the sweep alone, which stops the
-// workers itself), killed by the kernel if the sweep dies first.
-pid_t startWorker(const Pending& p, int raster, int lock_fd, const SweepOptions& opt) {
+// A worker process of the pool, from the pool's side.  It runs draw after
+// draw (SweepOptions::reuse_workers): the pool writes a draw's index on its
+// task pipe; it answers with the run's exit code on its result pipe, or dies
+// (a crash, a time-out's kill, an interrupt: the code a one-run process would
+// exit with, which the pool reads from its status).  Without reuse it runs one
+// draw and exits with its code.
+struct Worker {
+  pid_t pid = -1;
+  int task_fd = -1, result_fd = -1;  // the pool's ends
+  std::optional<size_t> run;         // the draw it runs, if any
+  SteadyClock::time_point start;
+  bool hung = false;                 // killed by the pool for its time limit (outcome.json written)
+};
+
+// Reads or writes exactly n bytes (a pipe), retrying on EINTR; false at EOF or an error.
+bool readAll(int fd, void* p, size_t n) {
+  auto* b = static_cast<char*>(p);
+  while (n > 0) {
+    const ssize_t k = read(fd, b, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    b += k, n -= static_cast<size_t>(k);
+  }
+  return true;
+}
+bool writeAll(int fd, const void* p, size_t n) {
+  const auto* b = static_cast<const char*>(p);
+  while (n > 0) {
+    const ssize_t k = write(fd, b, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    b += k, n -= static_cast<size_t>(k);
+  }
+  return true;
+}
+
+// The worker's side: the task pipe's indices until it closes.
+[[noreturn]] void workerLoop(const std::vector<Pending>& pending, int task_fd, int result_fd, int raster,
+                             const SweepOptions& opt) {
+  if (raster > 0) setenv("LP_NUM_THREADS", std::to_string(raster).c_str(), 1);
+  setRendererReuse(opt.reuse_workers);
+  std::uint32_t index = 0;
+  while (readAll(task_fd, &index, sizeof index)) {
+    const Pending& p = pending.at(index);
+    injectFault(opt, p.id);
+    const std::int32_t code = runOne(*p.model, p.scenario, p.dir / "out", p.id, opt);
+    std::fflush(nullptr);
+    // Interrupted, or the last run of a one-run worker: exit with the code, as a process of its own would.
+    if (!opt.reuse_workers || code == 128 + SIGINT || code == 128 + SIGTERM || !writeAll(result_fd, &code, sizeof code))
+      _exit(code);
+  }
+  _exit(0);
+}
+
+// Starts a worker: its own process group (a signal to the sweep's group,
+// Ctrl-C at a terminal, reaches the sweep alone, which stops the workers
+// itself), killed by the kernel if the sweep dies first.  `others`: the
+// pool's ends of the other workers' pipes, which the child closes (else a
+// worker would hold another's task pipe open).
+Worker startWorker(const std::vector<Pending>& pending, int raster, int lock_fd, const SweepOptions& opt,
+                   const std::vector<int>& others) {
+  int task[2], result[2];
+  if (pipe2(task, O_CLOEXEC) != 0) throw std::runtime_error("sweep: pipe failed");
+  if (pipe2(result, O_CLOEXEC) != 0) {
+    close(task[0]), close(task[1]);
+    throw std::runtime_error("sweep: pipe failed");
+  }
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("sweep: fork failed");
@@ -148,30 +216,29 @@ pid_t startWorker(const Pending& p, int raster, int lock_fd, const SweepOptions&
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
-    const auto fault = opt.injected_faults.find(p.id);
-    workerMain(*p.model, p.scenario, p.dir / "out", p.id, raster, opt,
-               fault == opt.injected_faults.end() ? std::string() : fault->second);
+    for (int fd : others) close(fd);
+    close(task[1]), close(result[0]);
+    workerLoop(pending, task[0], result[1], raster, opt);
   }
   setpgid(pid, pid);  // also here, so that no signal can reach it before the child's own call
-  return pid;
+  close(task[0]), close(result[1]);
+  fcntl(result[0], F_SETFL, fcntl(result[0], F_GETFL) | O_NONBLOCK);
+  Worker w;
+  w.pid = pid, w.task_fd = task[1], w.result_fd = result[0];
+  return w;
 }
 
-// The local pool: `jobs` forked workers at a time, each run watched for its
+// The local pool: `jobs` workers at a time, each run watched for its
 // wall-time limit; counts into res.  A SIGINT or SIGTERM to the sweep stops
-// it: no new run starts, each worker is sent SIGTERM (it writes its directory,
-// status interrupted, which a resume runs again), those still alive after
-// kStopGraceS are killed.
+// it: no new run starts, each busy worker is sent SIGTERM (it writes its
+// directory, status interrupted, which a resume runs again), those still
+// alive after kStopGraceS are killed.
 void runPool(const Campaign& c, const std::vector<Pending>& pending, const SweepOptions& opt,
              SteadyClock::time_point t0, int lock_fd, SweepResult& res) {
   const int jobs = std::max(1, opt.jobs);
   const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   const int raster = opt.raster_threads > 0 ? opt.raster_threads : (jobs > 1 ? std::max(1, cores / jobs) : 0);
-  struct Running {
-    Pending p;
-    SteadyClock::time_point start;
-    bool hung = false;  // killed by the pool for its time limit (outcome.json written)
-  };
-  std::map<pid_t, Running> running;
+  std::vector<Worker> workers;
   size_t next = 0;
   const bool tty = isatty(STDERR_FILENO);
   int done = 0;
@@ -182,61 +249,111 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
     std::fprintf(stderr, tty ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
                  done, pending.size(), res.successes, res.crashed, res.hung, eta);
   };
-  const InterruptScope interrupts;
+  // A run ended: with its exit code, or (code < 0) by the signal that killed its worker.
   std::optional<SteadyClock::time_point> stop_since;
+  const auto finished = [&](const Worker& w, int code, int signal_number) {
+    const Pending& p = pending[*w.run];
+    ++done;
+    ++res.ran;
+    if (w.hung) {
+      // outcome.json says hung
+    } else if (signal_number != 0) {
+      if (!stop_since) {
+        writeOutcome(p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(signal_number));
+        ++res.crashed;
+      }
+    } else if (code == 128 + SIGINT || code == 128 + SIGTERM || code == kExitOutputsIncomplete) {
+      // Cut short by a signal, or its files could not be completed: what its
+      // directory holds says so (interrupted, incomplete), and a resume runs it again.
+      ++res.unfinished;
+    } else if (code == kExitWorkerError) {
+      writeOutcome(p.dir, Outcome::Crash, "the run failed with an error (its message is on the sweep's stderr)");
+      ++res.crashed;
+    } else if (code > 1) {
+      writeOutcome(p.dir, Outcome::Crash, "exit code " + std::to_string(code));
+      ++res.crashed;
+    } else if (readRun(opt.out, p.id, c.success).outcome == Outcome::Success) {
+      ++res.successes;
+    }
+    progress();
+  };
+  const auto closeEnds = [](Worker& w) {
+    if (w.task_fd >= 0) close(w.task_fd);
+    if (w.result_fd >= 0) close(w.result_fd);
+    w.task_fd = w.result_fd = -1;
+  };
+  const InterruptScope interrupts;
   std::fflush(nullptr);  // nothing buffered is written twice by the children
-  while ((next < pending.size() && !stop_since) || !running.empty()) {
+  const auto busy = [&] {
+    return std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.run.has_value(); });
+  };
+  while ((next < pending.size() && !stop_since) || busy()) {
     if (!stop_since && interruptSignal() != 0) {
       stop_since = SteadyClock::now();
       res.interrupted_by = interruptSignal();
-      for (const auto& [cpid, r] : running) kill(-cpid, SIGTERM);
+      for (const Worker& w : workers)
+        if (w.run) kill(-w.pid, SIGTERM);
     }
     if (stop_since && std::chrono::duration<double>(SteadyClock::now() - *stop_since).count() > kStopGraceS)
-      for (const auto& [cpid, r] : running) kill(-cpid, SIGKILL);
-    while (!stop_since && next < pending.size() && static_cast<int>(running.size()) < jobs) {
-      const Pending& p = pending[next++];
-      running.emplace(startWorker(p, raster, lock_fd, opt), Running{p, SteadyClock::now()});
+      for (const Worker& w : workers)
+        if (w.run) kill(-w.pid, SIGKILL);
+    // Idle workers (new ones up to `jobs`) take the next draws.
+    while (!stop_since && next < pending.size()) {
+      auto idle = std::find_if(workers.begin(), workers.end(), [](const Worker& w) { return !w.run && w.task_fd >= 0; });
+      if (idle == workers.end()) {
+        if (static_cast<int>(workers.size()) >= jobs) break;
+        std::vector<int> others;
+        for (const Worker& w : workers) others.insert(others.end(), {w.task_fd, w.result_fd});
+        workers.push_back(startWorker(pending, raster, lock_fd, opt, others));
+        idle = workers.end() - 1;
+      }
+      const auto index = static_cast<std::uint32_t>(next);
+      if (!writeAll(idle->task_fd, &index, sizeof index)) {  // it died idle: reaped below, the draw goes to another
+        closeEnds(*idle);
+        continue;
+      }
+      idle->run = next++;
+      idle->start = SteadyClock::now();
+      idle->hung = false;
     }
+    bool progressed = false;
+    // Results of runs that ended with their worker alive.
+    for (Worker& w : workers) {
+      std::int32_t code = 0;
+      if (!w.run || w.result_fd < 0 || read(w.result_fd, &code, sizeof code) != static_cast<ssize_t>(sizeof code)) continue;
+      finished(w, code, 0);
+      w.run.reset();
+      progressed = true;
+    }
+    // Workers that died: the run they held ended with them.
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0) {
-      const Running r = running.at(pid);
-      running.erase(pid);
-      ++done;
-      ++res.ran;
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      if (r.hung) {
-        // outcome.json says hung
-      } else if (WIFSIGNALED(status)) {
-        if (!stop_since) {
-          writeOutcome(r.p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(WTERMSIG(status)));
-          ++res.crashed;
-        }
-      } else if (code == 128 + SIGINT || code == 128 + SIGTERM || code == kExitOutputsIncomplete) {
-        // Cut short by a signal, or its files could not be completed: what its
-        // directory holds says so (interrupted, incomplete), and a resume runs it again.
-        ++res.unfinished;
-      } else if (code == kExitWorkerError) {
-        writeOutcome(r.p.dir, Outcome::Crash, "the run failed with an error (its message is on the sweep's stderr)");
-        ++res.crashed;
-      } else if (code > 1) {
-        writeOutcome(r.p.dir, Outcome::Crash, "exit code " + std::to_string(code));
-        ++res.crashed;
-      } else if (readRun(opt.out, r.p.id, c.success).outcome == Outcome::Success) {
-        ++res.successes;
+      const auto it = std::find_if(workers.begin(), workers.end(), [&](const Worker& w) { return w.pid == pid; });
+      if (it != workers.end()) {
+        if (it->run) finished(*it, WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+        closeEnds(*it);
+        workers.erase(it);
       }
-      progress();
       continue;
     }
-    for (auto& [cpid, r] : running) {
-      if (!r.hung && std::chrono::duration<double>(SteadyClock::now() - r.start).count() > c.run_timeout_s) {
-        r.hung = true;
-        writeOutcome(r.p.dir, Outcome::Hung, "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
+    for (Worker& w : workers) {
+      if (w.run && !w.hung && std::chrono::duration<double>(SteadyClock::now() - w.start).count() > c.run_timeout_s) {
+        w.hung = true;
+        writeOutcome(pending[*w.run].dir, Outcome::Hung,
+                     "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
         ++res.hung;
-        kill(-cpid, SIGKILL);
+        kill(-w.pid, SIGKILL);
       }
     }
-    std::this_thread::sleep_for(kPollPeriod);
+    if (!progressed) std::this_thread::sleep_for(kPollPeriod);
+  }
+  // Every draw done (or the sweep stopped): idle workers end at their task pipe's end.
+  for (Worker& w : workers) {
+    closeEnds(w);
+    int status = 0;
+    while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
   }
   if (opt.progress && tty) std::fprintf(stderr, "\n");
 }

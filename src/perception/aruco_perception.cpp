@@ -43,16 +43,19 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   return hand && object;
 }
 
+cv::Rect ArucoPerception::grown(const cv::Rect& box, cv::Size image) {
+  const cv::Rect full(0, 0, image.width, image.height);
+  const int grow_x = static_cast<int>(kRoiGrowth * box.width) + kRoiMarginPx;
+  const int grow_y = static_cast<int>(kRoiGrowth * box.height) + kRoiMarginPx;
+  return cv::Rect(box.x - grow_x, box.y - grow_y, box.width + 2 * grow_x, box.height + 2 * grow_y) & full;
+}
+
 std::optional<cv::Rect> ArucoPerception::searchRegion(cv::Size image) const {
   // Region of interest: both markers' last corners, grown by kRoiGrowth of
   // their extent and kRoiMarginPx.
   if (!roi_enabled_ || last_box_.area() <= 0) return std::nullopt;
-  const cv::Rect full(0, 0, image.width, image.height);
-  const int grow_x = static_cast<int>(kRoiGrowth * last_box_.width) + kRoiMarginPx;
-  const int grow_y = static_cast<int>(kRoiGrowth * last_box_.height) + kRoiMarginPx;
-  const cv::Rect roi = cv::Rect(last_box_.x - grow_x, last_box_.y - grow_y, last_box_.width + 2 * grow_x,
-                                last_box_.height + 2 * grow_y) & full;
-  if (roi.area() <= 0 || roi == full) return std::nullopt;
+  const cv::Rect roi = grown(last_box_, image);
+  if (roi.area() <= 0 || roi == cv::Rect(0, 0, image.width, image.height)) return std::nullopt;
   return roi;
 }
 
@@ -66,6 +69,11 @@ std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat&
   const std::optional<cv::Rect> roi = searchRegion(bgr.size());
   if (!roi || !findBoth(bgr, *roi)) return std::nullopt;
   ++roi_hits_;
+  return observationsFound(stamp);
+}
+
+Observations ArucoPerception::detectInRegion(const cv::Mat& bgr, const cv::Rect& roi, double stamp) {
+  findBoth(bgr, roi & cv::Rect(0, 0, bgr.cols, bgr.rows));
   return observationsFound(stamp);
 }
 

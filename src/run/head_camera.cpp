@@ -52,13 +52,15 @@ HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const Perce
     const int in_flight = static_cast<int>((sch_.latency_steps + sch_.frame_every - 1) / sch_.frame_every) + 1;
     worker_ = std::make_unique<CameraWorker>(m, cam_, cv::Size(camera.width, camera.height), camera.render, in_flight + 1);
   } else if (aruco || need_images) {
-    renderer_ = std::make_unique<OffscreenRenderer>(m);
+    renderer_ = leaseRenderer(m);
     render_every_frame_ = true;
     if (may_render_regions && aruco && !need_images && chain_.empty() && sch_.exposure_steps == 0 &&
         renderer_->rendersParts(camera.render))
       region_detector_ = dynamic_cast<ArucoPerception*>(detector_.get());
   } else if (!perception.ideal.aruco_bands.empty()) {
-    renderer_ = std::make_unique<OffscreenRenderer>(m);  // for the frames in a band only
+    renderer_ = leaseRenderer(m);  // for the frames in a band only
+    band_detector_ = dynamic_cast<ArucoPerception*>(detector_.get());
+    band_regions_ = band_detector_ && may_render_regions && chain_.empty() && renderer_->rendersParts(camera.render);
   }
   rules_without_bands_ = perception.ideal;
   rules_without_bands_.missed_bands.clear();
@@ -220,6 +222,50 @@ void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, do
   const bool object = arucos(object_spec_.id, object_spec_.side, cMo, hidden_.object);
   if (!hand && !object) return;
   const cv::Mat* img = last_.image;
+  if (band_detector_) {
+    // Searched first around the markers (where the truth puts them, grown as
+    // the detector grows its own search region), and rendered only there
+    // when it can be (a pinhole image as rendered); the whole frame, as
+    // below, when a marker to decide on is not found there.  Either way the
+    // same pixels are searched, so rendering by region changes nothing.
+    std::vector<cv::Point2f> corners;
+    const float w = static_cast<float>(c_.width), h = static_cast<float>(c_.height);
+    const auto add = [&](double side, const Pose& cMx) {
+      if (cMx.translation().z() <= 0) return;  // behind the camera: not in the image
+      // Clamped a frame's size beyond the image (a corner near the camera's plane projects far out).
+      for (const ImagePoint& c : projectMarkerCorners(K_, cMx, side))
+        if (std::isfinite(c.x) && std::isfinite(c.y))
+          corners.emplace_back(std::clamp(c.x, -w, 2 * w), std::clamp(c.y, -h, 2 * h));
+    };
+    for (const HandMarker& hm : hand_set_.members) add(hm.spec.side, cMm * hm.mMx);
+    add(object_spec_.side, cMo);
+    const cv::Rect region =
+        corners.empty() ? cv::Rect() : ArucoPerception::grown(cv::boundingRect(corners), cv::Size(c_.width, c_.height));
+    if (region.area() > 0) {
+      const cv::Mat* searched = img;
+      if (!searched && band_regions_) {
+        frame_.create(c_.height, c_.width, CV_8UC3);
+        renderer_->renderRegionInto(m_, world.data(), cam_, frame_, region, c_.render);
+        ++region_frames_;
+        chargeRender(st);
+        searched = &frame_;
+      } else if (!searched) {
+        img = &renderNow(world, st);
+        throughTheLens(img, st);
+        searched = img;
+      }
+      const auto t0 = Clock::now();
+      detector_->reset();  // frames in a band are not consecutive
+      const Observations found = band_detector_->detectInRegion(*searched, region, stamp);
+      st.detection += since(t0);
+      if ((!hand || found.hand.detected) && (!object || found.object.detected)) {
+        if (hand) last_.observations.hand = found.hand;
+        if (object) last_.observations.object = found.object;
+        return;
+      }
+      if (searched == &frame_) ++region_misses_;
+    }
+  }
   if (!img) {
     img = &renderNow(world, st);
     throughTheLens(img, st);

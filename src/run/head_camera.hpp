@@ -134,9 +134,14 @@ class HeadCamera {
   MarkerSpec object_spec_;
   int hand_site_, object_site_;
   std::unique_ptr<CameraWorker> worker_;
-  std::unique_ptr<OffscreenRenderer> renderer_;
+  RendererLease renderer_;  // leaseRenderer: kept for the process's next run when reuse is on
   bool render_every_frame_ = false;  // ArUco or a video; else renderer_ (if any) serves arucoInBands only
   ArucoPerception* region_detector_ = nullptr;  // the detector, when frames are rendered by regions
+  // Ideal perception's frames in ArUco's bands, with the built-in ArUco:
+  // searched first around the markers, and (band_regions_: a pinhole image as
+  // rendered) rendered only there (arucoInBands).
+  ArucoPerception* band_detector_ = nullptr;
+  bool band_regions_ = false;
   std::optional<cv::Rect> region_;  // this frame's, when only it was rendered
   cv::Mat frame_;                   // the frame rendered by regions
   int region_frames_ = 0, region_misses_ = 0;

@@ -80,10 +80,10 @@ void RenderWorker::finish() {
 void RenderWorker::stop() { end(false); }
 
 void RenderWorker::work() {
-  std::unique_ptr<OffscreenRenderer> renderer;
+  RendererLease renderer;
   DataPtr data;
   try {
-    renderer = std::make_unique<OffscreenRenderer>(m_);  // its context is current on this thread
+    renderer = leaseRenderer(m_);  // its context is current on this thread
     data = makeData(m_);
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -5,6 +5,7 @@
 #include <GL/glext.h>
 
 #include <chrono>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,8 @@ OsmesaContext::~OsmesaContext() {
   if (ctx_) OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
 }
 
+void OsmesaContext::release() noexcept { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+
 void OsmesaContext::makeCurrent() {
   if (!tryMakeCurrent()) throw std::runtime_error("OSMesaMakeCurrent failed");
 }
@@ -31,8 +34,49 @@ bool OsmesaContext::tryMakeCurrent() noexcept {
   return OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_);
 }
 
+namespace {
+
+// FNV-1a over bytes, continued from h.
+std::uint64_t hashBytes(std::uint64_t h, const void* p, size_t n) {
+  const auto* b = static_cast<const unsigned char*>(p);
+  for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  return h;
+}
+template <class T>
+std::uint64_t hashArray(std::uint64_t h, const T* p, long n) {
+  h = hashBytes(h, &n, sizeof n);
+  return n > 0 && p ? hashBytes(h, p, static_cast<size_t>(n) * sizeof(T)) : h;
+}
+
+}  // namespace
+
+std::uint64_t OffscreenRenderer::assetFingerprint(const mjModel& m) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  // What mjr_makeContext copies or uploads, and what mjv_makeScene sizes by.
+  h = hashBytes(h, &m.vis.global, sizeof m.vis.global);
+  h = hashBytes(h, &m.vis.quality, sizeof m.vis.quality);
+  h = hashBytes(h, &m.vis.map, sizeof m.vis.map);
+  h = hashBytes(h, &m.vis.scale, sizeof m.vis.scale);
+  h = hashBytes(h, &m.vis.rgba, sizeof m.vis.rgba);
+  h = hashBytes(h, &m.stat, sizeof m.stat);
+  h = hashArray(h, m.tex_type, m.ntex);
+  h = hashArray(h, m.tex_width, m.ntex);
+  h = hashArray(h, m.tex_height, m.ntex);
+  h = hashArray(h, m.tex_rgb, m.ntexdata);
+  h = hashArray(h, m.mesh_vertnum, m.nmesh);
+  h = hashArray(h, m.mesh_vert, 3L * m.nmeshvert);
+  h = hashArray(h, m.mesh_normal, 3L * m.nmeshvert);
+  h = hashArray(h, m.mesh_texcoord, 2L * m.nmeshtexvert);
+  h = hashArray(h, m.mesh_face, 3L * m.nmeshface);
+  h = hashArray(h, m.hfield_size, 4L * m.nhfield);
+  h = hashArray(h, m.hfield_data, m.nhfielddata);
+  h = hashArray(h, m.skin_vertnum, m.nskin);
+  h = hashArray(h, m.skin_face, 3L * m.nskinface);
+  return h;
+}
+
 OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
-    : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight) {
+    : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight), fingerprint_(assetFingerprint(m)) {
   gl_ = std::make_unique<OsmesaContext>(max_w_, max_h_);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);
@@ -46,7 +90,8 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
-  if (part_fbo_ != 0 && gl_->tryMakeCurrent()) {
+  const bool current = gl_->tryMakeCurrent();  // what follows frees this context's objects
+  if (part_fbo_ != 0 && current) {
     const GLuint ids[2] = {part_colour_, part_depth_};
     glDeleteRenderbuffers(2, ids);
     glDeleteFramebuffers(1, &part_fbo_);
@@ -197,6 +242,79 @@ void OffscreenRenderer::readPixels(unsigned fbo, int x, int y, int width, int he
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(x, y, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);  // MuJoCo's own binding, as it left it
+}
+
+}  // namespace reemvs
+
+namespace reemvs {
+
+void OffscreenRenderer::bindToThisThread() { gl_->makeCurrent(); }
+void OffscreenRenderer::unbindFromThisThread() { OsmesaContext::release(); }
+
+namespace {
+
+// Renderers a process keeps: at most one per renderer a run holds at once
+// (the head camera's, the pipelined camera's, the video's two).
+constexpr size_t kKeptRenderers = 4;
+
+struct RendererPool {
+  std::mutex mutex;
+  bool reuse = false;
+  std::vector<std::unique_ptr<OffscreenRenderer>> kept;
+  RendererLeaseCounts counts;
+};
+RendererPool& pool() {
+  static RendererPool p;
+  return p;
+}
+
+}  // namespace
+
+void ReturnRenderer::operator()(OffscreenRenderer* r) const {
+  std::unique_ptr<OffscreenRenderer> owned(r);
+  RendererPool& p = pool();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  if (!p.reuse || p.kept.size() >= kKeptRenderers) return;  // destroyed here, on its thread
+  owned->unbindFromThisThread();
+  p.kept.push_back(std::move(owned));
+}
+
+RendererLease leaseRenderer(const mjModel& m) {
+  const std::uint64_t f = OffscreenRenderer::assetFingerprint(m);
+  RendererPool& p = pool();
+  std::unique_ptr<OffscreenRenderer> found;
+  {
+    std::lock_guard<std::mutex> lock(p.mutex);
+    for (auto it = p.kept.begin(); it != p.kept.end(); ++it)
+      if ((*it)->fingerprint() == f) {
+        found = std::move(*it);
+        p.kept.erase(it);
+        ++p.counts.reused;
+        break;
+      }
+    if (!found) ++p.counts.made;
+  }
+  if (found) {
+    found->bindToThisThread();
+    return RendererLease(found.release());
+  }
+  return RendererLease(new OffscreenRenderer(m));
+}
+
+void setRendererReuse(bool on) {
+  RendererPool& p = pool();
+  std::vector<std::unique_ptr<OffscreenRenderer>> drop;
+  {
+    std::lock_guard<std::mutex> lock(p.mutex);
+    p.reuse = on;
+    if (!on) drop.swap(p.kept);
+  }
+  drop.clear();  // each freed with its own context current (the destructor binds it)
+}
+
+RendererLeaseCounts rendererLeaseCounts() {
+  std::lock_guard<std::mutex> lock(pool().mutex);
+  return pool().counts;
 }
 
 }  // namespace reemvs

@@ -91,6 +91,26 @@ TEST(RegionRender, RunGivesTheTraceOfWholeFrames) {
   EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
 }
 
+// Ideal perception's frames in ArUco's bands are rendered around the markers
+// only (the truth says where), and searched there; the whole frame where a
+// marker in a band is not found there.  The trace is the whole frames' byte
+// for byte: pregrasp's first 6 s with the hand plate and the lid in bands
+// that cover every view (every frame is a band frame).
+TEST(RegionRender, BandFramesByRegionGiveTheTraceOfWholeFrames) {
+  const Scenario s = loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=ideal", "stop.duration_s=6",
+                                   "perception.ideal.aruco_bands=[{marker: 582, from_deg: 0, to_deg: 90}, "
+                                   "{marker: 26, from_deg: 0, to_deg: 90}]"});
+  RunOptions whole;
+  whole.region_render = false;
+  const RunResult a = runScenario(s, whole);
+  const RunResult b = runScenario(s);
+  EXPECT_EQ(a.camera_region_frames, 0);
+  EXPECT_GT(b.camera_region_frames, b.frames / 2) << "band frames are no longer rendered by region";
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
+}
+
 // The region render (OffscreenRenderer::renderRegionInto) is a speed-up only:
 // inside its region, every pixel is the whole frame's, whatever the region
 // (at the image's corners, its middle, one pixel, the whole frame) and the pose.

@@ -46,6 +46,13 @@ struct SweepOptions {
   // Fault injection, for tests: run id -> "crash" (the worker aborts) or
   // "hang" (it never finishes).  The CLI fills it from REEMVS_SWEEP_FAULT.
   std::map<std::string, std::string> injected_faults;
+  // Each worker process runs draw after draw and keeps its renderers (GL
+  // context, the model's textures and meshes) from one run to the next
+  // (setRendererReuse): a run's setup is then mostly its own.  false: a
+  // fresh process per run, which a controller or detector that keeps state
+  // from run to run in its own object needs (a Python one: reemvs.sweep sets
+  // it).  The traces are the same either way (tests/campaign/check_campaign.py).
+  bool reuse_workers = true;
 };
 
 struct SweepResult {

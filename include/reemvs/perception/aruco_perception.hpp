@@ -81,6 +81,13 @@ class ArucoPerception : public Detector {
   std::optional<Observations> detectInSearchRegion(const cv::Mat& bgr, double stamp);
   // The whole image searched.
   Observations detectInWholeImage(const cv::Mat& bgr, double stamp);
+  // bgr(roi) searched alone (reading no pixel outside it), whatever is found
+  // there: for a caller that knows where the markers are (ideal perception's
+  // frames in ArUco's bands, run/head_camera.cpp).
+  Observations detectInRegion(const cv::Mat& bgr, const cv::Rect& roi, double stamp);
+  // `box` grown as the search region grows the previous markers' box (by
+  // kRoiGrowth of its size and kRoiMarginPx on each side), inside the image.
+  static cv::Rect grown(const cv::Rect& box, cv::Size image);
   // Search first around where both markers were in the previous image (on by
   // default; the whole image when either is not found there).
   void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }

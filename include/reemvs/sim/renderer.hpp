@@ -4,6 +4,7 @@
 // Buffers are allocated once; render() allocates nothing per frame.
 #include <mujoco/mujoco.h>
 
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -20,6 +21,7 @@ class OsmesaContext {
   OsmesaContext& operator=(const OsmesaContext&) = delete;
   void makeCurrent();
   bool tryMakeCurrent() noexcept;  // false where OSMesa refuses
+  static void release() noexcept;  // no context current on the calling thread
 
  private:
   void* ctx_ = nullptr;  // OSMesaContext
@@ -29,6 +31,18 @@ class OsmesaContext {
 
 class OffscreenRenderer {
  public:
+  // What a renderer holds of its model (the assets MuJoCo uploads: textures,
+  // meshes, height fields, skins; the off-screen buffer's size and the
+  // visual settings its context copies), as one number: a renderer made for
+  // one model renders any other of the same fingerprint alike (geoms,
+  // materials, lights and the headlight are read from the model per frame).
+  static std::uint64_t assetFingerprint(const mjModel& m);
+  std::uint64_t fingerprint() const { return fingerprint_; }
+  // Makes this renderer's context current on the calling thread / releases
+  // it from the calling thread (a renderer reused by another thread).
+  void bindToThisThread();
+  void unbindFromThisThread();
+
   // The model must declare <visual><global offwidth offheight> at least as large
   // as any image rendered; max_geoms bounds the scene.
   explicit OffscreenRenderer(const mjModel& m, int max_geoms = 2000);
@@ -89,6 +103,24 @@ class OffscreenRenderer {
   cv::Mat bgr_;
   int max_w_, max_h_;
   double last_draw_s_ = 0, last_readback_s_ = 0;
+  std::uint64_t fingerprint_ = 0;
 };
+
+// The renderers of a process, kept for its next run when reuse is on (a
+// campaign worker that runs draw after draw: making a renderer, an OSMesa
+// context with the model's assets uploaded, is most of a run's setup).  Off
+// by default: a lease's end then destroys its renderer, as before.
+struct ReturnRenderer {
+  void operator()(OffscreenRenderer* r) const;
+};
+using RendererLease = std::unique_ptr<OffscreenRenderer, ReturnRenderer>;
+// A kept renderer of m's fingerprint, bound to the calling thread, else a new one.
+RendererLease leaseRenderer(const mjModel& m);
+void setRendererReuse(bool on);
+// Renderers made and reused by leaseRenderer in this process (for tests and benchmarks).
+struct RendererLeaseCounts {
+  int made = 0, reused = 0;
+};
+RendererLeaseCounts rendererLeaseCounts();
 
 }  // namespace reemvs
