@@ -68,7 +68,9 @@
          bodies whose frame is the centre of the distractor's base, parked far below the
          floor (beyond the far plane) and hidden in group 3 until a scenario uses them.
          The run sets each used slot's shape, size, colour and marker plate.  Seen, never
-         touched: no contacts. -->
+         touched: no contacts.  The far plane is zfar x the extent above (1.2 m): a model
+         without <statistic extent> would have MuJoCo compute its extent over the parked
+         slots too, and its near plane would move out to metres. -->
     <body name="distractor_1" mocap="true" pos="0 0 -1000">
       <geom name="distractor_1_shape" type="box" size="0.04 0.04 0.04" pos="0 0 0.04" rgba="0.5 0.5 0.5 1"
             group="3" contype="0" conaffinity="0"/>

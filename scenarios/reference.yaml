@@ -70,7 +70,7 @@ lighting:                          # the scene's lights against the MJCF's (rend
   scale: 1.0                       # 0..10: every light's diffuse and specular term
   colour: [1, 1, 1]                # 0..10 per channel (r, g, b)
   ambient_scale: 1.0               # 0..10: the ambient term
-  turn_deg: 0                      # |turn| <= 360 deg: every light turned about the vertical through the object
+  turn_deg: 0                      # |turn| <= 360 deg: every light turned about the vertical through the object (lights of the world body only)
   count: 100                       # 0..100: how many of the model's lights are on, in its order (100: all)
 
 appearance:                        # the scene's colours: each multiplies the model's material colour (clamped to 1)
@@ -80,7 +80,9 @@ appearance:                        # the scene's colours: each multiplies the mo
 
 # Objects on the table that the camera sees (and that can hide a marker or
 # show one of another id), never touched; each takes one of the model's
-# slots (scene_pregrasp.xml: 4).  Every key of an entry is optional:
+# slots (scene_pregrasp.xml: 4).  The feasibility oracle judges the scene
+# as it stands at the end of stop.duration_s (a distractor set down later
+# than a run converges still counts there).  Every key of an entry is optional:
 #   - shape: box                   # box | cylinder
 #     size_m: [0.08, 0.08, 0.15]   # 0.005..1 m: a box's sides x, y, z; a cylinder's [diameter, diameter, height]
 #     position: [0.45, -0.3, 0.85] # |x| <= 10 m: the centre of its base in the world (the table's top: z 0.85)

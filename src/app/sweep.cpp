@@ -151,6 +151,7 @@ struct Worker {
   std::optional<size_t> run;         // the draw it runs, if any
   SteadyClock::time_point start;
   bool hung = false;                 // killed by the pool for its time limit (outcome.json written)
+  bool killed = false;               // sent SIGKILL by the pool: never given another draw
 };
 
 // Reads or writes exactly n bytes (a pipe), retrying on EINTR; false at EOF or an error.
@@ -215,6 +216,7 @@ Worker startWorker(const std::vector<Pending>& pending, int raster, int lock_fd,
     if (getppid() != parent) _exit(kExitOutputsIncomplete);  // the sweep died before the line above
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    signal(SIGPIPE, SIG_DFL);
     if (lock_fd >= 0) close(lock_fd);  // the lock is the sweep's alone
     for (int fd : others) close(fd);
     close(task[1]), close(result[0]);
@@ -283,6 +285,36 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
     w.task_fd = w.result_fd = -1;
   };
   const InterruptScope interrupts;
+  // A worker that died before its task pipe was written must not kill the
+  // sweep: the write fails with EPIPE instead (the previous disposition is
+  // restored on the way out; the workers restore the default).
+  struct IgnoreSigpipe {
+    struct sigaction old {};
+    IgnoreSigpipe() {
+      struct sigaction ign {};
+      ign.sa_handler = SIG_IGN;
+      sigaction(SIGPIPE, &ign, &old);
+    }
+    ~IgnoreSigpipe() { sigaction(SIGPIPE, &old, nullptr); }
+  } const ignore_sigpipe;
+  // Left by an exception (a fork or a file that failed): no worker outlives the pool.
+  struct KillOnUnwind {
+    std::vector<Worker>& workers;
+    ~KillOnUnwind() {
+      for (Worker& w : workers) {
+        kill(-w.pid, SIGKILL);
+        if (w.task_fd >= 0) close(w.task_fd);
+        if (w.result_fd >= 0) close(w.result_fd);
+        int status = 0;
+        while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+      }
+    }
+  } kill_on_unwind{workers};
+  const auto killWorker = [](Worker& w) {
+    w.killed = true;
+    kill(-w.pid, SIGKILL);
+  };
   std::fflush(nullptr);  // nothing buffered is written twice by the children
   const auto busy = [&] {
     return std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.run.has_value(); });
@@ -295,11 +327,12 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
         if (w.run) kill(-w.pid, SIGTERM);
     }
     if (stop_since && std::chrono::duration<double>(SteadyClock::now() - *stop_since).count() > kStopGraceS)
-      for (const Worker& w : workers)
-        if (w.run) kill(-w.pid, SIGKILL);
+      for (Worker& w : workers)
+        if (w.run) killWorker(w);
     // Idle workers (new ones up to `jobs`) take the next draws.
     while (!stop_since && next < pending.size()) {
-      auto idle = std::find_if(workers.begin(), workers.end(), [](const Worker& w) { return !w.run && w.task_fd >= 0; });
+      auto idle = std::find_if(workers.begin(), workers.end(),
+                               [](const Worker& w) { return !w.run && !w.killed && w.task_fd >= 0; });
       if (idle == workers.end()) {
         if (static_cast<int>(workers.size()) >= jobs) break;
         std::vector<int> others;
@@ -325,25 +358,33 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
       w.run.reset();
       progressed = true;
     }
-    // Workers that died: the run they held ended with them.
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      const auto it = std::find_if(workers.begin(), workers.end(), [&](const Worker& w) { return w.pid == pid; });
-      if (it != workers.end()) {
-        if (it->run) finished(*it, WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-        closeEnds(*it);
-        workers.erase(it);
+    // Workers that died (each reaped by its own pid: the process may have
+    // other children, a Python caller's): the run they held ended with them,
+    // unless its result came first.
+    bool reaped = false;
+    for (auto it = workers.begin(); it != workers.end();) {
+      int status = 0;
+      if (waitpid(it->pid, &status, WNOHANG) != it->pid) {
+        ++it;
+        continue;
       }
-      continue;
+      std::int32_t code = 0;
+      if (it->run && it->result_fd >= 0 && read(it->result_fd, &code, sizeof code) == static_cast<ssize_t>(sizeof code))
+        finished(*it, code, 0);
+      else if (it->run)
+        finished(*it, WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+      closeEnds(*it);
+      it = workers.erase(it);
+      reaped = true;
     }
+    if (reaped) continue;
     for (Worker& w : workers) {
       if (w.run && !w.hung && std::chrono::duration<double>(SteadyClock::now() - w.start).count() > c.run_timeout_s) {
         w.hung = true;
         writeOutcome(pending[*w.run].dir, Outcome::Hung,
                      "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
         ++res.hung;
-        kill(-w.pid, SIGKILL);
+        killWorker(w);
       }
     }
     if (!progressed) std::this_thread::sleep_for(kPollPeriod);
@@ -355,6 +396,7 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
     while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
     }
   }
+  workers.clear();  // nothing left for the unwind guard
   if (opt.progress && tty) std::fprintf(stderr, "\n");
 }
 

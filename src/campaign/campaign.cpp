@@ -16,6 +16,7 @@
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/run/runner.hpp"
+#include "reemvs/run/scene.hpp"
 #include "reemvs/scenario/yaml_input.hpp"
 #include "reemvs/sim/robot.hpp"
 
@@ -148,6 +149,23 @@ Distribution readDistribution(const Node& n) {
   return d;
 }
 
+// The least and the largest value a numeric distribution draws (a normal's
+// whole line unless clipped).
+std::pair<double, double> support(const Distribution& d) {
+  switch (d.kind) {
+    case Distribution::Kind::Uniform: return {d.a, d.b};
+    case Distribution::Kind::Normal:
+      return d.clipped ? std::pair{d.lo, d.hi} : std::pair{-HUGE_VAL, HUGE_VAL};
+    case Distribution::Kind::Choice:
+    case Distribution::Kind::Grid: {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (const std::string& v : d.values) lo = std::min(lo, std::stod(v)), hi = std::max(hi, std::stod(v));
+      return {lo, hi};
+    }
+  }
+  return {0, 0};
+}
+
 Distribution readNumeric(const Node& n) {
   Distribution d = readDistribution(n);
   if (!d.numeric() && d.kind != Distribution::Kind::Choice) n.fail("expected uniform, normal or choice of numbers");
@@ -185,6 +203,10 @@ bool isScenarioLeaf(const std::string& key) {
   const auto it = keys.upper_bound(key);
   return it == keys.end() || it->rfind(key + ".", 0) != 0;
 }
+
+// The most distractors a draw may ask for before the base model is read
+// (whose slots then bound it: scene_pregrasp.xml has 4).
+constexpr int kMaxDistractors = 16;
 
 // Keys the campaign sets for every draw itself: a factor or a `set` on them would do nothing.
 bool setByTheCampaign(const std::string& key) { return key == "name" || key == "seed"; }
@@ -253,13 +275,30 @@ Factor readFactor(const std::string& name, const Node& n) {
           f.shapes.push_back(shape);
         }
       } else if (k == "marker_ids") {
-        for (const Node& x : v.list(1)) f.marker_ids.push_back(static_cast<int>(x.integer(0, 1023)));
-      } else if (v.yaml().IsScalar()) {  // a constant
-        Distribution c;
-        c.kind = Distribution::Kind::Uniform, c.a = c.b = v.number();
-        f.parts[k] = c;
+        for (const Node& x : v.list(1)) {
+          const int id = static_cast<int>(x.integer(0, 1023));
+          if (isSceneMarkerId(id)) x.fail("the object's and the hand's ids are the scene's own markers: a distractor shows another id");
+          f.marker_ids.push_back(id);
+        }
       } else {
-        f.parts[k] = readNumeric(v);
+        Distribution d;
+        if (v.yaml().IsScalar()) {  // a constant
+          d.kind = Distribution::Kind::Uniform, d.a = d.b = v.number();
+        } else {
+          d = readNumeric(v);
+        }
+        // Every value the part can draw inside what the scenario accepts (its own
+        // keys' ranges; count: the slots a model may hold), checked here, at this line.
+        const auto [lo, hi] = k == "count"          ? std::pair{0.0, static_cast<double>(kMaxDistractors)}
+                              : k == "marker_share" ? std::pair{0.0, 1.0}
+                              : k == "yaw_deg"      ? std::pair{-3600.0, 3600.0}
+                              : k == "x" || k == "y" ? std::pair{-10.0, 10.0}
+                                                     : std::pair{0.005, 1.0};  // the sides and the height, m
+        const auto [a, b] = support(d);
+        if (a < lo || b > hi)
+          v.fail("draws outside " + numberText(lo) + ".." + numberText(hi) +
+                 (d.kind == Distribution::Kind::Normal && !d.clipped ? " (a normal distribution: clip it)" : ""));
+        f.parts[k] = d;
       }
     }
     if (!f.parts.count("count")) n.fail("expected count (how many distractors a draw puts on the table)");
@@ -392,11 +431,21 @@ Campaign parseCampaign(const std::string& yaml, const std::filesystem::path& fil
                              " runs, the most one campaign directory holds (split it: reemvs sweep --seed N)");
     }
   // The base must be a valid scenario, with the campaign's `set` applied.
+  Scenario base;
   try {
-    (void)loadScenario(c.base, c.set);
+    base = loadScenario(c.base, c.set);
   } catch (const InputError& e) {
     if (e.file().rfind("--set", 0) == 0) throw InputError(fname, "set." + e.key(), 0, e.detail());
     throw;
+  }
+  // A distractor count within the base model's slots.
+  for (const Factor& f : c.factors) {
+    if (f.kind != Factor::Kind::Distractors) continue;
+    const int slots = distractorSlots(*loadScenarioModel(base));
+    if (support(f.parts.at("count")).second > slots)
+      throw InputError(fname, "factors.distractors.count", f.line,
+                       "draws more distractors than the base model's " + std::to_string(slots) + " slots (" +
+                           base.modelPath().string() + ")");
   }
   return c;
 }
@@ -544,6 +593,12 @@ Distribution uniformOf(double a, double b) {
   return d;
 }
 
+// One of v, uniformly.
+template <class T>
+const T& pick(const std::vector<T>& v, Rng& rng) {
+  return v[std::min(v.size() - 1, static_cast<size_t>(rng.uniform() * static_cast<double>(v.size())))];
+}
+
 void drawDistractors(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
   const auto part = [&](const char* name, double lo, double hi) {
     const auto it = f.parts.find(name);
@@ -561,14 +616,14 @@ void drawDistractors(const Factor& f, const Scenario& base, Rng& rng, Draw& d) {
   std::string list = "[";
   int n = 0, with_marker = 0;
   for (int i = 0; i < count; ++i) {
-    const std::string shape = f.shapes[std::min(f.shapes.size() - 1, static_cast<size_t>(rng.uniform() * f.shapes.size()))];
+    const std::string& shape = pick(f.shapes, rng);
     const double width = part("width_m", 0.05, 0.12), height = part("height_m", 0.05, 0.3);
     const double depth = shape == "cylinder" ? width : part("depth_m", 0.05, 0.12);
     const double yaw = part("yaw_deg", 0, 360);
     const Vec3 colour(rng.uniform(), rng.uniform(), rng.uniform());
     int marker = -1;
     if (!f.marker_ids.empty() && rng.uniform() < part("marker_share", 0.5, 0.5))
-      marker = f.marker_ids[std::min(f.marker_ids.size() - 1, static_cast<size_t>(rng.uniform() * f.marker_ids.size()))];
+      marker = pick(f.marker_ids, rng);
     const double radius = std::hypot(width, depth) / 2;
     std::optional<Vec2> at;
     for (int t = 0; t < kPlacementTries && !at; ++t) {

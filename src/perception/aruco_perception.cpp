@@ -16,6 +16,8 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet&
       params_(cv::aruco::DetectorParameters::create()) {
   params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   params_->cornerRefinementWinSize = 2;
+  min_perimeter_rate_ = params_->minMarkerPerimeterRate;
+  max_perimeter_rate_ = params_->maxMarkerPerimeterRate;
 }
 
 void ArucoPerception::reset() {
@@ -27,6 +29,11 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   cv::cvtColor(bgr(roi), gray_, cv::COLOR_BGR2GRAY);
   corners_.clear();
   ids_.clear();
+  // ArUco's perimeter limits are shares of the searched image's larger side:
+  // scaled so that a part of the frame accepts the sizes the whole frame would.
+  const double part = static_cast<double>(std::max(bgr.cols, bgr.rows)) / std::max(1, std::max(roi.width, roi.height));
+  params_->minMarkerPerimeterRate = min_perimeter_rate_ * part;
+  params_->maxMarkerPerimeterRate = max_perimeter_rate_ * part;
   cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
   if (edge_refine_)
     for (size_t k = 0; k < ids_.size(); ++k) {

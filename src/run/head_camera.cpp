@@ -222,6 +222,10 @@ void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, do
   const bool object = arucos(object_spec_.id, object_spec_.side, cMo, hidden_.object);
   if (!hand && !object) return;
   const cv::Mat* img = last_.image;
+  const auto renderWhole = [&] {
+    img = &renderNow(world, st);
+    throughTheLens(img, st);
+  };
   if (band_detector_) {
     // Searched first around the markers (where the truth puts them, grown as
     // the detector grows its own search region), and rendered only there
@@ -250,8 +254,7 @@ void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, do
         chargeRender(st);
         searched = &frame_;
       } else if (!searched) {
-        img = &renderNow(world, st);
-        throughTheLens(img, st);
+        renderWhole();
         searched = img;
       }
       const auto t0 = Clock::now();
@@ -266,10 +269,7 @@ void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, do
       if (searched == &frame_) ++region_misses_;
     }
   }
-  if (!img) {
-    img = &renderNow(world, st);
-    throughTheLens(img, st);
-  }
+  if (!img) renderWhole();
   const auto t0 = Clock::now();
   detector_->reset();  // frames in a band are not consecutive: no search region from an earlier one
   const Observations found = detector_->detect(*img, stamp);

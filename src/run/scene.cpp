@@ -72,6 +72,15 @@ void checkSceneAgainstModel(const Scenario& s, const mjModel& m) {
                                               "); add one made by reemvs_make_markers");
     }
   }
+  // turn_deg turns a light's position and direction as world coordinates: lights on the world body only.
+  if (s.lighting.turn_deg != 0.0)
+    for (int i = 0; i < m.nlight; ++i)
+      if (m.light_bodyid[i] != 0) {
+        const char* name = mj_id2name(&m, mjOBJ_LIGHT, i);
+        throw s.errorAt("lighting.turn_deg", "light '" + std::string(name ? name : std::to_string(i)) +
+                                                 "' is on a body, not the world: only the world's lights can be turned (" +
+                                                 s.modelPath().string() + ")");
+      }
   for (const Coloured& c : colouredMaterials())
     if (s.appearance.*c.colour != Vec3::Ones())
       for (const char* mat : c.materials)

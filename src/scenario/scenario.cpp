@@ -99,11 +99,6 @@ namespace {
 // Lists a scenario may hold: a file is written by hand or a script, not a log.
 constexpr size_t kMaxListEntries = 1000;
 
-// An id the scene's own markers use: the object's, the hand plate's and the hand set's.
-bool sceneMarkerId(int id) {
-  return id == kObjectMarkerId || id == kHandMarkerId ||
-         std::find(std::begin(kHandSetMarkerIds), std::end(kHandSetMarkerIds), id) != std::end(kHandSetMarkerIds);
-}
 
 template <class A>
 void visitGain(A& a, GainParams& g) {
@@ -238,7 +233,7 @@ void visitSchema(A& a, Scenario& s) {
     e.number("yaw_deg", x.yaw_deg, between(-3600, 3600, "|yaw| <= 3600 deg"));
     e.vector("colour", x.colour, between(0, 1, "0..1 per channel"));
     e.integer("marker_id", x.marker_id, between(-1, 1023, "-1 (none) or an ArUco id, 0..1023"));
-    e.require("marker_id", !sceneMarkerId(x.marker_id),
+    e.require("marker_id", !isSceneMarkerId(x.marker_id),
               "the object's and the hand's ids are the scene's own markers: a distractor shows another id");
     e.number("from_s", x.from_s, between(0, 1e5, "0..1e5 s"));
     e.number("until_s", x.until_s, between(0, 1e5, "0..1e5 s"));

@@ -63,15 +63,39 @@ std::uint64_t OffscreenRenderer::assetFingerprint(const mjModel& m) {
   h = hashArray(h, m.tex_width, m.ntex);
   h = hashArray(h, m.tex_height, m.ntex);
   h = hashArray(h, m.tex_rgb, m.ntexdata);
+  h = hashArray(h, m.mesh_vertadr, m.nmesh);
   h = hashArray(h, m.mesh_vertnum, m.nmesh);
+  h = hashArray(h, m.mesh_texcoordadr, m.nmesh);
+  h = hashArray(h, m.mesh_faceadr, m.nmesh);
+  h = hashArray(h, m.mesh_facenum, m.nmesh);
+  h = hashArray(h, m.mesh_graphadr, m.nmesh);
   h = hashArray(h, m.mesh_vert, 3L * m.nmeshvert);
   h = hashArray(h, m.mesh_normal, 3L * m.nmeshvert);
   h = hashArray(h, m.mesh_texcoord, 2L * m.nmeshtexvert);
   h = hashArray(h, m.mesh_face, 3L * m.nmeshface);
+  h = hashArray(h, m.mesh_graph, m.nmeshgraph);
   h = hashArray(h, m.hfield_size, 4L * m.nhfield);
+  h = hashArray(h, m.hfield_nrow, m.nhfield);
+  h = hashArray(h, m.hfield_ncol, m.nhfield);
+  h = hashArray(h, m.hfield_adr, m.nhfield);
   h = hashArray(h, m.hfield_data, m.nhfielddata);
+  h = hashArray(h, m.skin_vertadr, m.nskin);
   h = hashArray(h, m.skin_vertnum, m.nskin);
+  h = hashArray(h, m.skin_texcoordadr, m.nskin);
+  h = hashArray(h, m.skin_faceadr, m.nskin);
+  h = hashArray(h, m.skin_facenum, m.nskin);
   h = hashArray(h, m.skin_face, 3L * m.nskinface);
+  h = hashArray(h, m.skin_texcoord, 2L * m.nskintexvert);
+  // mjr_makeContext builds a display list per plane geom from its size and,
+  // for an infinite plane, its material's texture repeat.
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (m.geom_type[g] != mjGEOM_PLANE) continue;
+    h = hashBytes(h, &g, sizeof g);
+    h = hashBytes(h, m.geom_size + 3 * g, 3 * sizeof(mjtNum));
+    const int mat = m.geom_matid[g];
+    h = hashBytes(h, &mat, sizeof mat);
+    if (mat >= 0) h = hashBytes(h, m.mat_texrepeat + 2 * mat, 2 * sizeof(float));
+  }
   return h;
 }
 
@@ -274,7 +298,8 @@ void ReturnRenderer::operator()(OffscreenRenderer* r) const {
   std::unique_ptr<OffscreenRenderer> owned(r);
   RendererPool& p = pool();
   std::lock_guard<std::mutex> lock(p.mutex);
-  if (!p.reuse || p.kept.size() >= kKeptRenderers) return;  // destroyed here, on its thread
+  if (!p.reuse) return;  // destroyed here, on its thread
+  if (p.kept.size() >= kKeptRenderers) p.kept.erase(p.kept.begin());  // the least recently kept goes (it binds itself to go)
   owned->unbindFromThisThread();
   p.kept.push_back(std::move(owned));
 }

@@ -345,11 +345,20 @@ TEST(Campaign, DistractorsAreDrawnOnTheTableClearOfTheCanAndOfEachOther) {
   // The same campaign draws the same scenes.
   const std::vector<Draw> again = makeDraws(c);
   for (size_t i = 0; i < draws.size(); ++i) EXPECT_EQ(draws[i].overrides, again[i].overrides);
-  // A bad part: the file, key and line.
-  try {
-    parseCampaign(kHead + "factors:\n  distractors: {count: 1, shapes: [sphere]}\n", campaignFile());
-    ADD_FAILURE() << "a sphere was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("factors.distractors.shapes[0]"), std::string::npos) << e.what();
+  // A bad part: the file, key and line, before any draw is made.
+  const std::pair<const char*, const char*> bad[] = {
+      {"{count: 1, shapes: [sphere]}", "factors.distractors.shapes[0]"},
+      {"{count: 1, marker_ids: [100, 26]}", "factors.distractors.marker_ids[1]"},
+      {"{count: {uniform: [0, 1e10]}}", "factors.distractors.count"},
+      {"{count: 5}", "the base model's 4 slots"},
+      {"{count: 1, height_m: {normal: [0.1, 0.05]}}", "clip it"},
+      {"{count: 1, marker_share: 1.5, marker_ids: [100]}", "factors.distractors.marker_share"}};
+  for (const auto& [factor, expected] : bad) {
+    try {
+      parseCampaign(kHead + "factors:\n  distractors: " + factor + "\n", campaignFile());
+      ADD_FAILURE() << factor << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << factor << ": " << e.what();
+    }
   }
 }

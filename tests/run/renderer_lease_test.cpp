@@ -8,6 +8,9 @@
 #include <thread>
 
 #include "reemvs/core/source_dir.hpp"
+#include "reemvs/run/outputs.hpp"
+#include "reemvs/run/runner.hpp"
+#include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/mujoco.hpp"
 #include "reemvs/sim/renderer.hpp"
 
@@ -62,6 +65,10 @@ TEST(RendererLease, AKeptRendererIsReusedAndRendersWhatAFreshOneRenders) {
   const ModelPtr other = scene();
   other->tex_rgb[0] ^= 0xff;
   EXPECT_NE(OffscreenRenderer::assetFingerprint(*other), OffscreenRenderer::assetFingerprint(*m));
+  // So is another plane (mjr_makeContext builds each plane's grid once).
+  const ModelPtr floor = scene();
+  floor->geom_size[3 * requireId(*floor, mjOBJ_GEOM, "floor")] *= 2;
+  EXPECT_NE(OffscreenRenderer::assetFingerprint(*floor), OffscreenRenderer::assetFingerprint(*m));
   { RendererLease c = leaseRenderer(*other); }
   EXPECT_EQ(rendererLeaseCounts().made - after.made, 1);
 }
@@ -92,4 +99,26 @@ TEST(RendererLease, WithReuseOffALeaseEndsItsRenderer) {
   { RendererLease b = leaseRenderer(*m); }
   EXPECT_EQ(rendererLeaseCounts().made - before.made, 2);
   EXPECT_EQ(rendererLeaseCounts().reused, before.reused);
+}
+
+// What a campaign worker does: run after run on kept renderers.  Each run's
+// trace is the one a fresh process gives (reuse off), ArUco on rendered
+// images: in the loop (pregrasp), and with a camera latency, rendered on the
+// pipelined camera's own thread with a renderer the loop's thread kept.
+TEST(RendererLease, RunsOnKeptRenderersGiveTheTracesOfFreshOnes) {
+  const auto scenario = [](const std::vector<std::string>& more) {
+    std::vector<std::string> sets = {"stop.duration_s=2"};
+    sets.insert(sets.end(), more.begin(), more.end());
+    return loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "pregrasp.yaml", sets);
+  };
+  const Scenario loop = scenario({}), pipelined = scenario({"camera.latency_s=0.04"});
+  setRendererReuse(false);
+  const std::string fresh_loop = traceCsv(runScenario(loop), loop);
+  const std::string fresh_pipelined = traceCsv(runScenario(pipelined), pipelined);
+  const ReuseOn on;
+  const int reused = rendererLeaseCounts().reused;
+  EXPECT_EQ(traceCsv(runScenario(loop), loop), fresh_loop);            // made, then kept
+  EXPECT_EQ(traceCsv(runScenario(loop), loop), fresh_loop);            // on the kept one
+  EXPECT_EQ(traceCsv(runScenario(pipelined), pipelined), fresh_pipelined);  // kept by the loop's thread, used on the camera's
+  EXPECT_GE(rendererLeaseCounts().reused - reused, 2);
 }

@@ -51,7 +51,9 @@ struct SweepOptions {
   // (setRendererReuse): a run's setup is then mostly its own.  false: a
   // fresh process per run, which a controller or detector that keeps state
   // from run to run in its own object needs (a Python one: reemvs.sweep sets
-  // it).  The traces are the same either way (tests/campaign/check_campaign.py).
+  // it).  The traces are the same either way
+  // (RendererLease.RunsOnKeptRenderersGiveTheTracesOfFreshOnes; measured on
+  // robustness.yaml's 60 ArUco draws: docs/measurements.md).
   bool reuse_workers = true;
 };
 

@@ -118,6 +118,7 @@ class ArucoPerception : public Detector {
   cv::Mat gray_;
   std::vector<std::vector<cv::Point2f>> corners_, rejected_;
   std::vector<int> ids_;
+  double min_perimeter_rate_ = 0, max_perimeter_rate_ = 0;  // the whole frame's (OpenCV's defaults)
   bool roi_enabled_ = true;
   bool edge_refine_ = true;
   cv::Rect last_box_;

@@ -20,6 +20,13 @@ inline constexpr int kHandSetMarkerIds[] = {300, 700};
 // (scenario key distractors[].marker_id; models/scene_pregrasp.xml): what a
 // detector must ignore.
 inline constexpr int kDistractorMarkerIds[] = {100, 213, 444};
+// An id the scene's own markers use (the object's, the hand plate's, the hand set's).
+constexpr bool isSceneMarkerId(int id) {
+  if (id == kObjectMarkerId || id == kHandMarkerId) return true;
+  for (int k : kHandSetMarkerIds)
+    if (k == id) return true;
+  return false;
+}
 
 // A marker as the model places it: its site (the ArUco frame) and its plate geom.
 struct MarkerSpec {
