@@ -230,139 +230,157 @@ Worker startWorker(const std::vector<Pending>& pending, int raster, int lock_fd,
   return w;
 }
 
+// Closes the pool's ends of a worker's pipes.
+void closeEnds(Worker& w) {
+  if (w.task_fd >= 0) close(w.task_fd);
+  if (w.result_fd >= 0) close(w.result_fd);
+  w.task_fd = w.result_fd = -1;
+}
+
+// Waits for a worker's process to end.
+void waitFor(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+// A worker that died before its task pipe was written must not kill the
+// sweep: the write fails with EPIPE instead (the previous disposition is
+// restored on the way out; the workers restore the default).
+class IgnoreSigpipe {
+ public:
+  IgnoreSigpipe() {
+    struct sigaction ign {};
+    ign.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &ign, &old_);
+  }
+  ~IgnoreSigpipe() { sigaction(SIGPIPE, &old_, nullptr); }
+  IgnoreSigpipe(const IgnoreSigpipe&) = delete;
+  IgnoreSigpipe& operator=(const IgnoreSigpipe&) = delete;
+
+ private:
+  struct sigaction old_ {};
+};
+
 // The local pool: `jobs` workers at a time, each run watched for its
 // wall-time limit; counts into res.  A SIGINT or SIGTERM to the sweep stops
 // it: no new run starts, each busy worker is sent SIGTERM (it writes its
 // directory, status interrupted, which a resume runs again), those still
 // alive after kStopGraceS are killed.
-void runPool(const Campaign& c, const std::vector<Pending>& pending, const SweepOptions& opt,
-             SteadyClock::time_point t0, int lock_fd, SweepResult& res) {
-  const int jobs = std::max(1, opt.jobs);
-  const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  const int raster = opt.raster_threads > 0 ? opt.raster_threads : (jobs > 1 ? std::max(1, cores / jobs) : 0);
-  std::vector<Worker> workers;
-  size_t next = 0;
-  const bool tty = isatty(STDERR_FILENO);
-  int done = 0;
-  const auto progress = [&] {
-    if (!opt.progress) return;
-    const double el = std::chrono::duration<double>(SteadyClock::now() - t0).count();
-    const double eta = done ? el / done * (static_cast<double>(pending.size()) - done) : 0.0;
-    std::fprintf(stderr, tty ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
-                 done, pending.size(), res.successes, res.crashed, res.hung, eta);
-  };
-  // A run ended: with its exit code, or (code < 0) by the signal that killed its worker.
-  std::optional<SteadyClock::time_point> stop_since;
-  const auto finished = [&](const Worker& w, int code, int signal_number) {
-    const Pending& p = pending[*w.run];
-    ++done;
-    ++res.ran;
-    if (w.hung) {
-      // outcome.json says hung
-    } else if (signal_number != 0) {
-      if (!stop_since) {
-        writeOutcome(p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(signal_number));
-        ++res.crashed;
-      }
-    } else if (code == 128 + SIGINT || code == 128 + SIGTERM || code == kExitOutputsIncomplete) {
-      // Cut short by a signal, or its files could not be completed: what its
-      // directory holds says so (interrupted, incomplete), and a resume runs it again.
-      ++res.unfinished;
-    } else if (code == kExitWorkerError) {
-      writeOutcome(p.dir, Outcome::Crash, "the run failed with an error (its message is on the sweep's stderr)");
-      ++res.crashed;
-    } else if (code > 1) {
-      writeOutcome(p.dir, Outcome::Crash, "exit code " + std::to_string(code));
-      ++res.crashed;
-    } else if (readRun(opt.out, p.id, c.success).outcome == Outcome::Success) {
-      ++res.successes;
-    }
-    progress();
-  };
-  const auto closeEnds = [](Worker& w) {
-    if (w.task_fd >= 0) close(w.task_fd);
-    if (w.result_fd >= 0) close(w.result_fd);
-    w.task_fd = w.result_fd = -1;
-  };
-  const InterruptScope interrupts;
-  // A worker that died before its task pipe was written must not kill the
-  // sweep: the write fails with EPIPE instead (the previous disposition is
-  // restored on the way out; the workers restore the default).
-  struct IgnoreSigpipe {
-    struct sigaction old {};
-    IgnoreSigpipe() {
-      struct sigaction ign {};
-      ign.sa_handler = SIG_IGN;
-      sigaction(SIGPIPE, &ign, &old);
-    }
-    ~IgnoreSigpipe() { sigaction(SIGPIPE, &old, nullptr); }
-  } const ignore_sigpipe;
+class Pool {
+ public:
+  Pool(const Campaign& c, const std::vector<Pending>& pending, const SweepOptions& opt, SteadyClock::time_point t0,
+       int lock_fd, SweepResult& res)
+      : c_(c), pending_(pending), opt_(opt), t0_(t0), lock_fd_(lock_fd), res_(res),
+        jobs_(std::max(1, opt.jobs)), tty_(isatty(STDERR_FILENO)) {
+    const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+    raster_ = opt.raster_threads > 0 ? opt.raster_threads : (jobs_ > 1 ? std::max(1, cores / jobs_) : 0);
+  }
   // Left by an exception (a fork or a file that failed): no worker outlives the pool.
-  struct KillOnUnwind {
-    std::vector<Worker>& workers;
-    ~KillOnUnwind() {
-      for (Worker& w : workers) {
-        kill(-w.pid, SIGKILL);
-        if (w.task_fd >= 0) close(w.task_fd);
-        if (w.result_fd >= 0) close(w.result_fd);
-        int status = 0;
-        while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-        }
-      }
+  ~Pool() {
+    for (Worker& w : workers_) {
+      kill(-w.pid, SIGKILL);
+      closeEnds(w);
+      waitFor(w.pid);
     }
-  } kill_on_unwind{workers};
-  const auto killWorker = [](Worker& w) {
+  }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  void run() {
+    const InterruptScope interrupts;
+    const IgnoreSigpipe ignore_sigpipe;
+    std::fflush(nullptr);  // nothing buffered is written twice by the children
+    while ((next_ < pending_.size() && !stop_since_) || busy()) {
+      stopOnInterrupt();
+      assignDraws();
+      const bool progressed = collectResults();
+      if (reapDead()) continue;
+      killHung();
+      if (!progressed) std::this_thread::sleep_for(kPollPeriod);
+    }
+    // Every draw done (or the sweep stopped): idle workers end at their task pipe's end.
+    for (Worker& w : workers_) {
+      closeEnds(w);
+      waitFor(w.pid);
+    }
+    workers_.clear();  // nothing left for the destructor
+    if (opt_.progress && tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool busy() const {
+    return std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.run.has_value(); });
+  }
+
+  static void killWorker(Worker& w) {
     w.killed = true;
     kill(-w.pid, SIGKILL);
-  };
-  std::fflush(nullptr);  // nothing buffered is written twice by the children
-  const auto busy = [&] {
-    return std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.run.has_value(); });
-  };
-  while ((next < pending.size() && !stop_since) || busy()) {
-    if (!stop_since && interruptSignal() != 0) {
-      stop_since = SteadyClock::now();
-      res.interrupted_by = interruptSignal();
-      for (const Worker& w : workers)
+  }
+
+  void progress() const {
+    if (!opt_.progress) return;
+    const double el = std::chrono::duration<double>(SteadyClock::now() - t0_).count();
+    const double eta = done_ ? el / done_ * (static_cast<double>(pending_.size()) - done_) : 0.0;
+    std::fprintf(stderr, tty_ ? "\r%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s   " : "%d / %zu runs  %d successes  %d crash  %d hung  ETA %.0f s\n",
+                 done_, pending_.size(), res_.successes, res_.crashed, res_.hung, eta);
+  }
+
+  // The sweep asked to stop: SIGTERM to the busy workers, SIGKILL after the grace.
+  void stopOnInterrupt() {
+    if (!stop_since_ && interruptSignal() != 0) {
+      stop_since_ = SteadyClock::now();
+      res_.interrupted_by = interruptSignal();
+      for (const Worker& w : workers_)
         if (w.run) kill(-w.pid, SIGTERM);
     }
-    if (stop_since && std::chrono::duration<double>(SteadyClock::now() - *stop_since).count() > kStopGraceS)
-      for (Worker& w : workers)
+    if (stop_since_ && std::chrono::duration<double>(SteadyClock::now() - *stop_since_).count() > kStopGraceS)
+      for (Worker& w : workers_)
         if (w.run) killWorker(w);
-    // Idle workers (new ones up to `jobs`) take the next draws.
-    while (!stop_since && next < pending.size()) {
-      auto idle = std::find_if(workers.begin(), workers.end(),
+  }
+
+  // Idle workers (new ones up to `jobs`) take the next draws.
+  void assignDraws() {
+    while (!stop_since_ && next_ < pending_.size()) {
+      auto idle = std::find_if(workers_.begin(), workers_.end(),
                                [](const Worker& w) { return !w.run && !w.killed && w.task_fd >= 0; });
-      if (idle == workers.end()) {
-        if (static_cast<int>(workers.size()) >= jobs) break;
+      if (idle == workers_.end()) {
+        if (static_cast<int>(workers_.size()) >= jobs_) break;
         std::vector<int> others;
-        for (const Worker& w : workers) others.insert(others.end(), {w.task_fd, w.result_fd});
-        workers.push_back(startWorker(pending, raster, lock_fd, opt, others));
-        idle = workers.end() - 1;
+        for (const Worker& w : workers_) others.insert(others.end(), {w.task_fd, w.result_fd});
+        workers_.push_back(startWorker(pending_, raster_, lock_fd_, opt_, others));
+        idle = workers_.end() - 1;
       }
-      const auto index = static_cast<std::uint32_t>(next);
-      if (!writeAll(idle->task_fd, &index, sizeof index)) {  // it died idle: reaped below, the draw goes to another
+      const auto index = static_cast<std::uint32_t>(next_);
+      if (!writeAll(idle->task_fd, &index, sizeof index)) {  // it died idle: reaped later, the draw goes to another
         closeEnds(*idle);
         continue;
       }
-      idle->run = next++;
+      idle->run = next_++;
       idle->start = SteadyClock::now();
       idle->hung = false;
     }
-    bool progressed = false;
-    // Results of runs that ended with their worker alive.
-    for (Worker& w : workers) {
+  }
+
+  // Results of runs that ended with their worker alive; true if any came.
+  bool collectResults() {
+    bool any = false;
+    for (Worker& w : workers_) {
       std::int32_t code = 0;
       if (!w.run || w.result_fd < 0 || read(w.result_fd, &code, sizeof code) != static_cast<ssize_t>(sizeof code)) continue;
       finished(w, code, 0);
       w.run.reset();
-      progressed = true;
+      any = true;
     }
-    // Workers that died (each reaped by its own pid: the process may have
-    // other children, a Python caller's): the run they held ended with them,
-    // unless its result came first.
+    return any;
+  }
+
+  // Workers that died (each reaped by its own pid: the process may have
+  // other children, a Python caller's): the run they held ended with them,
+  // unless its result came first.  True if any was reaped.
+  bool reapDead() {
     bool reaped = false;
-    for (auto it = workers.begin(); it != workers.end();) {
+    for (auto it = workers_.begin(); it != workers_.end();) {
       int status = 0;
       if (waitpid(it->pid, &status, WNOHANG) != it->pid) {
         ++it;
@@ -374,31 +392,66 @@ void runPool(const Campaign& c, const std::vector<Pending>& pending, const Sweep
       else if (it->run)
         finished(*it, WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0);
       closeEnds(*it);
-      it = workers.erase(it);
+      it = workers_.erase(it);
       reaped = true;
     }
-    if (reaped) continue;
-    for (Worker& w : workers) {
-      if (w.run && !w.hung && std::chrono::duration<double>(SteadyClock::now() - w.start).count() > c.run_timeout_s) {
+    return reaped;
+  }
+
+  // Runs past run_timeout_s of wall time: recorded hung, their workers killed.
+  void killHung() {
+    for (Worker& w : workers_) {
+      if (w.run && !w.hung && std::chrono::duration<double>(SteadyClock::now() - w.start).count() > c_.run_timeout_s) {
         w.hung = true;
-        writeOutcome(pending[*w.run].dir, Outcome::Hung,
-                     "past run_timeout_s " + std::to_string(c.run_timeout_s) + " s of wall time");
-        ++res.hung;
+        writeOutcome(pending_[*w.run].dir, Outcome::Hung,
+                     "past run_timeout_s " + std::to_string(c_.run_timeout_s) + " s of wall time");
+        ++res_.hung;
         killWorker(w);
       }
     }
-    if (!progressed) std::this_thread::sleep_for(kPollPeriod);
   }
-  // Every draw done (or the sweep stopped): idle workers end at their task pipe's end.
-  for (Worker& w : workers) {
-    closeEnds(w);
-    int status = 0;
-    while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+
+  // A run ended: with its exit code, or (signal_number != 0) by the signal that killed its worker.
+  void finished(const Worker& w, int code, int signal_number) {
+    const Pending& p = pending_[*w.run];
+    ++done_;
+    ++res_.ran;
+    if (w.hung) {
+      // outcome.json says hung
+    } else if (signal_number != 0) {
+      if (!stop_since_) {
+        writeOutcome(p.dir, Outcome::Crash, std::string("killed by signal ") + std::to_string(signal_number));
+        ++res_.crashed;
+      }
+    } else if (code == 128 + SIGINT || code == 128 + SIGTERM || code == kExitOutputsIncomplete) {
+      // Cut short by a signal, or its files could not be completed: what its
+      // directory holds says so (interrupted, incomplete), and a resume runs it again.
+      ++res_.unfinished;
+    } else if (code == kExitWorkerError) {
+      writeOutcome(p.dir, Outcome::Crash, "the run failed with an error (its message is on the sweep's stderr)");
+      ++res_.crashed;
+    } else if (code > 1) {
+      writeOutcome(p.dir, Outcome::Crash, "exit code " + std::to_string(code));
+      ++res_.crashed;
+    } else if (readRun(opt_.out, p.id, c_.success).outcome == Outcome::Success) {
+      ++res_.successes;
     }
+    progress();
   }
-  workers.clear();  // nothing left for the unwind guard
-  if (opt.progress && tty) std::fprintf(stderr, "\n");
-}
+
+  const Campaign& c_;
+  const std::vector<Pending>& pending_;
+  const SweepOptions& opt_;
+  SteadyClock::time_point t0_;
+  int lock_fd_;
+  SweepResult& res_;
+  int jobs_, raster_ = 0;
+  bool tty_;
+  std::vector<Worker> workers_;
+  size_t next_ = 0;
+  int done_ = 0;
+  std::optional<SteadyClock::time_point> stop_since_;
+};
 
 // Whether `p` is a real directory (not a link to one), and not some other file.
 bool realDirectory(const fs::path& p) {
@@ -566,7 +619,7 @@ SweepResult runSweep(const Campaign& c, const SweepOptions& opt) {
   if (opt.emit_jobs)
     writeJobFiles(c, draws, opt);
   else
-    runPool(c, pending, opt, t0, lock_fd, res);
+    Pool(c, pending, opt, t0, lock_fd, res).run();
   close(lock_fd);
   res.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
   return res;
