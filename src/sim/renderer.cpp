@@ -5,6 +5,7 @@
 #include <GL/glext.h>
 
 #include <chrono>
+#include <cstring>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -36,10 +37,22 @@ bool OsmesaContext::tryMakeCurrent() noexcept {
 
 namespace {
 
-// FNV-1a over bytes, continued from h.
+// FNV-1a's step over 8-byte words (then the tail's bytes), each mixed down
+// (h ^= h >> 32), continued from h: 1.7 MB of textures in a fraction of a
+// millisecond, where a byte at a time took 2.4 ms per lease.
 std::uint64_t hashBytes(std::uint64_t h, const void* p, size_t n) {
   const auto* b = static_cast<const unsigned char*>(p);
-  for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  const auto mix = [&h](std::uint64_t w) {
+    h = (h ^ w) * 0x100000001b3ULL;
+    h ^= h >> 32;
+  };
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, b + i, 8);
+    mix(w);
+  }
+  for (; i < n; ++i) mix(b[i]);
   return h;
 }
 template <class T>
@@ -100,7 +113,7 @@ std::uint64_t OffscreenRenderer::assetFingerprint(const mjModel& m) {
 }
 
 OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
-    : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight), fingerprint_(assetFingerprint(m)) {
+    : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight) {
   gl_ = std::make_unique<OsmesaContext>(max_w_, max_h_);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);
@@ -284,7 +297,7 @@ constexpr size_t kKeptRenderers = 4;
 struct RendererPool {
   std::mutex mutex;
   bool reuse = false;
-  std::vector<std::unique_ptr<OffscreenRenderer>> kept;
+  std::vector<std::pair<std::uint64_t, std::unique_ptr<OffscreenRenderer>>> kept;  // by asset fingerprint
   RendererLeaseCounts counts;
 };
 RendererPool& pool() {
@@ -298,21 +311,28 @@ void ReturnRenderer::operator()(OffscreenRenderer* r) const {
   std::unique_ptr<OffscreenRenderer> owned(r);
   RendererPool& p = pool();
   std::lock_guard<std::mutex> lock(p.mutex);
-  if (!p.reuse) return;  // destroyed here, on its thread
+  if (!p.reuse || !fingerprint) return;  // destroyed here, on its thread
   if (p.kept.size() >= kKeptRenderers) p.kept.erase(p.kept.begin());  // the least recently kept goes (it binds itself to go)
   owned->unbindFromThisThread();
-  p.kept.push_back(std::move(owned));
+  p.kept.emplace_back(*fingerprint, std::move(owned));
 }
 
 RendererLease leaseRenderer(const mjModel& m) {
-  const std::uint64_t f = OffscreenRenderer::assetFingerprint(m);
   RendererPool& p = pool();
+  bool reuse = false;
+  {
+    std::lock_guard<std::mutex> lock(p.mutex);
+    reuse = p.reuse;
+    if (!reuse) ++p.counts.made;
+  }
+  if (!reuse) return RendererLease(new OffscreenRenderer(m), ReturnRenderer{});  // no fingerprint: never kept
+  const std::uint64_t f = OffscreenRenderer::assetFingerprint(m);
   std::unique_ptr<OffscreenRenderer> found;
   {
     std::lock_guard<std::mutex> lock(p.mutex);
     for (auto it = p.kept.begin(); it != p.kept.end(); ++it)
-      if ((*it)->fingerprint() == f) {
-        found = std::move(*it);
+      if (it->first == f) {
+        found = std::move(it->second);
         p.kept.erase(it);
         ++p.counts.reused;
         break;
@@ -321,14 +341,14 @@ RendererLease leaseRenderer(const mjModel& m) {
   }
   if (found) {
     found->bindToThisThread();
-    return RendererLease(found.release());
+    return RendererLease(found.release(), ReturnRenderer{f});
   }
-  return RendererLease(new OffscreenRenderer(m));
+  return RendererLease(new OffscreenRenderer(m), ReturnRenderer{f});
 }
 
 void setRendererReuse(bool on) {
   RendererPool& p = pool();
-  std::vector<std::unique_ptr<OffscreenRenderer>> drop;
+  std::vector<std::pair<std::uint64_t, std::unique_ptr<OffscreenRenderer>>> drop;
   {
     std::lock_guard<std::mutex> lock(p.mutex);
     p.reuse = on;

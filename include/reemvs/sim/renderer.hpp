@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <vector>
 #include "reemvs/sim/render_flags.hpp"
@@ -37,7 +38,6 @@ class OffscreenRenderer {
   // one model renders any other of the same fingerprint alike (geoms,
   // materials, lights and the headlight are read from the model per frame).
   static std::uint64_t assetFingerprint(const mjModel& m);
-  std::uint64_t fingerprint() const { return fingerprint_; }
   // Makes this renderer's context current on the calling thread / releases
   // it from the calling thread (a renderer reused by another thread).
   void bindToThisThread();
@@ -103,7 +103,6 @@ class OffscreenRenderer {
   cv::Mat bgr_;
   int max_w_, max_h_;
   double last_draw_s_ = 0, last_readback_s_ = 0;
-  std::uint64_t fingerprint_ = 0;
 };
 
 // The renderers of a process, kept for its next run when reuse is on (a
@@ -111,6 +110,9 @@ class OffscreenRenderer {
 // context with the model's assets uploaded, is most of a run's setup).  Off
 // by default: a lease's end then destroys its renderer, as before.
 struct ReturnRenderer {
+  // The model's asset fingerprint, for a renderer leased with reuse on (the
+  // one it is kept under); none: destroyed at the lease's end.
+  std::optional<std::uint64_t> fingerprint;
   void operator()(OffscreenRenderer* r) const;
 };
 using RendererLease = std::unique_ptr<OffscreenRenderer, ReturnRenderer>;
