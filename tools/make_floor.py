@@ -8,8 +8,14 @@ texture, 2.0-2.1 ms with the same squares as untextured geometry (measured with
 `reemvs bench`, see README).  The picture is the same: squares of the two
 colours the texture had, one draw call per colour.
 
-Each square is a box 1 mm thick whose top face is the floor (z = 0); a closed
-box gives MuJoCo's mesh compiler a volume.  Usage:
+Each square is its top face alone, two triangles at z = 0.  The squares were
+boxes 1 mm thick (a closed mesh, for a volume), but MuJoCo 2.2.2 compiles an
+open mesh of a geom of the world body as well, and the boxes' sides cost
+triangles the camera hardly sees: 9 of the head camera's 322752 pixels change,
+and a pregrasp frame takes 2.76-2.89 ms to rasterise against 3.10-3.16 ms
+(issue 33; measured on llvmpipe with LP_NUM_THREADS=0, 40 frames).
+
+Usage:
 
     tools/make_floor.py models/meshes
 """
@@ -18,12 +24,6 @@ import sys
 
 HALF_EXTENT = 3.0   # m: the floor spans [-3, 3] x [-3, 3], as the plane did
 SQUARES = 16        # per side: 0.375 m squares, the texture's 8 repeats of 2 x 2
-THICKNESS = 0.001   # m, below z = 0
-
-# Corner offsets of a box (unit square, bottom then top) and its 12 outward triangles.
-CORNERS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
-TRIANGLES = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
-             (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7)]
 
 
 def squares_obj(parity):
@@ -37,9 +37,10 @@ def squares_obj(parity):
             if (i + j) % 2 != parity:
                 continue
             x0, y0 = -HALF_EXTENT + side * i, -HALF_EXTENT + side * j
-            for cx, cy, cz in CORNERS:
-                lines.append(f"v {x0 + cx * side:.4f} {y0 + cy * side:.4f} {(cz - 1) * THICKNESS:.4f}")
-            faces += [f"f {count * 8 + a + 1} {count * 8 + b + 1} {count * 8 + c + 1}" for a, b, c in TRIANGLES]
+            for cx, cy in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                lines.append(f"v {x0 + cx * side:.4f} {y0 + cy * side:.4f} 0.0000")
+            base = count * 4 + 1
+            faces += [f"f {base} {base + 1} {base + 2}", f"f {base} {base + 2} {base + 3}"]  # upward, counter-clockwise
             count += 1
     return "\n".join(lines + faces) + "\n"
 

@@ -1,6 +1,7 @@
 #include "reemvs/perception/aruco_perception.hpp"
 
 #include "reemvs/perception/edge_refine.hpp"
+#include "reemvs/perception/marker_follow.hpp"
 
 #include <algorithm>
 #include <array>
@@ -18,17 +19,24 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet&
   params_->cornerRefinementWinSize = 2;
   min_perimeter_rate_ = params_->minMarkerPerimeterRate;
   max_perimeter_rate_ = params_->maxMarkerPerimeterRate;
+  bits_[object_.id] = markerBits(object_.id);
+  for (const HandMarker& m : hand_.members) bits_[m.spec.id] = markerBits(m.spec.id);
 }
 
 void ArucoPerception::reset() {
   previous_.clear();
   last_box_ = cv::Rect();
+  followed_.clear();
+  frames_followed_ = 0;
 }
 
+void ArucoPerception::toGrey(const cv::Mat& bgr, const cv::Rect& roi) { cv::cvtColor(bgr(roi), gray_, cv::COLOR_BGR2GRAY); }
+
 bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
-  cv::cvtColor(bgr(roi), gray_, cv::COLOR_BGR2GRAY);
+  toGrey(bgr, roi);
   corners_.clear();
   ids_.clear();
+  frames_followed_ = 0;
   // ArUco's perimeter limits are shares of the searched image's larger side:
   // scaled so that a part of the frame accepts the sizes the whole frame would.
   const double part = static_cast<double>(std::max(bgr.cols, bgr.rows)) / std::max(1, std::max(roi.width, roi.height));
@@ -48,6 +56,30 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   const bool hand = std::any_of(ids_.begin(), ids_.end(), [&](int id) { return hand_.find(id) >= 0; });
   const bool object = std::find(ids_.begin(), ids_.end(), object_.id) != ids_.end();
   return hand && object;
+}
+
+bool ArucoPerception::followBoth(const cv::Mat& bgr, const cv::Rect& roi) {
+  if (!follow_ || !edge_refine_ || followed_.empty()) return false;
+  // A hand set may show a face it did not show before: searched every kSearchEveryFrames.
+  if (hand_.members.size() > 1 && frames_followed_ + 1 >= kSearchEveryFrames) return false;
+  toGrey(bgr, roi);
+  const cv::Point2f origin(static_cast<float>(roi.x), static_cast<float>(roi.y));
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  for (const auto& [id, f] : followed_) {
+    std::array<cv::Point2f, 4> predicted;
+    for (size_t i = 0; i < 4; ++i) predicted[i] = f.corners[i] + f.motion[i] - origin;
+    const std::optional<std::array<cv::Point2f, 4>> q = followMarker(gray_, predicted, bits_.at(id));
+    if (!q) return false;
+    corners.emplace_back();
+    for (const cv::Point2f& c : *q) corners.back().push_back(c + origin);
+    ids.push_back(id);
+  }
+  corners_ = std::move(corners);
+  ids_ = std::move(ids);
+  ++frames_followed_;
+  ++follow_hits_;
+  return true;
 }
 
 cv::Rect ArucoPerception::grown(const cv::Rect& box, cv::Size image) {
@@ -74,7 +106,8 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
 
 std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat& bgr, double stamp) {
   const std::optional<cv::Rect> roi = searchRegion(bgr.size());
-  if (!roi || !findBoth(bgr, *roi)) return std::nullopt;
+  if (!roi) return std::nullopt;
+  if (!followBoth(bgr, *roi) && !findBoth(bgr, *roi)) return std::nullopt;
   ++roi_hits_;
   return observationsFound(stamp);
 }
@@ -110,13 +143,23 @@ Observations ArucoPerception::observationsFound(double stamp) {
   }
   out.hand = fuseHand(hand_seen, stamp);
   last_box_ = cv::Rect();
+  std::map<int, Followed> followed;
   if (out.hand.detected && out.object.detected) {
     std::vector<cv::Point2f> pts;
-    for (const ImagePoint& c : out.object.corners) pts.push_back(toCv(c));
-    for (const auto& h : hand_seen)
-      for (const ImagePoint& c : h.second.corners) pts.push_back(toCv(c));
+    const auto remember = [&](int id, const std::array<ImagePoint, 4>& c) {
+      Followed& f = followed[id];
+      const auto before = followed_.find(id);
+      for (size_t i = 0; i < 4; ++i) {
+        f.corners[i] = toCv(c[i]);
+        f.motion[i] = before == followed_.end() ? cv::Point2f(0, 0) : f.corners[i] - before->second.corners[i];
+        pts.push_back(f.corners[i]);
+      }
+    };
+    remember(out.object.id, out.object.corners);
+    for (const auto& h : hand_seen) remember(h.second.id, h.second.corners);
     last_box_ = cv::boundingRect(pts);
   }
+  followed_ = std::move(followed);
   return out;
 }
 

@@ -22,7 +22,8 @@ namespace {
 constexpr const char* kHeadline[] = {"rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only",
                                      "overhead_ratio", "irreducible_ratio", "ideal_over_physics",
                                      "video_over_aruco", "rtf_aruco_pipelined", "rtf_aruco_whole_frames",
-                                     "aruco_over_whole_frames", "aruco_over_physics"};
+                                     "aruco_over_whole_frames", "aruco_over_physics", "rtf_aruco_searched",
+                                     "aruco_over_searched"};
 
 double stageSum(const StageTimes& st) {
   return st.physics + st.motors + st.render + st.readback + st.image_effects + st.detection + st.control + st.recording +
@@ -61,13 +62,17 @@ double barePhysicsWall(const ModelPtr& model, const Scenario& s, double duration
 // to 1.51): each is run this many times, alternated, and the fastest of each kept.
 constexpr int kShortRepeats = 3;
 
-// One round: the five configurations one after another, and the figures that
+// One round: the configurations one after another, and the figures that
 // compare them (side by side in time, so that a drifting machine moves them together).
 nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchOptions& opt, const ModelPtr& physics) {
   nlohmann::json b;
   const RunResult aruco = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, false);
   // The same with every frame rendered whole (RunOptions::region_render off): what the regions save.
   const RunResult whole = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, false, false);
+  // The same with ArUco's search on every image (perception.follow_markers off): what following saves.
+  Scenario searching = s;
+  searching.perception.follow_markers = false;
+  const RunResult searched = timedRun(model, searching, opt.duration_s, PerceptionMode::Aruco, false);
   const RunResult video = timedRun(model, s, opt.duration_s, PerceptionMode::Aruco, true);
   // The same with the camera's images a frame late (at least): rendered on a
   // thread of their own while the loop steps the physics (RunOptions::pipelined_camera).
@@ -91,6 +96,8 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
   b["rtf_aruco_whole_frames"] = whole.sim_time_s / whole.wall_time_s;
   b["aruco_over_whole_frames"] = b["rtf_aruco"].get<double>() / b["rtf_aruco_whole_frames"].get<double>();
   b["aruco_over_physics"] = b["rtf_aruco"].get<double>() / b["rtf_physics_only"].get<double>();
+  b["rtf_aruco_searched"] = searched.sim_time_s / searched.wall_time_s;
+  b["aruco_over_searched"] = b["rtf_aruco"].get<double>() / b["rtf_aruco_searched"].get<double>();
   b["camera_latency_pipelined_s"] = late.camera.latency_s;
   b["video_over_aruco"] = b["rtf_aruco_video"].get<double>() / b["rtf_aruco"].get<double>();
   // The loop's ratios use the loop's own wall time: setup (model compile, GL
@@ -109,6 +116,7 @@ nlohmann::json benchRound(const ModelPtr& model, const Scenario& s, const BenchO
                       {"render_whole_frames", 1e3 * whole.stages.render / std::max(1, whole.frames)},
                       {"readback_whole_frames", 1e3 * whole.stages.readback / std::max(1, whole.frames)},
                       {"detection_and_pose", 1e3 * aruco.stages.detection / frames},
+                      {"detection_and_pose_searched", 1e3 * searched.stages.detection / std::max(1, searched.frames)},
                       {"control", 1e3 * aruco.stages.control / frames},
                       {"video_frame", 1e3 * video.stages.video / std::max(1, video.frames)},
                       {"video_external_frame", 1e3 * video.stages.video_external / std::max(1, video.frames)},
@@ -242,6 +250,8 @@ std::string benchTable(const nlohmann::json& b) {
   headline("physics only", "rtf_physics_only", "x");
   headline("aruco, whole frames", "rtf_aruco_whole_frames", "x");
   o << "    (every frame rendered whole: RunOptions::region_render off)\n";
+  headline("aruco, searched every image", "rtf_aruco_searched", "x");
+  o << "    (ArUco's search on every image: perception.follow_markers off)\n";
   headline("aruco, pipelined camera", "rtf_aruco_pipelined", "x");
   std::snprintf(line, sizeof line, "    (images %.0f ms late, rendered while the loop steps)\n",
                 1e3 * b["camera_latency_pipelined_s"].get<double>());
@@ -249,6 +259,7 @@ std::string benchTable(const nlohmann::json& b) {
   o << "ratios (each round's, side by side)\n";
   headline("aruco / physics only", "aruco_over_physics", "");
   headline("aruco / aruco whole frames", "aruco_over_whole_frames", "");
+  headline("aruco / aruco searched", "aruco_over_searched", "");
   headline("aruco + video / aruco", "video_over_aruco", "");
   headline("loop wall / sum of stages", "overhead_ratio", "");
   headline("loop wall / irreducible stages", "irreducible_ratio", "");

@@ -44,6 +44,8 @@ HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const Perce
   const DetectorParams dp{K_believed_, hand_set_, object_spec_};
   detector_ = detector ? detector(dp) : std::make_unique<ArucoPerception>(dp.K, dp.hand, dp.object);
   if (!detector_) throw std::invalid_argument("the detector factory made no detector");
+  builtin_ = dynamic_cast<ArucoPerception*>(detector_.get());
+  if (builtin_) builtin_->setFollowing(perception.follow_markers);
   for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = perception.mode == PerceptionMode::Aruco;
   // The image of a frame is due latency_steps after its capture: with one
@@ -67,6 +69,8 @@ HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const Perce
 }
 
 HeadCamera::~HeadCamera() = default;
+
+int HeadCamera::followedFrames() const { return builtin_ ? builtin_->followedImages() : 0; }
 
 const cv::Mat& HeadCamera::renderNow(World& world, StageTimes& st) {
   const cv::Mat& img = renderer_->render(m_, world.data(), cam_, c_.width, c_.height, c_.render);

@@ -84,6 +84,9 @@ class HeadCamera {
   // rendered whole again (a marker not found in the region).
   int regionFrames() const { return region_frames_; }
   int regionMisses() const { return region_misses_; }
+  // Images in which the built-in ArUco followed the markers instead of
+  // searching (perception.follow_markers; 0 for another detector).
+  int followedFrames() const;
   // The true intrinsics (rendering, ideal perception, recording): never a controller's.
   const CameraIntrinsics& intrinsics() const { return K_; }
   // What the robot believes them to be: the true ones with the scenario's
@@ -145,6 +148,7 @@ class HeadCamera {
   std::optional<cv::Rect> region_;  // this frame's, when only it was rendered
   cv::Mat frame_;                   // the frame rendered by regions
   int region_frames_ = 0, region_misses_ = 0;
+  ArucoPerception* builtin_ = nullptr;  // detector_, when it is the built-in ArUco
   // The world's image from the head camera now, its render and readback timed into st.
   const cv::Mat& renderNow(World& world, StageTimes& st);
   void chargeRender(StageTimes& st) const;  // the renderer's last render and readback into st

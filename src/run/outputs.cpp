@@ -523,6 +523,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   j["camera_pipelined"] = r.camera_pipelined;
   j["camera_region_frames"] = r.camera_region_frames;
   j["camera_region_misses"] = r.camera_region_misses;
+  j["camera_followed_frames"] = r.camera_followed_frames;
   j["stage_time_s"] = stageTimesPerSimSecond(r.stages, r.sim_time_s);
   j["stage_time_note"] = "seconds of wall time per simulated second, per stage";
   j["failure"] = failureJson(j, r, s, a.last_jla, a.last_q_meas, a.have_hand, a.mean_e.resolvedMean());

@@ -598,6 +598,7 @@ RunResult Session::finish() {
   res.frames = m.rig.camera.frames();
   res.camera_region_frames = m.rig.camera.regionFrames();
   res.camera_region_misses = m.rig.camera.regionMisses();
+  res.camera_followed_frames = m.rig.camera.followedFrames();
   m.rig.camera.finish(res.stages);
   if (m.rig.video) {
     m.rig.video->finish();

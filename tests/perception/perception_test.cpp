@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <functional>
+#include <map>
 #include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -16,6 +18,7 @@
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/edge_refine.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
+#include "reemvs/perception/marker_follow.hpp"
 
 using namespace reemvs;
 using reemvs::testing::facingPose;
@@ -440,6 +443,7 @@ TEST(Aruco, RegionOfInterestFindsWhatTheWholeImageFinds) {
   MarkerRig rig;
   ArucoPerception with_roi(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
   ArucoPerception whole(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  with_roi.setFollowing(false);  // the search itself in the region (following: Follow.*)
   whole.setRegionOfInterest(false);
   double worst = 0;
   for (int k = 0; k < 30; ++k) {
@@ -549,4 +553,166 @@ TEST(EdgeRefine, TooSmallOrFeaturelessQuadsAreLeftAlone) {
   const auto big_before = big;
   EXPECT_FALSE(refineQuadByEdges(blank, big));  // no edge anywhere
   EXPECT_EQ(big, big_before);
+}
+
+// --- following a marker from the previous image (marker_follow.hpp) ---------
+namespace {
+// The rule for a cheaper detector: its median and p95 pose errors per
+// marker within 10 % of the search's, on the same images.
+constexpr double kFollowAccuracyShare = 1.10;
+// Following must take over on a smoothly moving sequence: measured 97 % of
+// the images after each segment's first (the rest searched); a share below
+// this would leave the cost of the search.
+constexpr double kMinFollowedShare = 0.85;
+
+// 40 segments of 5 images: both markers at a random pose of the rig's
+// workspace, then moving as they do in the loop at 25 Hz (up to about 4 px
+// and 1 deg per image).  `see` is called with each image and its index in
+// the segment.
+void movingSegments(MarkerRig& rig, const std::function<void(const cv::Mat&, int)>& see) {
+  Rng rng(33, 0);
+  rig.park("occluder");
+  rig.park("ball");
+  const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
+  for (int seg = 0; seg < 40; ++seg) {
+    struct Path {
+      Vec3 p, v;
+      double tilt, axis, roll, dtilt, droll;
+    };
+    Path path[2];
+    for (Path& q : path) {
+      const double z = u(0.4, 1.1);
+      q.p = Vec3(u(-0.25, 0.25) * MarkerRig::kWidth / rig.intrinsics().fx * z,
+                 u(-0.25, 0.25) * MarkerRig::kHeight / rig.intrinsics().fy * z, z);
+      q.v = Vec3(u(-1, 1), u(-1, 1), u(-1, 1)) * (0.004 * z);  // about 3 px per image at f ~ 600 px
+      q.tilt = u(0, M_PI / 3.3), q.axis = u(0, 2 * M_PI), q.roll = u(0, 2 * M_PI);
+      q.dtilt = u(-0.015, 0.015), q.droll = u(-0.015, 0.015);
+    }
+    for (int k = 0; k < 5; ++k) {
+      for (int b = 0; b < 2; ++b) {
+        const Path& q = path[b];
+        rig.place(b == 0 ? "hand" : "object", facingPose(q.p + k * q.v, q.tilt + k * q.dtilt, q.axis, q.roll + k * q.droll));
+      }
+      see(rig.render(), k);
+    }
+  }
+}
+}  // namespace
+
+TEST(Follow, AsAccurateAsTheSearchOnMovingMarkers) {
+  MarkerRig rig;
+  ArucoPerception follow(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  ArucoPerception search(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  search.setFollowing(false);
+  std::map<std::string, std::vector<double>> t[2], r[2];
+  int followable = 0, detected[2] = {0, 0};
+  bool both_before = false;  // the search found both markers in the image before
+  movingSegments(rig, [&](const cv::Mat& img, int k) {
+    if (k == 0) follow.reset(), search.reset();
+    followable += k > 0 && both_before ? 1 : 0;
+    ArucoPerception* det[2] = {&follow, &search};
+    for (int d = 0; d < 2; ++d) {
+      const Observations ob = det[d]->detect(img, 0.04 * k);
+      if (d == 1) both_before = ob.hand.detected && ob.object.detected;
+      for (const char* body : {"hand", "object"}) {
+        const MarkerObservation& o = std::string(body) == "hand" ? ob.hand : ob.object;
+        if (!o.detected) continue;
+        ++detected[d];
+        const Pose truth = rig.truth(body);
+        const PoseError e = poseError(o.cMx.cMx(), truth);
+        t[d][body].push_back(e.t / truth.translation().z());
+        r[d][body].push_back(deg(e.r));
+      }
+    }
+  });
+  const double share = static_cast<double>(follow.followedImages()) / followable;
+  std::printf("followed %d of the %d images after one with both markers (%.1f %%); detections %d followed / %d searched\n",
+              follow.followedImages(), followable, 100 * share, detected[0], detected[1]);
+  EXPECT_GE(share, kMinFollowedShare);
+  EXPECT_EQ(search.followedImages(), 0);
+  EXPECT_GE(detected[0], detected[1]);  // following never loses a marker the search finds
+  for (const char* body : {"hand", "object"}) {
+    const double mt[2] = {percentile(t[0][body], 0.5), percentile(t[1][body], 0.5)};
+    const double pt[2] = {percentile(t[0][body], 0.95), percentile(t[1][body], 0.95)};
+    const double mr[2] = {percentile(r[0][body], 0.5), percentile(r[1][body], 0.5)};
+    const double pr[2] = {percentile(r[0][body], 0.95), percentile(r[1][body], 0.95)};
+    std::printf("%s: translation median %.4f / %.4f %%, p95 %.4f / %.4f %%; rotation median %.4f / %.4f deg, p95 %.4f / %.4f deg "
+                "(followed / searched)\n",
+                body, 100 * mt[0], 100 * mt[1], 100 * pt[0], 100 * pt[1], mr[0], mr[1], pr[0], pr[1]);
+    EXPECT_LE(mt[0], kFollowAccuracyShare * mt[1]) << body;
+    EXPECT_LE(pt[0], kFollowAccuracyShare * pt[1]) << body;
+    EXPECT_LE(mr[0], kFollowAccuracyShare * mr[1]) << body;
+    EXPECT_LE(pr[0], kFollowAccuracyShare * pr[1]) << body;
+  }
+}
+
+namespace {
+// The rig's hand marker seen whole, its corners as the search finds them, the grey image.
+struct Seen {
+  cv::Mat gray;
+  std::array<cv::Point2f, 4> corners;
+};
+Seen seenWhole(MarkerRig& rig, const Pose& cMm) {
+  rig.park("occluder");
+  rig.park("ball");
+  rig.park("object");
+  rig.place("hand", cMm);
+  ArucoPerception aruco(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  const Observations ob = aruco.detect(rig.render(), 0.0);
+  EXPECT_TRUE(ob.hand.detected);
+  Seen s;
+  cv::cvtColor(rig.render(), s.gray, cv::COLOR_BGR2GRAY);
+  for (size_t i = 0; i < 4; ++i) s.corners[i] = toCv(ob.hand.corners[i]);
+  return s;
+}
+double worstCornerGap(const std::array<cv::Point2f, 4>& a, const std::array<cv::Point2f, 4>& b) {
+  double w = 0;
+  for (size_t i = 0; i < 4; ++i) w = std::max<double>(w, cv::norm(a[i] - b[i]));
+  return w;
+}
+}  // namespace
+
+TEST(Follow, FindsTheCornersAgainOrNothingWhereverItStarts) {
+  // From estimates shifted by up to 2 modules (beyond the reach, 0.8 module):
+  // the follower returns the search's corners, or nothing; never others.
+  MarkerRig rig;
+  const Seen s = seenWhole(rig, facingPose(Vec3(0.02, -0.01, 0.6), 0.4, 0.7, 0.3));
+  const cv::Mat bits = markerBits(rig.handSpec().id);
+  const double module_px = cv::norm(s.corners[1] - s.corners[0]) / 7.0;
+  int found = 0, refused = 0;
+  for (int k = 0; k < 24; ++k) {
+    const double shift = module_px * 2.0 * (k % 8) / 7.0, angle = 2 * M_PI * k / 24.0;
+    std::array<cv::Point2f, 4> start = s.corners;
+    for (auto& c : start) c += cv::Point2f(static_cast<float>(shift * std::cos(angle)), static_cast<float>(shift * std::sin(angle)));
+    const auto q = followMarker(s.gray, start, bits);
+    if (!q) {
+      ++refused;
+      EXPECT_GT(shift, 0.3 * module_px) << "refused from " << shift << " px";
+      continue;
+    }
+    ++found;
+    EXPECT_LT(worstCornerGap(*q, s.corners), 0.05) << "from " << shift << " px";
+  }
+  std::printf("found again from %d starts, refused %d (module %.1f px)\n", found, refused, module_px);
+  EXPECT_GT(refused, 0);  // the test reached beyond the reach
+}
+
+TEST(Follow, AMarkerPartlyHiddenOrOfAnotherIdIsNotFollowed) {
+  MarkerRig rig;
+  const Pose cMm = facingPose(Vec3(0.0, 0.0, 0.6), 0.2, 0.0, 0.0);
+  const Seen s = seenWhole(rig, cMm);
+  const cv::Mat bits = markerBits(rig.handSpec().id);
+  ASSERT_TRUE(followMarker(s.gray, s.corners, bits));
+  EXPECT_TRUE(readsBackAs(s.gray, s.corners, bits));
+  // Another id's code, and the code turned a quarter (the corners one step round).
+  EXPECT_FALSE(followMarker(s.gray, s.corners, markerBits(rig.objectSpec().id)));
+  const std::array<cv::Point2f, 4> turned = {s.corners[1], s.corners[2], s.corners[3], s.corners[0]};
+  EXPECT_FALSE(followMarker(s.gray, turned, bits));
+  // The occluder's edge over a part of the marker, at several depths of overlap.
+  for (const double x : {0.05, 0.04, 0.035}) {
+    rig.place("occluder", makePose(Mat3::Identity(), Vec3(x, 0.0, 0.5)));
+    cv::Mat gray;
+    cv::cvtColor(rig.render(), gray, cv::COLOR_BGR2GRAY);
+    EXPECT_FALSE(followMarker(gray, s.corners, bits)) << "occluder at x = " << x;
+  }
 }

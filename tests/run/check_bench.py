@@ -10,7 +10,8 @@ import pathlib
 
 REQUIRED = ["rtf_aruco", "rtf_aruco_video", "rtf_ideal", "rtf_physics_only", "overhead_ratio",
             "irreducible_ratio", "ideal_over_physics", "video_over_aruco", "rtf_aruco_pipelined",
-            "rtf_aruco_whole_frames", "aruco_over_whole_frames", "aruco_over_physics"]
+            "rtf_aruco_whole_frames", "aruco_over_whole_frames", "aruco_over_physics", "rtf_aruco_searched",
+            "aruco_over_searched"]
 STAGES = ["physics", "motors", "render", "readback", "detection", "control", "recording", "video"]
 REPEAT = 2
 
@@ -37,10 +38,12 @@ def main():
     assert b["irreducible_ratio"] >= b["overhead_ratio"] - 1e-9
     assert b["per_call_ms"]["render"] > 0 and b["per_call_ms"]["detection_and_pose"] > 0
     assert b["per_call_ms"]["render_whole_frames"] > 0 and b["per_call_ms"]["readback_whole_frames"] > 0
+    assert b["per_call_ms"]["detection_and_pose_searched"] > 0
     # The ratios are those of their figures, round by round.
     for r in b["rounds"]:
         assert math.isclose(r["aruco_over_whole_frames"], r["rtf_aruco"] / r["rtf_aruco_whole_frames"], rel_tol=1e-9)
         assert math.isclose(r["aruco_over_physics"], r["rtf_aruco"] / r["rtf_physics_only"], rel_tol=1e-9)
+        assert math.isclose(r["aruco_over_searched"], r["rtf_aruco"] / r["rtf_aruco_searched"], rel_tol=1e-9)
     assert p.stdout.startswith("reemvs bench: pregrasp"), p.stdout[:80]
     print("bench json ok")
 

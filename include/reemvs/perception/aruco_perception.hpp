@@ -36,6 +36,7 @@
 // for the markers seen whole).  The set has other faces for those views, and
 // the controller's hand memory bridges images with none.  The single plate
 // (the paper) keeps every detection.
+#include <array>
 #include <map>
 #include <opencv2/aruco.hpp>
 #include <optional>
@@ -62,6 +63,10 @@ class ArucoPerception : public Detector {
   static constexpr double kMaxSetIncidenceDeg = 60.0;
   // ... or whose RMS corner reprojection error exceeds this (px; see above).
   static constexpr double kMaxSetReprojectionPx = 0.3;
+  // Following (setFollowing): with a hand marker set, the search runs on
+  // every this-many-th image all the same, so that a face that turns into
+  // view is taken within 0.2 s at 25 Hz (one marker followed meanwhile).
+  static constexpr int kSearchEveryFrames = 5;
 
   ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object);
 
@@ -93,8 +98,16 @@ class ArucoPerception : public Detector {
   void setRegionOfInterest(bool enabled) { roi_enabled_ = enabled; }
   int regionOfInterestHits() const { return roi_hits_; }
   // Refine the markers' corners from their sides' edges (edge_refine.hpp; on
-  // by default); off leaves ArUco's SUBPIX corners, for comparison.
+  // by default); off leaves ArUco's SUBPIX corners, for comparison, and
+  // turns following off.
   void setEdgeRefinement(bool enabled) { edge_refine_ = enabled; }
+  // Follow the markers of the previous image from their corners, moved as
+  // they moved between the two images before (marker_follow.hpp), before
+  // searching (on by default; scenario key perception.follow_markers).  Used
+  // in the search region only: when every marker of the previous image is
+  // followed, the search is skipped; when any is not, the image is searched.
+  void setFollowing(bool enabled) { follow_ = enabled; }
+  int followedImages() const { return follow_hits_; }
   const CameraIntrinsics& intrinsics() const { return K_; }
 
  private:
@@ -103,6 +116,10 @@ class ArucoPerception : public Detector {
   // Detect in bgr(roi) into corners_/ids_ (full-image coordinates); true if
   // the object and a hand marker were found.
   bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
+  // The same from the previous image's markers (setFollowing): true, with
+  // corners_/ids_ set, if every one of them was followed into bgr(roi).
+  bool followBoth(const cv::Mat& bgr, const cv::Rect& roi);
+  void toGrey(const cv::Mat& bgr, const cv::Rect& roi);
   bool wanted(int id) const { return id == object_.id || hand_.find(id) >= 0; }
   // The observations from the markers findBoth found, remembered for the next image.
   Observations observationsFound(double stamp);
@@ -123,6 +140,16 @@ class ArucoPerception : public Detector {
   bool edge_refine_ = true;
   cv::Rect last_box_;
   int roi_hits_ = 0;
+  // The markers used in the previous image (both found), by id: their
+  // corners and how far each moved since the image before.
+  struct Followed {
+    std::array<cv::Point2f, 4> corners, motion;
+  };
+  std::map<int, Followed> followed_;
+  std::map<int, cv::Mat> bits_;  // by id: the code to read back (marker_follow.hpp)
+  bool follow_ = true;
+  int frames_followed_ = 0;  // images followed since the last search
+  int follow_hits_ = 0;
 };
 
 }  // namespace reemvs

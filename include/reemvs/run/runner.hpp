@@ -60,6 +60,9 @@ struct RunResult {
   // Frames rendered only in ArUco's search region (RunOptions::region_render),
   // and of those, the ones rendered whole again because a marker was not found there.
   int camera_region_frames = 0, camera_region_misses = 0;
+  // Frames in which the built-in ArUco followed the markers from the frame
+  // before instead of searching (perception.follow_markers).
+  int camera_followed_frames = 0;
   std::vector<std::string> body_names;  // the true world's bodies by index (MarkerSight::occluder_body)
 };
 

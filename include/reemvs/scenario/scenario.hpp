@@ -104,6 +104,10 @@ struct PerceptionConfig {
   HandMarkers hand_markers = HandMarkers::Set;  // the paper's: plate
   IdealPerceptionParams ideal{};
   double hold_time_s = 1.0;  // 2013: a marker older than 1 s counts as lost
+  // The built-in ArUco follows each marker from its previous corners and
+  // searches only when that fails (ArucoPerception::setFollowing); false
+  // searches every image, as before issue 33.
+  bool follow_markers = true;
   CalibrationError calibration{};
   // A detector looks at images: every frame with ArUco perception, the
   // frames in ArUco's bands with ideal perception.
