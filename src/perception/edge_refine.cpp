@@ -1,59 +1,17 @@
 #include "reemvs/perception/edge_refine.hpp"
 
+#include "edge_lines.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace reemvs {
 
-namespace {
-
-// Bilinear grey level at (x, y); false outside the image's interior.
-bool sample(const cv::Mat& g, double x, double y, double& v) {
-  if (x < 0 || y < 0 || x >= g.cols - 1 || y >= g.rows - 1) return false;
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const double fx = x - x0, fy = y - y0;
-  const unsigned char* r0 = g.ptr<unsigned char>(y0) + x0;
-  const unsigned char* r1 = g.ptr<unsigned char>(y0 + 1) + x0;
-  v = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
-  return true;
-}
-
-// A line as a point and a unit direction.
-struct Line {
-  cv::Point2d p, d;
-};
-
-// Total least squares, in double and about the points' mean (so that a shift
-// of the image shifts the line exactly): the direction of largest spread.
-Line fitLine(const std::vector<cv::Point2d>& pts) {
-  cv::Point2d m(0, 0);
-  for (const auto& q : pts) m += q;
-  m /= static_cast<double>(pts.size());
-  double sxx = 0, sxy = 0, syy = 0;
-  for (const auto& q : pts) {
-    const cv::Point2d e = q - m;
-    sxx += e.x * e.x, sxy += e.x * e.y, syy += e.y * e.y;
-  }
-  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
-  return {m, cv::Point2d(std::cos(angle), std::sin(angle))};
-}
-
-double distance(const Line& l, const cv::Point2d& q) {
-  const cv::Point2d e = q - l.p;
-  return std::abs(e.x * l.d.y - e.y * l.d.x);
-}
-
-bool intersect(const Line& a, const Line& b, cv::Point2d& out) {
-  const double den = a.d.x * b.d.y - a.d.y * b.d.x;
-  if (std::abs(den) < 1e-3) return false;  // near-parallel: no reliable corner
-  const cv::Point2d w = b.p - a.p;
-  const double s = (w.x * b.d.y - w.y * b.d.x) / den;
-  out = a.p + s * a.d;
-  return true;
-}
-
-}  // namespace
+using edge_lines::distanceTo;
+using edge_lines::fitLine;
+using edge_lines::intersect;
+using edge_lines::Line;
 
 bool refineQuadByEdges(const cv::Mat& gray, std::array<cv::Point2f, 4>& corners, const EdgeRefineParams& p) {
   CV_Assert(gray.type() == CV_8UC1);
@@ -81,7 +39,7 @@ bool refineQuadByEdges(const cv::Mat& gray, std::array<cv::Point2f, 4>& corners,
       bool inside = true;
       for (int u = -half; u <= half && inside; ++u) {
         const cv::Point2d q = c + (u * p.step_px) * n;
-        inside = sample(gray, q.x, q.y, profile[static_cast<size_t>(u + half)]);
+        inside = edge_lines::greyAt(gray, q.x, q.y, profile[static_cast<size_t>(u + half)]);
       }
       if (!inside) continue;
       // The edge is where the profile crosses halfway between its dark and
@@ -108,7 +66,7 @@ bool refineQuadByEdges(const cv::Mat& gray, std::array<cv::Point2f, 4>& corners,
     Line line = fitLine(edge);
     kept.clear();
     for (const auto& q : edge)
-      if (distance(line, q) <= p.outlier_px) kept.push_back(q);
+      if (distanceTo(line, q) <= p.outlier_px) kept.push_back(q);
     if (static_cast<int>(kept.size()) < p.min_points) return false;
     lines[static_cast<size_t>(i)] = fitLine(kept);
   }
