@@ -71,7 +71,9 @@ struct IdealPerceptionParams {
 // Whether ArUco would find marker `id` of `side` at cMx (optical frame) by the
 // rules of `p`: in the image, within the incidence and size limits, outside
 // every missed band of that marker.  Occlusion is the caller's (OcclusionTest).
-bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx);
+// With `bands` false, the missed bands are not applied (a followed marker).
+bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, int id, double side, const Pose& cMx,
+                    bool bands = true);
 // Whether marker `id` at cMx lies in one of `bands`.
 bool inBand(const std::vector<MissedBand>& bands, int id, const Pose& cMx);
 
@@ -82,6 +84,15 @@ struct Occlusion {
   bool object = false;
 };
 
+// The markers the detector follows from the previous image (ArUco with
+// perception.follow_markers: both found in it).  The missed bands (and
+// ArUco's bands, run/head_camera.cpp) are where the search misses a marker
+// it has to find anew; a followed marker is read back from where it was
+// (marker_follow.hpp), so for it only the other rules apply.
+struct Followed {
+  bool hand = false, object = false;
+};
+
 class IdealPerception {
  public:
   IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
@@ -90,7 +101,8 @@ class IdealPerception {
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
   // The hand is detected when any member of its set would be (its pose is
   // then the primary frame's, with the noise of one marker).
-  Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {});
+  Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {},
+                       const Followed& followed = {});
 
  private:
   // The observation of a marker at cMx, `seen` or not; corners of the marker of `side` at corners_at.
