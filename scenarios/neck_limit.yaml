@@ -1,6 +1,6 @@
 # The gaze task drives the neck into its stop (failure 1 of the 2013 controller):
 # pregrasp with the can 6 cm further from the robot.  Without the limit
-# guard head_1 ends 0.6 mrad past its limit (the gaze task has no avoidance
+# guard head_1 ends 0.8 mrad past its limit (the gaze task has no avoidance
 # and velocity scaling does not stop a joint at its limit):
 #   reemvs run scenarios/neck_limit.yaml --set robust.limit_guard=false
 # With the guard (the default, in every shipped scenario) head_1 stops short
