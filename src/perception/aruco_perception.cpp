@@ -19,8 +19,12 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet&
   params_->cornerRefinementWinSize = 2;
   min_perimeter_rate_ = params_->minMarkerPerimeterRate;
   max_perimeter_rate_ = params_->maxMarkerPerimeterRate;
-  bits_[object_.id] = markerBits(object_.id);
-  for (const HandMarker& m : hand_.members) bits_[m.spec.id] = markerBits(m.spec.id);
+  // The codes to read back when following (an id outside the dictionary is never followed).
+  const auto code = [&](int id) {
+    if (id >= 0 && id < dictionary_->bytesList.rows) bits_[id] = markerBits(id);
+  };
+  code(object_.id);
+  for (const HandMarker& m : hand_.members) code(m.spec.id);
 }
 
 void ArucoPerception::reset() {
@@ -69,7 +73,9 @@ bool ArucoPerception::followBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   for (const auto& [id, f] : followed_) {
     std::array<cv::Point2f, 4> predicted;
     for (size_t i = 0; i < 4; ++i) predicted[i] = f.corners[i] + f.motion[i] - origin;
-    const std::optional<std::array<cv::Point2f, 4>> q = followMarker(gray_, predicted, bits_.at(id));
+    const auto bits = bits_.find(id);
+    if (bits == bits_.end()) return false;
+    const std::optional<std::array<cv::Point2f, 4>> q = followMarker(gray_, predicted, bits->second);
     if (!q) return false;
     corners.emplace_back();
     for (const cv::Point2f& c : *q) corners.back().push_back(c + origin);

@@ -95,10 +95,11 @@ TEST(RegionRender, RunGivesTheTraceOfWholeFrames) {
 // only (the truth says where), and searched there; the whole frame where a
 // marker in a band is not found there.  The trace is the whole frames' byte
 // for byte: pregrasp's first 6 s with the hand plate and the lid in bands
-// that cover every view (every frame is a band frame).
+// that cover every view (every frame is a band frame: following, which keeps
+// the markers out of their bands once found, is off).
 TEST(RegionRender, BandFramesByRegionGiveTheTraceOfWholeFrames) {
   const Scenario s = loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
-                                  {"perception.mode=ideal", "stop.duration_s=6",
+                                  {"perception.mode=ideal", "stop.duration_s=6", "perception.follow_markers=false",
                                    "perception.ideal.aruco_bands=[{marker: 582, from_deg: 0, to_deg: 90}, "
                                    "{marker: 26, from_deg: 0, to_deg: 90}]"});
   RunOptions whole;

@@ -300,8 +300,9 @@ TEST(RunScenario, EveryCameraEffectIsDeterministicForASeed) {
 // rendered for it (the estimate then carries ArUco's error); out of every band
 // ideal perception renders nothing and its exact estimate stays exact.
 TEST(RunScenario, IdealPerceptionLetsArucoDecideInItsBandsOnly) {
-  const auto runWith = [](const std::string& band) {
-    const Scenario s = parseScenario("name: x\nperception:\n  mode: ideal\n  ideal:\n    aruco_bands: [" + band +
+  const auto runWith = [](const std::string& band, bool follow = false) {
+    const Scenario s = parseScenario("name: x\nperception:\n  mode: ideal\n  follow_markers: " +
+                                         std::string(follow ? "true" : "false") + "\n  ideal:\n    aruco_bands: [" + band +
                                          "]\nstop:\n  duration_s: 1.0\n",
                                      fs::path(kSourceDir) / "scenarios" / "x.yaml");
     return runScenario(s);
@@ -319,6 +320,14 @@ TEST(RunScenario, IdealPerceptionLetsArucoDecideInItsBandsOnly) {
   EXPECT_LT(gap(ideal), 1e-9);
   EXPECT_GT(gap(aruco), 1e-6);
   EXPECT_LT(gap(aruco), 5e-3);
+  // With following (the default), ArUco decides until both markers are found;
+  // then it would follow them, so their bands no longer apply and ideal
+  // perception's exact estimate stands at the end.
+  const RunResult followed = runWith("{marker: 582, from_deg: 0, to_deg: 90}", true);
+  EXPECT_GT(followed.stages.render, 0.0);
+  EXPECT_GT(followed.camera_region_frames, 0);  // band frames, rendered around the markers
+  EXPECT_LT(4 * followed.camera_region_frames, aruco.camera_region_frames);
+  EXPECT_LT(gap(followed), 1e-9);
 }
 
 // The truth/belief wall: a controller is given the intrinsics the robot
