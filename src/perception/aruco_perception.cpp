@@ -38,12 +38,16 @@ void ArucoPerception::toGrey(const cv::Mat& bgr, const cv::Rect& roi) { cv::cvtC
 
 bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   toGrey(bgr, roi);
+  return searchGrey(bgr.size(), roi);
+}
+
+bool ArucoPerception::searchGrey(cv::Size image, const cv::Rect& roi) {
   corners_.clear();
   ids_.clear();
   frames_followed_ = 0;
   // ArUco's perimeter limits are shares of the searched image's larger side:
   // scaled so that a part of the frame accepts the sizes the whole frame would.
-  const double part = static_cast<double>(std::max(bgr.cols, bgr.rows)) / std::max(1, std::max(roi.width, roi.height));
+  const double part = static_cast<double>(std::max(image.width, image.height)) / std::max(1, std::max(roi.width, roi.height));
   params_->minMarkerPerimeterRate = min_perimeter_rate_ * part;
   params_->maxMarkerPerimeterRate = max_perimeter_rate_ * part;
   cv::aruco::detectMarkers(gray_, dictionary_, corners_, ids_, params_, rejected_);
@@ -62,11 +66,10 @@ bool ArucoPerception::findBoth(const cv::Mat& bgr, const cv::Rect& roi) {
   return hand && object;
 }
 
-bool ArucoPerception::followBoth(const cv::Mat& bgr, const cv::Rect& roi) {
+bool ArucoPerception::followBoth(const cv::Rect& roi) {
   if (!follow_ || !edge_refine_ || followed_.empty()) return false;
   // A hand set may show a face it did not show before: searched every kSearchEveryFrames.
   if (hand_.members.size() > 1 && frames_followed_ + 1 >= kSearchEveryFrames) return false;
-  toGrey(bgr, roi);
   const cv::Point2f origin(static_cast<float>(roi.x), static_cast<float>(roi.y));
   std::vector<std::vector<cv::Point2f>> corners;
   std::vector<int> ids;
@@ -113,7 +116,8 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
 std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat& bgr, double stamp) {
   const std::optional<cv::Rect> roi = searchRegion(bgr.size());
   if (!roi) return std::nullopt;
-  if (!followBoth(bgr, *roi) && !findBoth(bgr, *roi)) return std::nullopt;
+  toGrey(bgr, *roi);  // once, for following and, if that fails, the search
+  if (!followBoth(*roi) && !searchGrey(bgr.size(), *roi)) return std::nullopt;
   ++roi_hits_;
   return observationsFound(stamp);
 }

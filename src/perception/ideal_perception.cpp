@@ -50,20 +50,20 @@ bool idealRulesPass(const CameraIntrinsics& K, const IdealPerceptionParams& p, i
 }
 
 Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double stamp, const Occlusion& hidden,
-                                      const Followed& followed) {
+                                      bool followed) {
   Observations out;
   // The hand: the first member that would be seen gives the corners (the primary's when none is).
   int seen = -1;
   for (size_t k = 0; k < hand_.members.size() && seen < 0; ++k) {
     const HandMarker& hm = hand_.members[k];
     const bool occluded = params_.occlusion && k < hidden.hand.size() && hidden.hand[k];
-    if (!occluded && idealRulesPass(K_, params_, hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed.hand))
+    if (!occluded && idealRulesPass(K_, params_, hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed))
       seen = static_cast<int>(k);
   }
   const HandMarker& shown = hand_.members[static_cast<size_t>(std::max(seen, 0))];
   out.hand = make(hand_.primary().id, cMm, stamp, seen >= 0, projectMarkerCorners(K_, cMm * shown.mMx, shown.spec.side));
   const bool object_seen = !(hidden.object && params_.occlusion) &&
-                           idealRulesPass(K_, params_, object_.id, object_.side, cMo, !followed.object);
+                           idealRulesPass(K_, params_, object_.id, object_.side, cMo, !followed);
   out.object = make(object_.id, cMo, stamp, object_seen, projectMarkerCorners(K_, cMo, object_.side));
   return out;
 }

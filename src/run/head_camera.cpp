@@ -179,11 +179,10 @@ const HeadCamera::Capture* HeadCamera::observe(long k, double stamp, World& worl
     }
     // ArUco following (perception.follow_markers) keeps both markers of the
     // previous image through the bands where its search misses them.
-    const bool both = p_.follow_markers && builtin_ && both_seen_before_;
-    followed_ = {both, both};
-    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden_, followed_);
+    const bool followed = p_.follow_markers && builtin_ && both_seen_before_;
+    last_.observations = ideal_.observe(cMw * wMm, cMw * wMo, stamp, hidden_, followed);
     st.detection += since(t1);
-    if (!p_.ideal.aruco_bands.empty()) arucoInBands(world, cMw * wMm, cMw * wMo, stamp, st);
+    if (!p_.ideal.aruco_bands.empty() && !followed) arucoInBands(world, cMw * wMm, cMw * wMo, stamp, st);
   }
   last_.stamp = stamp;
   both_seen_before_ = last_.observations.hand.detected && last_.observations.object.detected;
@@ -220,16 +219,16 @@ HeadCamera::Sights HeadCamera::sightsNow(const World& world, const Observations*
 
 void HeadCamera::arucoInBands(World& world, const Pose& cMm, const Pose& cMo, double stamp, StageTimes& st) {
   // A marker in one of ArUco's bands that the other rules pass and nothing hides.
-  // (A followed marker is not: its bands do not apply, see observe.)
+  // (Not called for markers followed from the previous frame: their bands do not apply, see observe.)
   const auto arucos = [&](int id, double side, const Pose& cMx, bool hidden) {
     return !hidden && inBand(p_.ideal.aruco_bands, id, cMx) && idealRulesPass(K_, rules_without_bands_, id, side, cMx);
   };
   bool hand = false;
-  for (size_t i = 0; i < hand_set_.members.size() && !followed_.hand; ++i) {
+  for (size_t i = 0; i < hand_set_.members.size(); ++i) {
     const HandMarker& hm = hand_set_.members[i];
     hand = hand || arucos(hm.spec.id, hm.spec.side, cMm * hm.mMx, i < hidden_.hand.size() && hidden_.hand[i]);
   }
-  const bool object = !followed_.object && arucos(object_spec_.id, object_spec_.side, cMo, hidden_.object);
+  const bool object = arucos(object_spec_.id, object_spec_.side, cMo, hidden_.object);
   if (!hand && !object) return;
   const cv::Mat* img = last_.image;
   const auto renderWhole = [&] {

@@ -149,7 +149,6 @@ class HeadCamera {
   cv::Mat frame_;                   // the frame rendered by regions
   int region_frames_ = 0, region_misses_ = 0;
   ArucoPerception* builtin_ = nullptr;  // detector_, when it is the built-in ArUco
-  Followed followed_;                   // ideal perception: the markers ArUco would follow into this frame
   bool both_seen_before_ = false;       // both markers detected in the previous frame
   // The world's image from the head camera now, its render and readback timed into st.
   const cv::Mat& renderNow(World& world, StageTimes& st);

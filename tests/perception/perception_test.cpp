@@ -421,19 +421,18 @@ TEST(IdealPerception, AFollowedMarkerIsKeptThroughItsMissedBandOnly) {
   p.missed_bands = {{kHandMarkerId, 56.0, 61.0}};
   p.max_incidence_deg = 70.0;
   IdealPerception ideal(rig.intrinsics(), rig.handSpec(), rig.objectSpec(), p, 5);
-  const Followed both{true, true};
   for (double tilt_deg : {40.0, 58.0, 60.9, 65.0, 75.0}) {
     const Pose at = facingPose(Vec3(0.0, 0.0, 0.5), tilt_deg * M_PI / 180, 0.3, 0.0);
     const bool in_band = incidenceDeg(at) >= 56.0 && incidenceDeg(at) < 61.0;
     const bool beyond = incidenceDeg(at) > p.max_incidence_deg;
     EXPECT_EQ(ideal.observe(at, at, 0.0).hand.detected, !in_band && !beyond) << tilt_deg << " deg, found anew";
-    EXPECT_EQ(ideal.observe(at, at, 0.0, {}, both).hand.detected, !beyond) << tilt_deg << " deg, followed";
+    EXPECT_EQ(ideal.observe(at, at, 0.0, {}, true).hand.detected, !beyond) << tilt_deg << " deg, followed";
   }
   // Occlusion still hides a followed marker.
   const Pose at = facingPose(Vec3(0.0, 0.0, 0.5), 58.0 * M_PI / 180, 0.3, 0.0);
   Occlusion hidden;
   hidden.hand = {true};
-  EXPECT_FALSE(ideal.observe(at, at, 0.0, hidden, both).hand.detected);
+  EXPECT_FALSE(ideal.observe(at, at, 0.0, hidden, true).hand.detected);
 }
 
 // The view's angle along each marker axis: a tilt about the marker's x axis

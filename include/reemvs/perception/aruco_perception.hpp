@@ -116,9 +116,12 @@ class ArucoPerception : public Detector {
   // Detect in bgr(roi) into corners_/ids_ (full-image coordinates); true if
   // the object and a hand marker were found.
   bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
-  // The same from the previous image's markers (setFollowing): true, with
-  // corners_/ids_ set, if every one of them was followed into bgr(roi).
-  bool followBoth(const cv::Mat& bgr, const cv::Rect& roi);
+  // findBoth's search on gray_, already bgr(roi) in grey, for an image of size `image`.
+  bool searchGrey(cv::Size image, const cv::Rect& roi);
+  // The same from the previous image's markers (setFollowing), on gray_
+  // (bgr(roi) in grey): true, with corners_/ids_ set, if every one of them
+  // was followed into the region.
+  bool followBoth(const cv::Rect& roi);
   void toGrey(const cv::Mat& bgr, const cv::Rect& roi);
   bool wanted(int id) const { return id == object_.id || hand_.find(id) >= 0; }
   // The observations from the markers findBoth found, remembered for the next image.

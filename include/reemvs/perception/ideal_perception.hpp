@@ -84,15 +84,6 @@ struct Occlusion {
   bool object = false;
 };
 
-// The markers the detector follows from the previous image (ArUco with
-// perception.follow_markers: both found in it).  The missed bands (and
-// ArUco's bands, run/head_camera.cpp) are where the search misses a marker
-// it has to find anew; a followed marker is read back from where it was
-// (marker_follow.hpp), so for it only the other rules apply.
-struct Followed {
-  bool hand = false, object = false;
-};
-
 class IdealPerception {
  public:
   IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
@@ -100,9 +91,14 @@ class IdealPerception {
 
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
   // The hand is detected when any member of its set would be (its pose is
-  // then the primary frame's, with the noise of one marker).
+  // then the primary frame's, with the noise of one marker).  `followed`:
+  // the detector follows both markers from the previous image (ArUco with
+  // perception.follow_markers, both found in it).  The missed bands (and
+  // ArUco's bands, run/head_camera.cpp) are where the search misses a marker
+  // it has to find anew; a followed marker is read back from where it was
+  // (marker_follow.hpp), so for it only the other rules apply.
   Observations observe(const Pose& cMm_true, const Pose& cMo_true, double stamp, const Occlusion& hidden = {},
-                       const Followed& followed = {});
+                       bool followed = false);
 
  private:
   // The observation of a marker at cMx, `seen` or not; corners of the marker of `side` at corners_at.
