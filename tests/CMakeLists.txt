@@ -16,6 +16,7 @@ file(GLOB CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
 reemvs_test(core_tests unit ${CORE_TESTS})
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp)
 reemvs_test(sim_tests unit ${SIM_TESTS})
+target_include_directories(sim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)  # the renderer's internal mipmap header
 file(GLOB CONTROL_TESTS CONFIGURE_DEPENDS control/*_test.cpp)
 reemvs_test(control_tests unit ${CONTROL_TESTS})
 # ViSP 3.5's headers are not valid C++20 (template-id constructors): the oracle tests build as C++17.

@@ -1,10 +1,14 @@
 #include "reemvs/sim/renderer.hpp"
 
+#include "mipmap.hpp"
+
 #define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
@@ -112,26 +116,101 @@ std::uint64_t OffscreenRenderer::assetFingerprint(const mjModel& m) {
   return h;
 }
 
-OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms)
+bool OffscreenRenderer::uploadsOwnTextures(const mjModel& m) {
+  if (m.ntex > static_cast<int>(sizeof(mjrContext::texture) / sizeof(mjrContext::texture[0]))) return false;
+  for (int t = 0; t < m.ntex; ++t)
+    if (m.tex_type[t] != mjTEXTURE_2D || !exactMipmapChain(m.tex_width[t], m.tex_height[t])) return false;
+  return true;
+}
+
+void OffscreenRenderer::uploadTextures(const mjModel& m) {
+  GLint alignment = 4, unit = GL_TEXTURE0;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &unit);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glActiveTexture(GL_TEXTURE0);
+  for (int t = 0; t < m.ntex; ++t) {
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    int w = m.tex_width[t], h = m.tex_height[t];
+    const unsigned char* data = m.tex_rgb + m.tex_adr[t];
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, data);
+    std::vector<unsigned char> level;
+    for (int l = 1; w > 1 || h > 1; ++l) {
+      int nw, nh;
+      level = nextMipmapLevel(l == 1 ? data : level.data(), w, h, nw, nh);
+      glTexImage2D(GL_TEXTURE_2D, l, GL_RGB, nw, nh, 0, GL_RGB, GL_UNSIGNED_BYTE, level.data());
+      w = nw;
+      h = nh;
+    }
+    // MuJoCo's parameters for a 2D texture (read back from its own upload).
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    context_.texture[t] = id;
+    context_.textureType[t] = mjTEXTURE_2D;
+  }
+  context_.ntexture = m.ntex;
+  // As MuJoCo leaves texture unit 0 after making a 2D texture: its
+  // coordinates generated in object space (the planes are set per geom as it draws).
+  if (m.ntex > 0) {
+    glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+    glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+  }
+  glActiveTexture(static_cast<GLenum>(unit));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+}
+
+OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms, bool lean)
     : max_w_(m.vis.global.offwidth), max_h_(m.vis.global.offheight) {
+  lean_ = lean;
   gl_ = std::make_unique<OsmesaContext>(max_w_, max_h_);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);
   mjv_defaultOption(&option_);
   mjv_defaultCamera(&camera_);
   mjv_makeScene(&m, &scene_, max_geoms);
-  mjr_makeContext(&m, &context_, mjFONTSCALE_100);
+  // Lean: MuJoCo's context without its textures (a shallow copy of the
+  // model that has none), and the textures uploaded here with their
+  // mipmaps made on the CPU: the levels llvmpipe would make (uploadsOwnTextures),
+  // without the ~0.1 s its first glGenerateMipmap in a context spends compiling.
+  own_textures_ = lean && uploadsOwnTextures(m);
+  if (own_textures_) {
+    mjModel bare = m;
+    bare.ntex = 0;
+    bare.ntexdata = 0;
+    mjr_makeContext(&bare, &context_, mjFONTSCALE_100);
+    uploadTextures(m);
+  } else {
+    mjr_makeContext(&m, &context_, mjFONTSCALE_100);
+  }
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo off-screen buffer unavailable");
+  // Each mesh's box in its frame (centre, half extents), for nearestFirst.
+  mesh_boxes_.resize(static_cast<size_t>(m.nmesh));
+  for (int k = 0; k < m.nmesh; ++k) {
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    const float* v = m.mesh_vert + 3L * m.mesh_vertadr[k];
+    for (int i = 0; i < m.mesh_vertnum[k]; ++i)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = i == 0 ? v[3 * i + a] : std::min(lo[a], v[3 * i + a]);
+        hi[a] = i == 0 ? v[3 * i + a] : std::max(hi[a], v[3 * i + a]);
+      }
+    for (int a = 0; a < 3; ++a) {
+      mesh_boxes_[k][a] = 0.5f * (lo[a] + hi[a]);
+      mesh_boxes_[k][3 + a] = 0.5f * (hi[a] - lo[a]);
+    }
+  }
   rgba_.resize(static_cast<size_t>(max_w_) * max_h_ * 4);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
   const bool current = gl_->tryMakeCurrent();  // what follows frees this context's objects
-  if (part_fbo_ != 0 && current) {
-    const GLuint ids[2] = {part_colour_, part_depth_};
-    glDeleteRenderbuffers(2, ids);
-    glDeleteFramebuffers(1, &part_fbo_);
+  if (current) {
+    freeBuffer(part_);
+    freeBuffer(whole_);
   }
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
@@ -186,18 +265,161 @@ void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::
   const auto t0 = std::chrono::steady_clock::now();
   updateScene(m, d, cam_id, flags);
   const mjrRect viewport{0, 0, width, height};
+  const bool lean = leanPass(flags);
+  if (lean) {
+    cullAndOrder(cv::Rect(0, 0, width, height), width, height);
+    bindBuffer(whole_, width, height, false);
+  }
   mjr_render(viewport, &scene_, &context_);
   const auto t1 = std::chrono::steady_clock::now();
-  readColour(width, height);
+  if (lean)
+    readPixels(whole_.fbo, 0, 0, width, height);
+  else
+    readColour(width, height);
   toBgr(rgba_.data(), dst);
   const auto t2 = std::chrono::steady_clock::now();
   last_draw_s_ = std::chrono::duration<double>(t1 - t0).count();
   last_readback_s_ = std::chrono::duration<double>(t2 - t1).count();
 }
 
-void OffscreenRenderer::bindPartBuffer(int width, int height) {
-  if (part_fbo_ == 0) {
-    // The formats of MuJoCo's off-screen buffer, so that depth tests round alike.
+void OffscreenRenderer::cullAndOrder(const cv::Rect& view, int width, int height) {
+  const mjvGLCamera cam = mjv_averageCamera(scene_.camera, scene_.camera + 1);
+  const float* f = cam.forward;
+  const float* u = cam.up;
+  const float r[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2], f[0] * u[1] - f[1] * u[0]};
+  // The view's sides on the near plane (mjr_render's frustum: its width from
+  // the viewport's aspect), one pixel out (float rounding), as the slopes
+  // x/z and y/z in the camera's frame (x right, y up, z forward).
+  const float n = cam.frustum_near, half_w = 0.5f * (cam.frustum_top - cam.frustum_bottom) * width / height;
+  const float left = cam.frustum_center - half_w, px_x = 2 * half_w / width;
+  const float px_y = (cam.frustum_top - cam.frustum_bottom) / height;
+  const float x0 = (left + px_x * (view.x - 1)) / n, x1 = (left + px_x * (view.x + view.width + 1)) / n;
+  const float y1 = (cam.frustum_top - px_y * (view.y - 1)) / n;
+  const float y0 = (cam.frustum_top - px_y * (view.y + view.height + 1)) / n;
+  // A sphere (centre at x, y, z; radius b) wholly outside the half-space
+  // where a / z >= s (a: x or y), or where a / z <= s.
+  const auto below = [](float a, float z, float s, float b) { return (s * z - a) > b * std::sqrt(1 + s * s); };
+  const auto above = [](float a, float z, float s, float b) { return (a - s * z) > b * std::sqrt(1 + s * s); };
+  int kept = 0;
+  for (int i = 0; i < scene_.ngeom; ++i) {
+    mjvGeom& g = scene_.geoms[i];
+    // The geom's bounding sphere: about its box's centre where it has a box,
+    // else MuJoCo's radius about its frame (0 for decor: never culled).
+    float c[3] = {g.pos[0], g.pos[1], g.pos[2]}, h[3], b = g.modelrbound;
+    if (g.objtype == mjOBJ_GEOM && worldBox(g, c, h)) b = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    const float ex = c[0] - cam.pos[0], ey = c[1] - cam.pos[1], ez = c[2] - cam.pos[2];
+    g.camdist = std::sqrt(ex * ex + ey * ey + ez * ez);  // nearestFirst's key
+    if (b > 0) {
+      const float x = ex * r[0] + ey * r[1] + ez * r[2], y = ex * u[0] + ey * u[1] + ez * u[2];
+      const float z = ex * f[0] + ey * f[1] + ez * f[2];
+      if (z < -b || below(x, z, x0, b) || above(x, z, x1, b) || below(y, z, y0, b) || above(y, z, y1, b)) continue;
+    }
+    if (kept != i) scene_.geoms[kept] = g;
+    ++kept;
+  }
+  scene_.ngeom = kept;
+  nearestFirst(cam);
+}
+
+bool OffscreenRenderer::worldBox(const mjvGeom& g, float centre[3], float half[3]) const {
+  float e[3] = {0, 0, 0}, c[3] = {0, 0, 0};  // in the geom's frame: half extents about c
+  const float* s = g.size;
+  switch (g.type) {
+    case mjGEOM_BOX:
+    case mjGEOM_SPHERE:
+    case mjGEOM_ELLIPSOID:
+    case mjGEOM_CYLINDER:
+      std::copy(s, s + 3, e);
+      break;
+    case mjGEOM_CAPSULE:
+      e[0] = s[0];
+      e[1] = s[1];
+      e[2] = s[2] + std::max(s[0], s[1]);
+      break;
+    case mjGEOM_MESH: {
+      // mjv_updateScene's mesh data id is twice the mesh's (plus one for its
+      // convex hull, whose box is the mesh's).
+      const int mesh = g.dataid / 2;
+      if (g.dataid < 0 || mesh >= static_cast<int>(mesh_boxes_.size())) return false;
+      std::copy(mesh_boxes_[mesh].begin(), mesh_boxes_[mesh].begin() + 3, c);
+      std::copy(mesh_boxes_[mesh].begin() + 3, mesh_boxes_[mesh].end(), e);
+      break;
+    }
+    default:  // planes, height fields, lines, arrows, skins: not bounded here
+      return false;
+  }
+  const float* R = g.mat;  // row-major: world = pos + R local
+  for (int i = 0; i < 3; ++i) {
+    centre[i] = g.pos[i] + R[3 * i] * c[0] + R[3 * i + 1] * c[1] + R[3 * i + 2] * c[2];
+    half[i] = std::abs(R[3 * i]) * e[0] + std::abs(R[3 * i + 1]) * e[1] + std::abs(R[3 * i + 2]) * e[2];
+  }
+  return true;
+}
+
+void OffscreenRenderer::nearestFirst(const mjvGLCamera& cam) {
+  const int n = scene_.ngeom;
+  if (n > kMaxGeomsOrdered) return;
+  // Two geoms may tie in the depth test only where their surfaces come
+  // within a few depth quanta of each other along a ray (they touch, or
+  // interpenetrate, as a robot's links do at their joints): there the one
+  // drawn last wins, so such a pair keeps MuJoCo's order.  A pair whose
+  // boxes, each grown by kTieMarginM plus 64 depth quanta at its far side
+  // (z^2 / (near 2^24) per quantum, 24 depth bits), do not meet cannot tie.
+  struct Box {
+    bool known;
+    float c[3], h[3], reach;  // reach: the far corner's distance from the camera
+  };
+  std::vector<Box> box(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Box& b = box[i];
+    b.known = scene_.geoms[i].objtype == mjOBJ_GEOM && worldBox(scene_.geoms[i], b.c, b.h);
+    if (!b.known) continue;
+    float d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const float far = std::abs(b.c[k] - cam.pos[k]) + b.h[k];
+      d2 += far * far;
+    }
+    b.reach = std::sqrt(d2);
+  }
+  const float near = std::max(cam.frustum_near, 1e-6f);
+  const auto mayTie = [&](const Box& a, const Box& b) {
+    if (!a.known || !b.known) return true;
+    const float z = std::max(a.reach, b.reach);
+    const float margin = kTieMarginM + 64.0f * z * z / (near * 16777216.0f);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(a.c[k] - b.c[k]) > a.h[k] + b.h[k] + margin) return false;
+    return true;
+  };
+  // Greedy: the nearest geom whose every earlier geom it may tie with is drawn already.
+  std::vector<char> done(static_cast<size_t>(n), 0);
+  std::vector<int> order;
+  order.reserve(static_cast<size_t>(n));
+  for (int step = 0; step < n; ++step) {
+    int pick = -1;
+    for (int i = 0; i < n; ++i) {
+      if (done[i] || (pick >= 0 && scene_.geoms[i].camdist >= scene_.geoms[pick].camdist)) continue;
+      bool ready = true;
+      for (int j = 0; j < i && ready; ++j) ready = done[j] || !mayTie(box[i], box[j]);
+      if (ready) pick = i;
+    }
+    done[pick] = 1;  // the first geom not drawn is always ready: pick >= 0
+    order.push_back(pick);
+  }
+  ordered_.assign(scene_.geoms, scene_.geoms + n);
+  for (int i = 0; i < n; ++i) scene_.geoms[i] = ordered_[order[i]];
+}
+
+void OffscreenRenderer::freeBuffer(Framebuffer& b) {
+  if (b.fbo == 0) return;
+  const GLuint ids[2] = {b.colour, b.depth};
+  glDeleteRenderbuffers(2, ids);
+  glDeleteFramebuffers(1, &b.fbo);
+  b = Framebuffer{};
+}
+
+void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool stencil) {
+  if (format_colour_ == 0) {
+    // The formats of MuJoCo's off-screen buffer, so that colours and depth tests round alike.
     GLint colour = 0, depth = 0, format_colour = GL_RGBA8, format_depth = GL_DEPTH24_STENCIL8;
     glBindFramebuffer(GL_FRAMEBUFFER, context_.offFBO);
     glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME, &colour);
@@ -206,29 +428,35 @@ void OffscreenRenderer::bindPartBuffer(int width, int height) {
     glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_INTERNAL_FORMAT, &format_colour);
     glBindRenderbuffer(GL_RENDERBUFFER, static_cast<GLuint>(depth));
     glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_INTERNAL_FORMAT, &format_depth);
-    part_format_colour_ = format_colour;
-    part_format_depth_ = format_depth;
+    format_colour_ = format_colour;
+    format_depth_stencil_ = format_depth;
+  }
+  if (b.fbo == 0) {
     GLuint ids[2];
-    glGenFramebuffers(1, &part_fbo_);
+    glGenFramebuffers(1, &b.fbo);
     glGenRenderbuffers(2, ids);
-    part_colour_ = ids[0];
-    part_depth_ = ids[1];
+    b.colour = ids[0];
+    b.depth = ids[1];
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, part_fbo_);
-  if (width != part_w_ || height != part_h_) {
-    glBindRenderbuffer(GL_RENDERBUFFER, part_colour_);
-    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(part_format_colour_), width, height);
-    glBindRenderbuffer(GL_RENDERBUFFER, part_depth_);
-    glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(part_format_depth_), width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, part_colour_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, part_depth_);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      mjr_setBuffer(mjFB_OFFSCREEN, &context_);
-      throw std::runtime_error("render: the partial framebuffer is incomplete");
-    }
-    part_w_ = width;
-    part_h_ = height;
+  glBindFramebuffer(GL_FRAMEBUFFER, b.fbo);
+  if (width == b.width && height == b.height && stencil == b.stencil) return;
+  glBindRenderbuffer(GL_RENDERBUFFER, b.colour);
+  glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(format_colour_), width, height);
+  glBindRenderbuffer(GL_RENDERBUFFER, b.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, stencil ? static_cast<GLenum>(format_depth_stencil_) : GL_DEPTH_COMPONENT24,
+                        width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, b.colour);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT,
+                            GL_RENDERBUFFER, b.depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+    b.width = b.height = 0;
+    throw std::runtime_error("render: a framebuffer of the renderer's is incomplete");
   }
+  b.width = width;
+  b.height = height;
+  b.stencil = stencil;
 }
 
 void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const cv::Rect& region,
@@ -247,11 +475,13 @@ void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id
   // is (x + w, height - y); llvmpipe bins in 64 px tiles from the origin.
   constexpr int kTile = 64;
   const auto upToTile = [](int v, int cap) { return std::min(cap, (v + kTile - 1) / kTile * kTile); };
-  bindPartBuffer(upToTile(region.x + region.width, width), upToTile(height - region.y, height));
+  const bool lean = leanPass(flags);
+  if (lean) cullAndOrder(region, width, height);
+  bindBuffer(part_, upToTile(region.x + region.width, width), upToTile(height - region.y, height), !lean);
   const mjrRect viewport{0, 0, width, height};
   mjr_render(viewport, &scene_, &context_);
   const auto t1 = std::chrono::steady_clock::now();
-  readPixels(part_fbo_, region.x, height - region.y - region.height, region.width, region.height);
+  readPixels(part_.fbo, region.x, height - region.y - region.height, region.width, region.height);
   cv::Mat part = dst(region);
   toBgr(rgba_.data(), part);
   const auto t2 = std::chrono::steady_clock::now();

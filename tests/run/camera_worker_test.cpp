@@ -3,6 +3,7 @@
 // but the speed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "reemvs/core/source_dir.hpp"
@@ -110,6 +111,57 @@ TEST(RegionRender, BandFramesByRegionGiveTheTraceOfWholeFrames) {
   EXPECT_GT(b.camera_region_frames, b.frames / 2) << "band frames are no longer rendered by region";
   EXPECT_EQ(a.frames, b.frames);
   EXPECT_EQ(traceCsv(a, s), traceCsv(b, s));
+}
+
+// A lean renderer (its own textures and mipmaps; passes with no stencil, the
+// geoms that cover no pixel left out, nearest first: OffscreenRenderer's
+// constructor and setLeanPasses) is a speed-up only: every pixel of a whole
+// frame and of a region is MuJoCo's own upload's and pass's, on scenes
+// with a hand marker set, distractors with other markers, the can moved and
+// turned, from poses where the arm and the view move between frames.
+TEST(LeanPass, GivesMuJoCosOwnPixels) {
+  const std::filesystem::path dir = std::filesystem::path(kSourceDir) / "scenarios";
+  const std::vector<std::string> scenes = {"pregrasp.yaml", "hand_view.yaml", "distractor_hides_lid.yaml",
+                                           "foreign_markers.yaml", "start_step1.yaml"};
+  constexpr int kFrames = 40;  // per scene: a drawing order that ignores ties differs in some (measured)
+  int frames = 0, culled_somewhere = 0;
+  for (const std::string& name : scenes) {
+    const Scenario s = loadScenario(dir / name);
+    const ModelPtr m = trueWorldModel(*loadScenarioModel(s), s);
+    World w(m);
+    w.reset(s.initialQ());
+    const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+    const int W = s.camera.width, H = s.camera.height;
+    OffscreenRenderer own(*m, 2000, false), lean(*m);
+    ASSERT_FALSE(own.leanPasses() || own.ownTextures());
+    ASSERT_TRUE(lean.leanPasses() && lean.ownTextures());
+    const std::vector<cv::Rect> regions = {{0, 0, 100, 80}, {200, 150, 250, 200}, {W - 130, H - 90, 130, 90}};
+    cv::Mat part(H, W, CV_8UC3);
+    for (int f = 0; f < kFrames; ++f) {
+      for (int k = 0; k < 40; ++k) {
+        // The right arm's joints and the neck, each on its own period: the
+        // links overlap at their joints in many ways (where a wrong draw
+        // order shows), and the view moves.
+        for (int j = 4; j < 8; ++j) w.data().ctrl[j] = 0.5 * std::sin(0.21 * f * (j - 2));
+        w.data().ctrl[2] = 0.3 * std::sin(0.13 * f);  // head_1
+        w.data().ctrl[3] = 0.2 * std::cos(0.17 * f);  // head_2
+        ASSERT_FALSE(w.step().has_value());
+      }
+      w.syncPositions();
+      const cv::Mat expected = own.render(*m, w.data(), cam, W, H, s.camera.render).clone();
+      const cv::Mat got = lean.render(*m, w.data(), cam, W, H, s.camera.render);
+      ASSERT_EQ(cv::norm(got, expected, cv::NORM_INF), 0.0) << name << " frame " << f;
+      for (const cv::Rect& r : regions) {
+        lean.renderRegionInto(*m, w.data(), cam, part, r, s.camera.render);
+        ASSERT_EQ(cv::norm(part(r), expected(r), cv::NORM_INF), 0.0) << name << " frame " << f << " region " << r;
+      }
+      ++frames;
+    }
+    culled_somewhere += lean.lastGeomsDrawn() < own.lastGeomsDrawn() ? 1 : 0;
+  }
+  EXPECT_EQ(frames, kFrames * static_cast<int>(scenes.size()));
+  // The last region (a corner) leaves geoms out: culling did run.
+  EXPECT_EQ(culled_somewhere, static_cast<int>(scenes.size()));
 }
 
 // The region render (OffscreenRenderer::renderRegionInto) is a speed-up only:

@@ -4,6 +4,7 @@
 // Buffers are allocated once; render() allocates nothing per frame.
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,7 +46,11 @@ class OffscreenRenderer {
 
   // The model must declare <visual><global offwidth offheight> at least as large
   // as any image rendered; max_geoms bounds the scene.
-  explicit OffscreenRenderer(const mjModel& m, int max_geoms = 2000);
+  // lean: lean passes (setLeanPasses) and, where every texture's mipmaps can
+  // be made exactly on the CPU (uploadsOwnTextures), the textures uploaded by
+  // this renderer rather than by mjr_makeContext; false: MuJoCo's own upload
+  // and passes, for comparison.
+  explicit OffscreenRenderer(const mjModel& m, int max_geoms = 2000, bool lean = true);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -74,8 +79,34 @@ class OffscreenRenderer {
   // Whether renderRegionInto renders a part with these flags (else the whole frame).
   bool rendersParts(const RenderFlags& flags) const { return !flags.shadows && context_.offSamples == 0; }
 
+  // Lean passes (on by default): with no shadows, reflections or
+  // multisampling, a render is drawn by mjr_render as ever, but (1) into a
+  // framebuffer of this renderer's whose depth buffer has no stencil (MuJoCo
+  // clears depth and colour but not stencil, and llvmpipe clears a packed
+  // depth-stencil buffer's depth alone pixel by pixel), (2) without the
+  // geoms that cannot cover a pixel of the image or region rendered (their
+  // bounding sphere wholly outside a side of its frustum, or behind the
+  // camera), and (3) with the opaque geoms nearest first, so that llvmpipe's
+  // depth test discards the hidden pixels of farther ones before shading
+  // them.  The pixels are the same (24 depth bits either way, depth-tested
+  // alike; a geom culled covered no pixel rendered; opaque surfaces do not
+  // blend, and MuJoCo sorts its transparent geoms itself): tested against
+  // MuJoCo's own pass, which off gives, on several scenes and poses.
+  void setLeanPasses(bool on) { lean_ = on; }
+  bool leanPasses() const { return lean_; }
+  // Whether this renderer uploaded the model's textures itself (see the constructor).
+  bool ownTextures() const { return own_textures_; }
+  // Whether a lean renderer uploads m's textures itself: every one 2D, with
+  // a mipmap chain whose every reduction has exact bilinear weights (even
+  // sizes, or an odd one onto a power of two up to 128: the shipped 288 px
+  // markers' 288 .. 18, 9, 4, 2, 1), so that the levels made on the CPU are
+  // llvmpipe's own bit for bit (tested against glGenerateMipmap's).
+  static bool uploadsOwnTextures(const mjModel& m);
+
   // The last render split in its two stages (for benchmarks), seconds.
   double lastDrawSeconds() const { return last_draw_s_; }
+  // The geoms the last render drew (a lean pass leaves out those that cover no pixel rendered).
+  int lastGeomsDrawn() const { return scene_.ngeom; }
   double lastReadbackSeconds() const { return last_readback_s_; }
 
  private:
@@ -88,12 +119,39 @@ class OffscreenRenderer {
   void updateScene(const mjModel& m, mjData& d, int cam_id, const RenderFlags& flags);
   // rgba_ (rows bottom-up, `rows` of them, dst.cols wide) into dst, flipped and converted.
   static void toBgr(const unsigned char* rgba, cv::Mat& dst);
-  // The framebuffer of renderRegionInto, made at its first use with the
-  // formats of MuJoCo's off-screen one, resized to width x height.
-  void bindPartBuffer(int width, int height);
-  unsigned part_fbo_ = 0, part_colour_ = 0, part_depth_ = 0;
-  int part_w_ = 0, part_h_ = 0;
-  int part_format_colour_ = 0, part_format_depth_ = 0;
+  // A framebuffer of this renderer's (renderRegionInto's part, a lean
+  // pass's whole frame): made at its first use with the colour format of
+  // MuJoCo's off-screen buffer and its depth format (24 bits and stencil) or,
+  // without stencil, GL_DEPTH_COMPONENT24; resized to width x height.
+  struct Framebuffer {
+    unsigned fbo = 0, colour = 0, depth = 0;
+    int width = 0, height = 0;
+    bool stencil = false;
+  };
+  void bindBuffer(Framebuffer& b, int width, int height, bool stencil);
+  void freeBuffer(Framebuffer& b);
+  Framebuffer part_, whole_;
+  int format_colour_ = 0, format_depth_stencil_ = 0;  // MuJoCo's off-screen buffer's
+  bool leanPass(const RenderFlags& flags) const { return lean_ && rendersParts(flags) && !flags.reflections; }
+  // A lean pass's scene: the geoms that can cover a pixel of `view` (of a
+  // width x height image), the opaque ones nearest first (see setLeanPasses).
+  void cullAndOrder(const cv::Rect& view, int width, int height);
+  // The scene's geoms reordered nearest first, except that two that may tie
+  // in the depth test keep MuJoCo's order (see the body).
+  void nearestFirst(const mjvGLCamera& cam);
+  // Scenes with more geoms than this keep MuJoCo's order (the ordering is quadratic).
+  static constexpr int kMaxGeomsOrdered = 256;
+  // m: two geoms whose boxes are farther apart than this (plus 64 depth
+  // quanta) cannot tie in the depth test: 1 cm, above a quantum (5 um at 1 m
+  // with the scene's 12 mm near plane) by far.
+  static constexpr float kTieMarginM = 0.01f;
+  // A scene geom's box in the world (centre, half extents); false for a type not bounded here.
+  bool worldBox(const mjvGeom& g, float centre[3], float half[3]) const;
+  std::vector<std::array<float, 6>> mesh_boxes_;  // per mesh: centre, half extents in its frame
+  std::vector<mjvGeom> ordered_;                  // nearestFirst's copy of the scene's geoms
+  bool lean_ = true;
+  bool own_textures_ = false;
+  void uploadTextures(const mjModel& m);  // every texture of m, with its mipmaps, into context_
   std::unique_ptr<OsmesaContext> gl_;
   mjvScene scene_;
   mjrContext context_;
