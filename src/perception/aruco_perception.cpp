@@ -29,6 +29,7 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet&
 
 void ArucoPerception::reset() {
   previous_.clear();
+  pending_stamp_.reset();
   last_box_ = cv::Rect();
   followed_.clear();
   frames_followed_ = 0;
@@ -61,34 +62,49 @@ bool ArucoPerception::searchGrey(cv::Size image, const cv::Rect& roi) {
   if (roi.x != 0 || roi.y != 0)
     for (auto& c : corners_)
       for (auto& p : c) p += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
-  const bool hand = std::any_of(ids_.begin(), ids_.end(), [&](int id) { return hand_.find(id) >= 0; });
-  const bool object = std::find(ids_.begin(), ids_.end(), object_.id) != ids_.end();
-  return hand && object;
+  return foundBoth();
 }
 
-bool ArucoPerception::followBoth(const cv::Rect& roi) {
+bool ArucoPerception::followEach(const cv::Rect& roi, std::vector<std::vector<cv::Point2f>>& corners,
+                                 std::vector<int>& ids) {
+  corners.clear();
+  ids.clear();
   if (!follow_ || !edge_refine_ || followed_.empty()) return false;
-  // A hand set may show a face it did not show before: searched every kSearchEveryFrames.
-  if (hand_.members.size() > 1 && frames_followed_ + 1 >= kSearchEveryFrames) return false;
   const cv::Point2f origin(static_cast<float>(roi.x), static_cast<float>(roi.y));
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
+  bool all = true;
   for (const auto& [id, f] : followed_) {
     std::array<cv::Point2f, 4> predicted;
     for (size_t i = 0; i < 4; ++i) predicted[i] = f.corners[i] + f.motion[i] - origin;
     const auto bits = bits_.find(id);
-    if (bits == bits_.end()) return false;
-    const std::optional<std::array<cv::Point2f, 4>> q = followMarker(gray_, predicted, bits->second);
-    if (!q) return false;
+    const std::optional<std::array<cv::Point2f, 4>> q =
+        bits == bits_.end() ? std::nullopt : followMarker(gray_, predicted, bits->second);
+    if (!q) {
+      all = false;
+      continue;
+    }
     corners.emplace_back();
     for (const cv::Point2f& c : *q) corners.back().push_back(c + origin);
     ids.push_back(id);
   }
-  corners_ = std::move(corners);
-  ids_ = std::move(ids);
-  ++frames_followed_;
-  ++follow_hits_;
-  return true;
+  return all;
+}
+
+void ArucoPerception::keepFollowed(const std::vector<std::vector<cv::Point2f>>& corners, const std::vector<int>& ids) {
+  for (size_t k = 0; k < ids.size(); ++k) {
+    for (size_t j = ids_.size(); j-- > 0;)
+      if (ids_[j] == ids[k]) {
+        ids_.erase(ids_.begin() + static_cast<std::ptrdiff_t>(j));
+        corners_.erase(corners_.begin() + static_cast<std::ptrdiff_t>(j));
+      }
+    ids_.insert(ids_.begin() + static_cast<std::ptrdiff_t>(k), ids[k]);
+    corners_.insert(corners_.begin() + static_cast<std::ptrdiff_t>(k), corners[k]);
+  }
+}
+
+bool ArucoPerception::foundBoth() const {
+  const bool hand = std::any_of(ids_.begin(), ids_.end(), [&](int id) { return hand_.find(id) >= 0; });
+  const bool object = std::find(ids_.begin(), ids_.end(), object_.id) != ids_.end();
+  return hand && object;
 }
 
 cv::Rect ArucoPerception::grown(const cv::Rect& box, cv::Size image) {
@@ -114,10 +130,46 @@ Observations ArucoPerception::detect(const cv::Mat& bgr, double stamp) {
 }
 
 std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat& bgr, double stamp) {
+  pending_stamp_.reset();
   const std::optional<cv::Rect> roi = searchRegion(bgr.size());
   if (!roi) return std::nullopt;
-  toGrey(bgr, *roi);  // once, for following and, if that fails, the search
-  if (!followBoth(*roi) && !searchGrey(bgr.size(), *roi)) return std::nullopt;
+  toGrey(bgr, *roi);  // once, for following and, if need be, the search
+  std::vector<std::vector<cv::Point2f>> followed_corners;
+  std::vector<int> followed_ids;
+  const bool all = followEach(*roi, followed_corners, followed_ids);
+  // A hand set may show a face it did not show before: searched every kSearchEveryFrames.
+  const bool search_due = hand_.members.size() > 1 && frames_followed_ + 1 >= kSearchEveryFrames;
+  if (all && !search_due) {
+    // The memories observationsFound updates, kept in case a set's gate
+    // refuses a followed face (turned beyond kMaxSetIncidenceDeg): then the
+    // region is searched for another.
+    const auto previous = previous_;
+    const auto followed = followed_;
+    const cv::Rect box = last_box_;
+    corners_ = followed_corners;
+    ids_ = followed_ids;
+    Observations ob = observationsFound(stamp);
+    if (ob.hand.detected && ob.object.detected) {
+      ++frames_followed_;
+      ++follow_hits_;
+      ++roi_hits_;
+      return ob;
+    }
+    previous_ = previous;
+    followed_ = followed;
+    last_box_ = box;
+  }
+  searchGrey(bgr.size(), *roi);
+  keepFollowed(followed_corners, followed_ids);
+  if (!foundBoth()) {
+    // The whole image is searched next (detectInWholeImage): the markers
+    // followed here are kept there too (the region's pixels are the whole
+    // image's, and the follower read no other).
+    pending_corners_ = std::move(followed_corners);
+    pending_ids_ = std::move(followed_ids);
+    pending_stamp_ = stamp;
+    return std::nullopt;
+  }
   ++roi_hits_;
   return observationsFound(stamp);
 }
@@ -129,6 +181,10 @@ Observations ArucoPerception::detectInRegion(const cv::Mat& bgr, const cv::Rect&
 
 Observations ArucoPerception::detectInWholeImage(const cv::Mat& bgr, double stamp) {
   findBoth(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows));
+  if (pending_stamp_ && *pending_stamp_ == stamp) keepFollowed(pending_corners_, pending_ids_);
+  pending_stamp_.reset();
+  pending_corners_.clear();
+  pending_ids_.clear();
   return observationsFound(stamp);
 }
 

@@ -720,6 +720,51 @@ TEST(Follow, FindsTheCornersAgainOrNothingWhereverItStarts) {
   EXPECT_GT(refused, 0);  // the test reached beyond the reach
 }
 
+// Each marker is followed on its own: when one is not (hidden), the region is
+// searched for it, and the other keeps the corners the follower found (a
+// search never replaces a marker followed).
+TEST(Follow, AMarkerFollowedIsKeptWhileTheOtherIsSearchedFor) {
+  // px: the same corners computed on a sub-image (a few float ulps at 300 px, 3e-5 each).
+  constexpr double kSameCornersPx = 1e-4;
+  MarkerRig rig;
+  ArucoPerception det(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  rig.place("hand", facingPose(Vec3(-0.08, 0.0, 0.6), 0.3, 0.4, 0.2));
+  rig.place("object", facingPose(Vec3(0.1, 0.02, 0.65), 0.2, 1.2, -0.3));
+  rig.park("occluder");
+  Observations ob[2];
+  for (int k = 0; k < 2; ++k) {  // both found twice: the next image is followed
+    ob[k] = det.detect(rig.render(), 0.04 * k);
+    ASSERT_TRUE(ob[k].hand.detected && ob[k].object.detected);
+  }
+  const int followed_before = det.followedImages();
+  // The occluder in front of the can's marker, the hand where it was.
+  rig.place("occluder", makePose(Mat3::Identity(), Vec3(0.1, 0.02, 0.45)));
+  const cv::Mat& img = rig.render();
+  const Observations hidden = det.detect(img, 0.08);
+  ASSERT_FALSE(hidden.object.detected) << "the occluder must hide the can's marker";
+  ASSERT_TRUE(hidden.hand.detected);
+  EXPECT_EQ(det.followedImages(), followed_before);  // not every marker was followed: searched
+  cv::Mat gray;
+  cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+  // Where the follower looks: the last corners, moved as they moved between the two images before.
+  std::array<cv::Point2f, 4> predicted;
+  for (size_t i = 0; i < 4; ++i) predicted[i] = 2 * toCv(ob[1].hand.corners[i]) - toCv(ob[0].hand.corners[i]);
+  const auto followed = followMarker(gray, predicted, markerBits(rig.handSpec().id));
+  ASSERT_TRUE(followed);
+  std::array<cv::Point2f, 4> out;
+  for (size_t i = 0; i < 4; ++i) out[i] = toCv(hidden.hand.corners[i]);
+  // The follower's corners (to float rounding: it ran on the search region's
+  // sub-image), not the search's, which differ from them by more.
+  ArucoPerception searching(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  searching.setFollowing(false);
+  const Observations searched = searching.detect(img, 0.08);
+  ASSERT_TRUE(searched.hand.detected);
+  std::array<cv::Point2f, 4> by_search;
+  for (size_t i = 0; i < 4; ++i) by_search[i] = toCv(searched.hand.corners[i]);
+  EXPECT_LT(worstCornerGap(out, *followed), kSameCornersPx);
+  EXPECT_GT(worstCornerGap(by_search, *followed), 5 * kSameCornersPx);  // the test tells the two apart
+}
+
 TEST(Follow, AMarkerPartlyHiddenOrOfAnotherIdIsNotFollowed) {
   MarkerRig rig;
   const Pose cMm = facingPose(Vec3(0.0, 0.0, 0.6), 0.2, 0.0, 0.0);

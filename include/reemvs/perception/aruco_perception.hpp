@@ -78,7 +78,8 @@ class ArucoPerception : public Detector {
   void reset() override;
   // detect() in two halves, for a camera that renders only the search region
   // (run/head_camera.cpp): detect(img) is detectInSearchRegion(img), or, when
-  // that gives nothing, detectInWholeImage(img).
+  // that gives nothing, detectInWholeImage(img) (which keeps the markers the
+  // first half followed in the same image, by its stamp).
   // The part of the next image searched first (nothing: the whole image is).
   std::optional<cv::Rect> searchRegion(cv::Size image) const;
   // Both markers found in the search region (reading no pixel outside it), or
@@ -104,8 +105,10 @@ class ArucoPerception : public Detector {
   // Follow the markers of the previous image from their corners, moved as
   // they moved between the two images before (marker_follow.hpp), before
   // searching (on by default; scenario key perception.follow_markers).  Used
-  // in the search region only: when every marker of the previous image is
-  // followed, the search is skipped; when any is not, the image is searched.
+  // in the search region only, each marker on its own: when every marker of
+  // the previous image is followed (and, with a set, its gates take the
+  // faces), the search is skipped; otherwise the region is searched for the
+  // others, and a marker followed is kept (the search never replaces it).
   void setFollowing(bool enabled) { follow_ = enabled; }
   int followedImages() const { return follow_hits_; }
   const CameraIntrinsics& intrinsics() const { return K_; }
@@ -118,10 +121,21 @@ class ArucoPerception : public Detector {
   bool findBoth(const cv::Mat& bgr, const cv::Rect& roi);
   // findBoth's search on gray_, already bgr(roi) in grey, for an image of size `image`.
   bool searchGrey(cv::Size image, const cv::Rect& roi);
-  // The same from the previous image's markers (setFollowing), on gray_
-  // (bgr(roi) in grey): true, with corners_/ids_ set, if every one of them
-  // was followed into the region.
-  bool followBoth(const cv::Rect& roi);
+  // The previous image's markers followed (setFollowing) on gray_ (bgr(roi)
+  // in grey), each on its own: those followed into corners / ids
+  // (full-image corners); true if every one was.
+  bool followEach(const cv::Rect& roi, std::vector<std::vector<cv::Point2f>>& corners, std::vector<int>& ids);
+  // The markers followed in this image put first in corners_/ids_ (after a
+  // search), each replacing whatever the search found for its id: a search
+  // never takes back a marker followed.
+  void keepFollowed(const std::vector<std::vector<cv::Point2f>>& corners, const std::vector<int>& ids);
+  // corners_/ids_ hold the object and a member of the hand's set.
+  bool foundBoth() const;
+  // The markers detectInSearchRegion followed in the image of pending_stamp_
+  // when the region did not hold both: kept by detectInWholeImage on that image.
+  std::vector<std::vector<cv::Point2f>> pending_corners_;
+  std::vector<int> pending_ids_;
+  std::optional<double> pending_stamp_;
   void toGrey(const cv::Mat& bgr, const cv::Rect& roi);
   bool wanted(int id) const { return id == object_.id || hand_.find(id) >= 0; }
   // The observations from the markers findBoth found, remembered for the next image.
