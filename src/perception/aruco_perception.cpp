@@ -30,6 +30,8 @@ ArucoPerception::ArucoPerception(const CameraIntrinsics& K, const HandMarkerSet&
 void ArucoPerception::reset() {
   previous_.clear();
   pending_stamp_.reset();
+  pending_corners_.clear();
+  pending_ids_.clear();
   last_box_ = cv::Rect();
   followed_.clear();
   frames_followed_ = 0;
@@ -158,6 +160,14 @@ std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat&
     previous_ = previous;
     followed_ = followed;
     last_box_ = box;
+    // What the gates refused is not kept over what the search finds.
+    for (size_t k = followed_ids.size(); k-- > 0;) {
+      const bool hand_member = hand_.find(followed_ids[k]) >= 0;
+      if ((hand_member && !ob.hand.detected) || (followed_ids[k] == object_.id && !ob.object.detected)) {
+        followed_ids.erase(followed_ids.begin() + static_cast<std::ptrdiff_t>(k));
+        followed_corners.erase(followed_corners.begin() + static_cast<std::ptrdiff_t>(k));
+      }
+    }
   }
   searchGrey(bgr.size(), *roi);
   keepFollowed(followed_corners, followed_ids);

@@ -1,5 +1,7 @@
 #include "reemvs/perception/ideal_perception.hpp"
 
+#include "reemvs/perception/aruco_perception.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -29,8 +31,12 @@ double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double s
 
 IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
                                  const IdealPerceptionParams& params, std::uint64_t seed)
-    : K_(K), hand_(hand), object_(object), params_(params),
-      noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {}
+    : K_(K), hand_(hand), object_(object), params_(params), member_rules_(params),
+      noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {
+  // ArUco perception does not use a member of a set seen beyond its gate (aruco_perception.hpp).
+  if (hand_.members.size() > 1)
+    member_rules_.max_incidence_deg = std::min(params_.max_incidence_deg, ArucoPerception::kMaxSetIncidenceDeg);
+}
 
 bool inBand(const std::vector<MissedBand>& bands, int id, const Pose& cMx) {
   for (const MissedBand& b : bands) {
@@ -57,7 +63,7 @@ Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double s
   for (size_t k = 0; k < hand_.members.size() && seen < 0; ++k) {
     const HandMarker& hm = hand_.members[k];
     const bool occluded = params_.occlusion && k < hidden.hand.size() && hidden.hand[k];
-    if (!occluded && idealRulesPass(K_, params_, hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed))
+    if (!occluded && idealRulesPass(K_, member_rules_, hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed))
       seen = static_cast<int>(k);
   }
   const HandMarker& shown = hand_.members[static_cast<size_t>(std::max(seen, 0))];

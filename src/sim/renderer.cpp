@@ -176,7 +176,9 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& m, int max_geoms, bool lean)
   // model that has none), and the textures uploaded here with their
   // mipmaps made on the CPU: the levels llvmpipe would make (uploadsOwnTextures),
   // without the ~0.1 s its first glGenerateMipmap in a context spends compiling.
-  own_textures_ = lean && uploadsOwnTextures(m);
+  // The CPU's levels are llvmpipe's: another rasteriser's are left to it.
+  const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  own_textures_ = lean && m.ntex > 0 && uploadsOwnTextures(m) && gl_renderer && std::strstr(gl_renderer, "llvmpipe");
   if (own_textures_) {
     mjModel bare = m;
     bare.ntex = 0;
@@ -283,19 +285,27 @@ void OffscreenRenderer::renderInto(const mjModel& m, mjData& d, int cam_id, cv::
 }
 
 void OffscreenRenderer::cullAndOrder(const cv::Rect& view, int width, int height) {
+  // mjr_render draws the first opaque reflective plane or box of the scene
+  // (reflectance > 0) before the others, blended, reflections on or off:
+  // leaving geoms out or moving them would change which one that is.
+  for (int i = 0; i < scene_.ngeom; ++i) {
+    const mjvGeom& g = scene_.geoms[i];
+    if ((g.type == mjGEOM_PLANE || g.type == mjGEOM_BOX) && g.rgba[3] >= kOpaqueAlpha && g.reflectance > 0) return;
+  }
   const mjvGLCamera cam = mjv_averageCamera(scene_.camera, scene_.camera + 1);
   const float* f = cam.forward;
   const float* u = cam.up;
   const float r[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2], f[0] * u[1] - f[1] * u[0]};
   // The view's sides on the near plane (mjr_render's frustum: its width from
-  // the viewport's aspect), one pixel out (float rounding), as the slopes
-  // x/z and y/z in the camera's frame (x right, y up, z forward).
+  // the viewport's aspect), kCullMarginPx out (float rounding), as the
+  // slopes x/z and y/z in the camera's frame (x right, y up, z forward).
   const float n = cam.frustum_near, half_w = 0.5f * (cam.frustum_top - cam.frustum_bottom) * width / height;
   const float left = cam.frustum_center - half_w, px_x = 2 * half_w / width;
   const float px_y = (cam.frustum_top - cam.frustum_bottom) / height;
-  const float x0 = (left + px_x * (view.x - 1)) / n, x1 = (left + px_x * (view.x + view.width + 1)) / n;
-  const float y1 = (cam.frustum_top - px_y * (view.y - 1)) / n;
-  const float y0 = (cam.frustum_top - px_y * (view.y + view.height + 1)) / n;
+  const float m = kCullMarginPx;
+  const float x0 = (left + px_x * (view.x - m)) / n, x1 = (left + px_x * (view.x + view.width + m)) / n;
+  const float y1 = (cam.frustum_top - px_y * (view.y - m)) / n;
+  const float y0 = (cam.frustum_top - px_y * (view.y + view.height + m)) / n;
   // A sphere (centre at x, y, z; radius b) wholly outside the half-space
   // where a / z >= s (a: x or y), or where a / z <= s.
   const auto below = [](float a, float z, float s, float b) { return (s * z - a) > b * std::sqrt(1 + s * s); };
@@ -359,20 +369,20 @@ bool OffscreenRenderer::worldBox(const mjvGeom& g, float centre[3], float half[3
 void OffscreenRenderer::nearestFirst(const mjvGLCamera& cam) {
   const int n = scene_.ngeom;
   if (n > kMaxGeomsOrdered) return;
+  const size_t un = static_cast<size_t>(n);
   // Two geoms may tie in the depth test only where their surfaces come
   // within a few depth quanta of each other along a ray (they touch, or
   // interpenetrate, as a robot's links do at their joints): there the one
   // drawn last wins, so such a pair keeps MuJoCo's order.  A pair whose
-  // boxes, each grown by kTieMarginM plus 64 depth quanta at its far side
-  // (z^2 / (near 2^24) per quantum, 24 depth bits), do not meet cannot tie.
-  struct Box {
-    bool known;
-    float c[3], h[3], reach;  // reach: the far corner's distance from the camera
-  };
-  std::vector<Box> box(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    Box& b = box[i];
-    b.known = scene_.geoms[i].objtype == mjOBJ_GEOM && worldBox(scene_.geoms[i], b.c, b.h);
+  // boxes, each grown by kTieMarginM plus kTieDepthQuanta depth quanta at its
+  // far side (z^2 / (near 2^24) per quantum, 24 depth bits), do not meet
+  // cannot tie.  A geom without a box, or transparent (MuJoCo sorts those
+  // itself, and an unstable sort depends on their order), ties with all.
+  boxes_.resize(un);
+  for (size_t i = 0; i < un; ++i) {
+    const mjvGeom& g = scene_.geoms[i];
+    GeomBox& b = boxes_[i];
+    b.known = g.objtype == mjOBJ_GEOM && g.rgba[3] >= kOpaqueAlpha && worldBox(g, b.c, b.h);
     if (!b.known) continue;
     float d2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -382,31 +392,38 @@ void OffscreenRenderer::nearestFirst(const mjvGLCamera& cam) {
     b.reach = std::sqrt(d2);
   }
   const float near = std::max(cam.frustum_near, 1e-6f);
-  const auto mayTie = [&](const Box& a, const Box& b) {
+  const auto mayTie = [&](const GeomBox& a, const GeomBox& b) {
     if (!a.known || !b.known) return true;
     const float z = std::max(a.reach, b.reach);
-    const float margin = kTieMarginM + 64.0f * z * z / (near * 16777216.0f);
+    const float margin = kTieMarginM + kTieDepthQuanta * z * z / (near * 16777216.0f);
     for (int k = 0; k < 3; ++k)
       if (std::abs(a.c[k] - b.c[k]) > a.h[k] + b.h[k] + margin) return false;
     return true;
   };
-  // Greedy: the nearest geom whose every earlier geom it may tie with is drawn already.
-  std::vector<char> done(static_cast<size_t>(n), 0);
-  std::vector<int> order;
-  order.reserve(static_cast<size_t>(n));
-  for (int step = 0; step < n; ++step) {
-    int pick = -1;
-    for (int i = 0; i < n; ++i) {
-      if (done[i] || (pick >= 0 && scene_.geoms[i].camdist >= scene_.geoms[pick].camdist)) continue;
-      bool ready = true;
-      for (int j = 0; j < i && ready; ++j) ready = done[j] || !mayTie(box[i], box[j]);
-      if (ready) pick = i;
-    }
-    done[pick] = 1;  // the first geom not drawn is always ready: pick >= 0
-    order.push_back(pick);
+  // Greedy, O(n^2): the nearest geom not drawn yet none of whose earlier
+  // geoms it may tie with is waiting (blockers_ counts those still waiting).
+  ties_.assign(un * un, 0);
+  blockers_.assign(un, 0);
+  for (size_t i = 0; i < un; ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (mayTie(boxes_[i], boxes_[j])) {
+        ties_[j * un + i] = 1;
+        ++blockers_[i];
+      }
+  drawn_.assign(un, 0);
+  order_.clear();
+  for (size_t step = 0; step < un; ++step) {
+    size_t pick = un;
+    for (size_t i = 0; i < un; ++i)
+      if (!drawn_[i] && blockers_[i] == 0 && (pick == un || scene_.geoms[i].camdist < scene_.geoms[pick].camdist)) pick = i;
+    // The first geom not drawn has no earlier one waiting: a pick always exists.
+    drawn_[pick] = 1;
+    order_.push_back(static_cast<int>(pick));
+    for (size_t i = pick + 1; i < un; ++i)
+      if (ties_[pick * un + i]) --blockers_[i];
   }
   ordered_.assign(scene_.geoms, scene_.geoms + n);
-  for (int i = 0; i < n; ++i) scene_.geoms[i] = ordered_[order[i]];
+  for (size_t i = 0; i < un; ++i) scene_.geoms[i] = ordered_[static_cast<size_t>(order_[i])];
 }
 
 void OffscreenRenderer::freeBuffer(Framebuffer& b) {
@@ -418,6 +435,7 @@ void OffscreenRenderer::freeBuffer(Framebuffer& b) {
 }
 
 void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool stencil) {
+  const bool asked_stencil = stencil;
   if (format_colour_ == 0) {
     // The formats of MuJoCo's off-screen buffer, so that colours and depth tests round alike.
     GLint colour = 0, depth = 0, format_colour = GL_RGBA8, format_depth = GL_DEPTH24_STENCIL8;
@@ -439,12 +457,22 @@ void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool s
     b.depth = ids[1];
   }
   glBindFramebuffer(GL_FRAMEBUFFER, b.fbo);
-  if (width == b.width && height == b.height && stencil == b.stencil) return;
+  if (width == b.width && height == b.height && (stencil == b.stencil || (b.stencil && b.depth_only_refused))) return;
   glBindRenderbuffer(GL_RENDERBUFFER, b.colour);
   glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(format_colour_), width, height);
   glBindRenderbuffer(GL_RENDERBUFFER, b.depth);
   glRenderbufferStorage(GL_RENDERBUFFER, stencil ? static_cast<GLenum>(format_depth_stencil_) : GL_DEPTH_COMPONENT24,
                         width, height);
+  if (!stencil) {
+    // The depth test rounds as MuJoCo's only with its 24 bits: another
+    // driver's depth-only format falls back to MuJoCo's depth-stencil one.
+    GLint bits = 0;
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_DEPTH_SIZE, &bits);
+    if (bits != 24) {
+      stencil = true;
+      glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(format_depth_stencil_), width, height);
+    }
+  }
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, b.colour);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_RENDERBUFFER, 0);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT,
@@ -454,6 +482,7 @@ void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool s
     b.width = b.height = 0;
     throw std::runtime_error("render: a framebuffer of the renderer's is incomplete");
   }
+  b.depth_only_refused = b.depth_only_refused || (stencil && !asked_stencil);
   b.width = width;
   b.height = height;
   b.stencil = stencil;
@@ -543,6 +572,7 @@ void ReturnRenderer::operator()(OffscreenRenderer* r) const {
   std::lock_guard<std::mutex> lock(p.mutex);
   if (!p.reuse || !fingerprint) return;  // destroyed here, on its thread
   if (p.kept.size() >= kKeptRenderers) p.kept.erase(p.kept.begin());  // the least recently kept goes (it binds itself to go)
+  owned->setLeanPasses(true);  // as a fresh one: a lease never hands on a caller's switch
   owned->unbindFromThisThread();
   p.kept.emplace_back(*fingerprint, std::move(owned));
 }

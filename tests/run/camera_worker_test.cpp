@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
@@ -154,6 +156,10 @@ TEST(LeanPass, GivesMuJoCosOwnPixels) {
       for (const cv::Rect& r : regions) {
         lean.renderRegionInto(*m, w.data(), cam, part, r, s.camera.render);
         ASSERT_EQ(cv::norm(part(r), expected(r), cv::NORM_INF), 0.0) << name << " frame " << f << " region " << r;
+        if (f % 8 == 0) {  // MuJoCo's own pass by region (its depth-stencil buffer) too
+          own.renderRegionInto(*m, w.data(), cam, part, r, s.camera.render);
+          ASSERT_EQ(cv::norm(part(r), expected(r), cv::NORM_INF), 0.0) << name << " own, frame " << f << " region " << r;
+        }
       }
       ++frames;
     }
@@ -162,6 +168,38 @@ TEST(LeanPass, GivesMuJoCosOwnPixels) {
   EXPECT_EQ(frames, kFrames * static_cast<int>(scenes.size()));
   // The last region (a corner) leaves geoms out: culling did run.
   EXPECT_EQ(culled_somewhere, static_cast<int>(scenes.size()));
+}
+
+// mjr_render draws the first opaque reflective plane or box first, blended,
+// reflections on or off: a scene with one keeps every geom where MuJoCo has it.
+TEST(LeanPass, AReflectiveGeomKeepsMuJoCosPixels) {
+  const std::filesystem::path models = std::filesystem::path(kSourceDir) / "models";
+  std::ifstream in(models / "scene_pregrasp.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string wood = "<material name=\"wood\" rgba=\"0.62 0.45 0.3 1\" specular=\"0.1\"/>";
+  const size_t at = xml.find(wood);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, wood.size(), "<material name=\"wood\" rgba=\"0.62 0.45 0.3 1\" specular=\"0.1\" reflectance=\"0.3\"/>");
+  const ModelPtr m = loadModelFromString(xml, models);
+  World w(m);
+  const Scenario s;
+  w.reset(s.initialQ());
+  const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+  OffscreenRenderer own(*m, 2000, false), lean(*m);
+  for (int f = 0; f < 6; ++f) {
+    for (int k = 0; k < 60; ++k) {
+      w.data().ctrl[6] = 0.4;
+      w.data().ctrl[2] = -0.3;
+      ASSERT_FALSE(w.step().has_value());
+    }
+    w.syncPositions();
+    const cv::Mat expected = own.render(*m, w.data(), cam, s.camera.width, s.camera.height).clone();
+    ASSERT_EQ(cv::norm(lean.render(*m, w.data(), cam, s.camera.width, s.camera.height), expected, cv::NORM_INF), 0.0)
+        << "frame " << f;
+    EXPECT_EQ(lean.lastGeomsDrawn(), own.lastGeomsDrawn());  // nothing left out
+  }
 }
 
 // The region render (OffscreenRenderer::renderRegionInto) is a speed-up only:

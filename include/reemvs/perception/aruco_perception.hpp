@@ -83,7 +83,9 @@ class ArucoPerception : public Detector {
   // The part of the next image searched first (nothing: the whole image is).
   std::optional<cv::Rect> searchRegion(cv::Size image) const;
   // Both markers found in the search region (reading no pixel outside it), or
-  // nothing, with nothing remembered, when either is not found there.
+  // nothing when either is not found there (the markers it followed are then
+  // held for detectInWholeImage on the same image, by its stamp; nothing else
+  // is remembered).  Counts regionOfInterestHits when it gives both.
   std::optional<Observations> detectInSearchRegion(const cv::Mat& bgr, double stamp);
   // The whole image searched.
   Observations detectInWholeImage(const cv::Mat& bgr, double stamp);

@@ -90,8 +90,9 @@ class IdealPerception {
                   const IdealPerceptionParams& params, std::uint64_t seed);
 
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
-  // The hand is detected when any member of its set would be (its pose is
-  // then the primary frame's, with the noise of one marker).  `followed`:
+  // The hand is detected when any member of its set would be, within the
+  // set's incidence gate as ArUco applies it (its pose is then the primary
+  // frame's, with the noise of one marker).  `followed`:
   // the detector follows both markers from the previous image (ArUco with
   // perception.follow_markers, both found in it).  The missed bands (and
   // ArUco's bands, run/head_camera.cpp) are where the search misses a marker
@@ -107,6 +108,10 @@ class IdealPerception {
   HandMarkerSet hand_;
   MarkerSpec object_;
   IdealPerceptionParams params_;
+  // The rules for the hand's members: params_, and with a set (more than one
+  // member) at most ArucoPerception::kMaxSetIncidenceDeg of incidence, the
+  // gate ArUco applies to a set's members (a face turned further is not used).
+  IdealPerceptionParams member_rules_;
   Rng noise_, dropout_;
 };
 

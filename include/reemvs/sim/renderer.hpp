@@ -88,10 +88,13 @@ class OffscreenRenderer {
   // bounding sphere wholly outside a side of its frustum, or behind the
   // camera), and (3) with the opaque geoms nearest first, so that llvmpipe's
   // depth test discards the hidden pixels of farther ones before shading
-  // them.  The pixels are the same (24 depth bits either way, depth-tested
-  // alike; a geom culled covered no pixel rendered; opaque surfaces do not
-  // blend, and MuJoCo sorts its transparent geoms itself): tested against
-  // MuJoCo's own pass, which off gives, on several scenes and poses.
+  // them, except where two may tie in the depth test (their boxes meet), or
+  // either is transparent or has no box, which keep MuJoCo's order.  The
+  // pixels are the same (24 depth bits either way, depth-tested alike; a
+  // geom culled covered no pixel rendered; opaque surfaces do not blend):
+  // tested against MuJoCo's own pass, which off gives, on several scenes and
+  // poses.  A scene with an opaque reflective plane or box keeps every geom
+  // in MuJoCo's order (mjr_render draws the first such geom first, blended).
   void setLeanPasses(bool on) { lean_ = on; }
   bool leanPasses() const { return lean_; }
   // Whether this renderer uploaded the model's textures itself (see the constructor).
@@ -127,6 +130,7 @@ class OffscreenRenderer {
     unsigned fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0;
     bool stencil = false;
+    bool depth_only_refused = false;  // the driver's depth-only format was not 24 bits: always stencil
   };
   void bindBuffer(Framebuffer& b, int width, int height, bool stencil);
   void freeBuffer(Framebuffer& b);
@@ -139,12 +143,29 @@ class OffscreenRenderer {
   // The scene's geoms reordered nearest first, except that two that may tie
   // in the depth test keep MuJoCo's order (see the body).
   void nearestFirst(const mjvGLCamera& cam);
-  // Scenes with more geoms than this keep MuJoCo's order (the ordering is quadratic).
+  // Scenes with more geoms than this keep MuJoCo's order: the ordering tests
+  // every pair (n^2 box tests and a byte each: 64 k at 256, against 35
+  // geoms in the shipped scene).
   static constexpr int kMaxGeomsOrdered = 256;
-  // m: two geoms whose boxes are farther apart than this (plus 64 depth
-  // quanta) cannot tie in the depth test: 1 cm, above a quantum (5 um at 1 m
-  // with the scene's 12 mm near plane) by far.
+  // m: two geoms whose boxes are farther apart than this (plus
+  // kTieDepthQuanta depth quanta) cannot tie in the depth test: 1 cm, above
+  // a quantum (5 um at 1 m with the scene's 12 mm near plane) by far.
   static constexpr float kTieMarginM = 0.01f;
+  // Depth quanta added to that margin: the depth interpolation's rounding, with room to spare.
+  static constexpr float kTieDepthQuanta = 64.0f;
+  // px: a geom is left out only when its bounding sphere lies this far
+  // outside the view (the float rounding of the frustum's sides).
+  static constexpr float kCullMarginPx = 1.0f;
+  // mjr_render's test for an opaque geom (rgba alpha at least this).
+  static constexpr float kOpaqueAlpha = 0.995f;
+  struct GeomBox {
+    bool known = false;
+    float c[3], h[3], reach;  // centre, half extents; reach: the far corner's distance from the camera
+  };
+  // nearestFirst's buffers, kept from frame to frame (no allocation per frame).
+  std::vector<GeomBox> boxes_;
+  std::vector<char> ties_, drawn_;
+  std::vector<int> blockers_, order_;
   // A scene geom's box in the world (centre, half extents); false for a type not bounded here.
   bool worldBox(const mjvGeom& g, float centre[3], float half[3]) const;
   std::vector<std::array<float, 6>> mesh_boxes_;  // per mesh: centre, half extents in its frame
