@@ -311,12 +311,16 @@ void OffscreenRenderer::cullAndOrder(const cv::Rect& view, int width, int height
   const auto below = [](float a, float z, float s, float b) { return (s * z - a) > b * std::sqrt(1 + s * s); };
   const auto above = [](float a, float z, float s, float b) { return (a - s * z) > b * std::sqrt(1 + s * s); };
   int kept = 0;
+  boxes_.resize(static_cast<size_t>(scene_.ngeom));
   for (int i = 0; i < scene_.ngeom; ++i) {
     mjvGeom& g = scene_.geoms[i];
-    // The geom's bounding sphere: about its box's centre where it has a box,
-    // else MuJoCo's radius about its frame (0 for decor: never culled).
-    float c[3] = {g.pos[0], g.pos[1], g.pos[2]}, h[3], b = g.modelrbound;
-    if (g.objtype == mjOBJ_GEOM && worldBox(g, c, h)) b = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    // The geom's bounding sphere: about its box's centre where it has a box
+    // (kept for nearestFirst), else MuJoCo's radius about its frame (0 for
+    // decor: never culled).
+    GeomBox box;
+    box.boxed = g.objtype == mjOBJ_GEOM && worldBox(g, box.c, box.h);
+    const float* c = box.boxed ? box.c : g.pos;
+    const float b = box.boxed ? std::sqrt(box.h[0] * box.h[0] + box.h[1] * box.h[1] + box.h[2] * box.h[2]) : g.modelrbound;
     const float ex = c[0] - cam.pos[0], ey = c[1] - cam.pos[1], ez = c[2] - cam.pos[2];
     g.camdist = std::sqrt(ex * ex + ey * ey + ez * ez);  // nearestFirst's key
     if (b > 0) {
@@ -325,6 +329,7 @@ void OffscreenRenderer::cullAndOrder(const cv::Rect& view, int width, int height
       if (z < -b || below(x, z, x0, b) || above(x, z, x1, b) || below(y, z, y0, b) || above(y, z, y1, b)) continue;
     }
     if (kept != i) scene_.geoms[kept] = g;
+    boxes_[static_cast<size_t>(kept)] = box;
     ++kept;
   }
   scene_.ngeom = kept;
@@ -378,11 +383,10 @@ void OffscreenRenderer::nearestFirst(const mjvGLCamera& cam) {
   // far side (z^2 / (near 2^24) per quantum, 24 depth bits), do not meet
   // cannot tie.  A geom without a box, or transparent (MuJoCo sorts those
   // itself, and an unstable sort depends on their order), ties with all.
-  boxes_.resize(un);
+  // boxes_: cullAndOrder's, one per geom kept.
   for (size_t i = 0; i < un; ++i) {
-    const mjvGeom& g = scene_.geoms[i];
     GeomBox& b = boxes_[i];
-    b.known = g.objtype == mjOBJ_GEOM && g.rgba[3] >= kOpaqueAlpha && worldBox(g, b.c, b.h);
+    b.known = b.boxed && scene_.geoms[i].rgba[3] >= kOpaqueAlpha;
     if (!b.known) continue;
     float d2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -457,7 +461,7 @@ void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool s
     b.depth = ids[1];
   }
   glBindFramebuffer(GL_FRAMEBUFFER, b.fbo);
-  if (width == b.width && height == b.height && (stencil == b.stencil || (b.stencil && b.depth_only_refused))) return;
+  if (width == b.width && height == b.height && asked_stencil == b.asked_stencil) return;
   glBindRenderbuffer(GL_RENDERBUFFER, b.colour);
   glRenderbufferStorage(GL_RENDERBUFFER, static_cast<GLenum>(format_colour_), width, height);
   glBindRenderbuffer(GL_RENDERBUFFER, b.depth);
@@ -482,10 +486,9 @@ void OffscreenRenderer::bindBuffer(Framebuffer& b, int width, int height, bool s
     b.width = b.height = 0;
     throw std::runtime_error("render: a framebuffer of the renderer's is incomplete");
   }
-  b.depth_only_refused = b.depth_only_refused || (stencil && !asked_stencil);
+  b.asked_stencil = asked_stencil;
   b.width = width;
   b.height = height;
-  b.stencil = stencil;
 }
 
 void OffscreenRenderer::renderRegionInto(const mjModel& m, mjData& d, int cam_id, cv::Mat& dst, const cv::Rect& region,

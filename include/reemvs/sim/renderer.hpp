@@ -129,8 +129,7 @@ class OffscreenRenderer {
   struct Framebuffer {
     unsigned fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0;
-    bool stencil = false;
-    bool depth_only_refused = false;  // the driver's depth-only format was not 24 bits: always stencil
+    bool asked_stencil = false;  // what the last bindBuffer asked for (given stencil anyway where the depth-only format is not 24 bits)
   };
   void bindBuffer(Framebuffer& b, int width, int height, bool stencil);
   void freeBuffer(Framebuffer& b);
@@ -159,10 +158,12 @@ class OffscreenRenderer {
   // mjr_render's test for an opaque geom (rgba alpha at least this).
   static constexpr float kOpaqueAlpha = 0.995f;
   struct GeomBox {
-    bool known = false;
+    bool boxed = false;       // worldBox gave c and h (cullAndOrder)
+    bool known = false;       // boxed and opaque: ordered by its box (nearestFirst)
     float c[3], h[3], reach;  // centre, half extents; reach: the far corner's distance from the camera
   };
-  // nearestFirst's buffers, kept from frame to frame (no allocation per frame).
+  // cullAndOrder's and nearestFirst's buffers, kept from frame to frame (no
+  // allocation per frame); boxes_ holds each kept geom's box, computed once.
   std::vector<GeomBox> boxes_;
   std::vector<char> ties_, drawn_;
   std::vector<int> blockers_, order_;
