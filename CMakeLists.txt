@@ -132,6 +132,7 @@ set(REEMVS_PUBLIC_HEADERS
   include/reemvs/control/servo_controller.hpp
   include/reemvs/control/task_params.hpp
   include/reemvs/control/velocity_scaling.hpp
+  include/reemvs/control/view_plan.hpp
   include/reemvs/core/camera_intrinsics.hpp
   include/reemvs/core/enum_names.hpp
   include/reemvs/core/errors.hpp

@@ -33,6 +33,7 @@ cd "$B"
 # image chain, the stop rule) the other tests run under the sanitizers; and the
 # hand view's two 25 s ArUco runs through the realistic camera, whose code (the
 # view's descent, the memory gate) the control unit tests run here; and the
+# view plan's two 30-35 s ArUco runs (its planner: ViewPlan.* here); and the
 # clutter's three 26-60 s ArUco runs (a distractor hiding the lid, markers of
 # other ids), whose code (the scene's slots, the mocap schedule, the oracle's
 # view of them) Scene.*, Feasibility.* and Campaign.* run here.

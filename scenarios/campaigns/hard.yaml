@@ -1,7 +1,8 @@
 # A harder neighbourhood of pregrasp (the harder-world issue), with ArUco on a
 # camera drawn around realistic_camera.yaml's and the robust controller with
 # its harder-world switches: the hand marker set, object and hand memory,
-# acquisition that reaches, the limit guard's margins at the stated encoder
+# acquisition that reaches, the end configuration planned for the view
+# (robust.view_plan), the limit guard's margins at the stated encoder
 # tolerance (0.04 rad, the neck included), the moving-mean stop rule, 60 s.
 # Each draw's feasibility is checked before it runs (stop.check_feasibility):
 # report counts infeasible draws apart.
@@ -26,6 +27,7 @@ set:
   robust.hand_memory: true
   robust.acquisition: true
   robust.acquisition_reach: true
+  robust.view_plan: true
   encoders.bias_bound_rad: 0.04
   stop.filter: moving_mean
   stop.duration_s: 60

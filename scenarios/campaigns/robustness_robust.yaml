@@ -1,7 +1,8 @@
 # The robustness campaign's 60 draws (robustness.yaml: the same seed, the
 # same factors) with the controller beyond the paper: the hand marker set,
-# object and hand memory, marker acquisition (pregrasp.yaml, the base, turns
-# them off to be the 2013 controller).  README, "Campaigns".
+# object and hand memory, marker acquisition, the end configuration planned
+# for the view (pregrasp.yaml, the base, turns them off to be the 2013
+# controller).  README, "Campaigns".
 name: robustness_robust
 base: ../pregrasp.yaml
 seed: 16
@@ -28,6 +29,7 @@ set:
   robust.object_memory: true
   robust.hand_memory: true
   robust.acquisition: true
+  robust.view_plan: true
   perception.ideal.missed_bands: [{marker: 582, from_deg: 41, to_deg: 45, angle: along_y}]
   perception.ideal.aruco_bands: [{marker: 582, from_deg: 8, to_deg: 10, angle: along_y}, {marker: 582, from_deg: 13, to_deg: 15, angle: along_y}, {marker: 582, from_deg: 16, to_deg: 19, angle: along_y}, {marker: 582, from_deg: 39, to_deg: 45, angle: along_y}]
 factors:

@@ -15,6 +15,7 @@ RobustParams paperBehaviour() {
   p.acquisition_timeout_from_scan = false;
   p.memory_gate = false;
   p.hand_view = false;
+  p.view_plan = false;
   return p;
 }
 

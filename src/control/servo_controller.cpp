@@ -20,8 +20,9 @@ constexpr double kReadingsHistoryS = 1.1;
 ServoController::ServoController(ModelPtr nominal, ControlParams params)
     : p_(std::move(params)),
       belief_(nominal, p_.hand_frame, p_.hand_marker_frame, p_.camera),
-      past_(std::move(nominal), p_.hand_frame, p_.hand_marker_frame, p_.camera),
-      scan_(p_.robust) {
+      past_(nominal, p_.hand_frame, p_.hand_marker_frame, p_.camera),
+      scan_(p_.robust),
+      plan_model_(std::move(nominal), p_.hand_frame, p_.hand_marker_frame, p_.camera) {
   for (int j = 0; j < belief_.robot().size(); ++j)
     jla_columns_.push_back(jlaColumn(belief_.robot().joint(j).name));
 }
@@ -143,6 +144,10 @@ ControlOutput ServoController::step(const ControlInput& in) {
       const HandView v = handViewGradient(cMm, p_.hand_faces, belief_, hp.joints, theta0);
       descent = p_.robust.hand_view_gain * (v.gradient + markerViewGradient(cMo, belief_, hp.joints, theta0));
     }
+    if (p_.robust.view_plan && !kinematic) {
+      const VecX posture = viewPlanDescent(cMo);
+      if (posture.size() > 0) descent = descent.size() > 0 ? VecX(descent + posture) : posture;
+    }
     const HandCommand hc = computeHandCommand(mstarMm, belief_, hp, descent);
     if (!hc.finite) {
       out.qdot.setZero();
@@ -172,6 +177,52 @@ ControlOutput ServoController::step(const ControlInput& in) {
   }
   recordColumns(out);
   return out;
+}
+
+VecX ServoController::viewPlanDescent(const Pose& cMo) {
+  const JointSet& joints = p_.hand.params.joints;
+  const Pose wMo = belief_.cameraPose() * cMo;
+  const Pose goal = wMo * p_.oMmstar;
+  // Planned from the object seen (the goal measured now) and the hand's
+  // offset as measured (none before the hand is first seen: the model's
+  // hand); planned again when either has moved by kReplanM.
+  const Pose offset = hand_offset_.value() ? *hand_offset_.value() : Pose::Identity();
+  const auto moved = [](const Pose& a, const Pose& b) { return (a.translation() - b.translation()).norm() > kReplanM; };
+  if (d_.object_source == MarkerStatus::Fresh &&
+      (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_))) {
+    ViewPlanQuery query;
+    query.wMm_goal = goal;
+    query.wMo = wMo;
+    query.offset = offset;
+    query.faces = p_.hand_faces;
+    query.face_sides_m = p_.hand_face_sides_m;
+    query.object_side_m = p_.object_marker_side_m;
+    query.joints = joints;
+    query.neck = p_.gaze.params.joints;
+    query.K = p_.K;
+    query.margin_px = kPlanImageMarginPx;
+    const int n = belief_.robot().size();
+    query.lo = VecX(n);
+    query.hi = VecX(n);
+    for (int j = 0; j < n; ++j) {
+      const JointInfo& info = belief_.robot().joint(j);
+      const double margin =
+          p_.robust.limit_guard.enabled ? p_.robust.guardMargin(info.name, query.neck.contains(j)) : 0.0;
+      query.lo[j] = info.lower + margin;
+      query.hi[j] = std::max(query.lo[j], info.upper - margin);
+    }
+    plan_ = planView(plan_model_, belief_.q(), query);
+    plan_goal_ = goal;
+    plan_offset_ = offset;
+  }
+  if (!plan_ || !plan_->found) return {};
+  d_.view_planned = true;
+  VecX descent(joints.size());
+  // The gradient of view_plan_gain / 2 |q - q_plan|^2 (computeHandCommand
+  // projects its negative into the hand task's null space).
+  for (int k = 0; k < joints.size(); ++k)
+    descent[k] = p_.robust.view_plan_gain * (belief_.q()[joints[k]] - plan_->q[joints[k]]);
+  return descent;
 }
 
 void ServoController::recordColumns(ControlOutput& out) const {

@@ -121,7 +121,12 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed,
   ControlParams p;
   p.hand_marker_frame = handMarkerSpec(m).site;
   p.hand_faces.clear();
-  for (const HandMarker& h : handMarkers(m, s.perception.hand_markers).members) p.hand_faces.push_back(h.mMx);
+  p.hand_face_sides_m.clear();
+  for (const HandMarker& h : handMarkers(m, s.perception.hand_markers).members) {
+    p.hand_faces.push_back(h.mMx);
+    p.hand_face_sides_m.push_back(h.spec.side);
+  }
+  p.object_marker_side_m = objectMarkerSpec(m).side;
   p.hand = s.hand;
   p.gaze = s.gaze;
   p.oMmstar = s.goal();

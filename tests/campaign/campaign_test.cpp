@@ -332,7 +332,9 @@ TEST(Campaign, DistractorsAreDrawnOnTheTableClearOfTheCanAndOfEachOther) {
         const double rb = std::hypot(b.size_m.x(), b.size_m.y()) / 2;
         EXPECT_GE((a.position - b.position).norm(), ra + rb);
       }
-      if (a.shape == DistractorShape::Cylinder) EXPECT_EQ(a.size_m.x(), a.size_m.y());
+      if (a.shape == DistractorShape::Cylinder) {
+        EXPECT_EQ(a.size_m.x(), a.size_m.y());
+      }
       (a.shape == DistractorShape::Cylinder ? cylinders : boxes)++;
       if (a.marker_id >= 0) ids.insert(a.marker_id), ++with_marker;
     }

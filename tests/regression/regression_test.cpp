@@ -605,6 +605,25 @@ TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
   EXPECT_LT(num(without, "markers_visible_fraction"), kHandViewSeenAtLeast);
 }
 
+// The end configuration planned for the view (robust.view_plan,
+// control/view_plan.hpp): hard.yaml's draw 17 (scenarios/view_plan.yaml), a
+// goal from whose nearest configuration neither hand marker is ever found.
+// Without the plan the hand is servoed on the kinematic model alone and the
+// run ends converged_remembered (measured: 24.9 mm from the goal in truth,
+// both markers seen in no frame); with it the hand is seen and the run
+// converges on detections (measured: 1.55 mm / 0.14 deg, both seen in 69 %
+// of the frames).
+constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.69)
+TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
+  const RunRecord planned = run("view_plan");
+  EXPECT_TRUE(converged(planned)) << planned.r.message << " " << num(planned, "final_true_error_t_m");
+  EXPECT_GE(num(planned, "markers_visible_fraction"), kViewPlanSeenAtLeast);
+  const RunRecord without = run("view_plan", [](Scenario& s) { s.robust.view_plan = false; });
+  EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
+  EXPECT_EQ(without.r.converged_on_memory, "hand");
+  EXPECT_LT(num(without, "markers_visible_fraction"), kViewPlanSeenAtLeast);
+}
+
 // Noise on the pose estimate: the 2013 rule (each cycle's error below 2 mm /
 // 0.01 rad for 0.5 s) does not hold on a converged hand; the moving mean over
 // 1 s (stop.filter: moving_mean) does.  Pregrasp with ideal perception's noise

@@ -86,6 +86,19 @@ struct RobustParams {
   bool hand_view = false;
   double hand_view_deg = 45.0;
   double hand_view_gain = 2.0;
+  // The end configuration chosen for the view (view_plan.hpp): from the
+  // first look at the object (and again when the believed goal or the
+  // hand's measured offset moves by 3 cm), the torso and arm configuration
+  // that puts the hand at the goal with a face and the object seen nearest
+  // their normals, unhidden by the robot, is driven to in the hand task's
+  // null space at view_plan_gain (1/s).  On hard.yaml 22 of 26 feasible
+  // draws succeed with it against 17 without, on robustness_robust.yaml 60
+  // of 60 against 54 (docs/measurements.md); the robust campaigns turn it
+  // on.  Off by default, as the hand view: on, every run converges to another
+  // configuration, and the paper scenarios keep the defaults of the other
+  // switches.
+  bool view_plan = false;
+  double view_plan_gain = 1.0;
   // The encoder calibration tolerance the robot is told (encoders.bias_bound_rad
   // and bias_bound_by_joint_rad; rad, by joint name, absent = none stated): a
   // specification, like the nominal model, not the true bias.

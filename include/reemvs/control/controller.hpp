@@ -119,6 +119,10 @@ struct ControlParams {
   // Each hand marker's pose in {m}, as the nominal model places them (the
   // set's members, the plate first; the paper's plate alone: identity).
   std::vector<Pose> hand_faces{Pose::Identity()};
+  // Their black squares' sides and the object marker's (m; 0: not given),
+  // as the nominal model sizes them.
+  std::vector<double> hand_face_sides_m{0.0};
+  double object_marker_side_m = 0.0;
 };
 
 class Controller {

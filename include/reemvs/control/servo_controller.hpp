@@ -8,6 +8,7 @@
 
 #include "reemvs/control/acquisition.hpp"
 #include "reemvs/control/controller.hpp"
+#include "reemvs/control/view_plan.hpp"
 #include "reemvs/sim/kinematic_model.hpp"
 
 namespace reemvs {
@@ -27,6 +28,7 @@ struct ServoDiagnostics {
   MarkerStatus object_source = MarkerStatus::Lost;  // the object pose acted on: the tracker's, or Remembered
   MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
   int saturated = 0;        // joints the limit guard held at their box's edge this cycle
+  bool view_planned = false;  // a view plan (robust.view_plan) drives the hand task's null space
 };
 
 // The built-in controller (the default): the paper's laws, the hand task
@@ -57,6 +59,15 @@ class ServoController : public Controller {
   void runGaze(bool hand_ok, bool object_ok, const Pose& cMm, const Pose& cMo, const VecX& qdot_h, ControlOutput& out);
   // The diagnostics as the trace's well-known columns.
   void recordColumns(ControlOutput& out) const;
+  // robust.view_plan: plans (again, when the believed goal or the hand's
+  // measured offset has moved by kReplanM) from this cycle's poses, and returns the posture descent toward
+  // the plan over the hand task's joints (empty without a plan).
+  VecX viewPlanDescent(const Pose& cMo);
+  // m: the believed goal (or the hand's offset) moved this far since the plan was made: plan again.
+  static constexpr double kReplanM = 0.03;
+  // px: each marker's centre at least this far inside the image when the
+  // gaze centres the two (half of a marker of 60-100 px, and ArUco's quiet zone).
+  static constexpr double kPlanImageMarginPx = 60.0;
   // The limit guard's box over a task's joints at the believed configuration,
   // with the gaze task's (neck) margins or the hand task's.
   VelocityBox guardBox(const JointSet& joints, double vmax, bool neck) const;
@@ -75,6 +86,10 @@ class ServoController : public Controller {
   Pose past_wMc_ = Pose::Identity();    // the believed camera pose then
   std::deque<std::pair<double, VecX>> recent_q_;  // (t, encoder readings) of the recent cycles
   HeadScan scan_;
+  KinematicModel plan_model_;      // the view planner's scratch model
+  std::optional<ViewPlan> plan_;   // the last plan made (robust.view_plan)
+  Pose plan_goal_ = Pose::Identity();    // the believed goal it was made for
+  Pose plan_offset_ = Pose::Identity();  // and the hand's offset
 };
 
 }  // namespace reemvs

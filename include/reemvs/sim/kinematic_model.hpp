@@ -30,6 +30,9 @@ class KinematicModel {
 
   const Robot& robot() const { return robot_; }
   const mjModel& model() const { return *model_; }
+  // The nominal model's state at the believed configuration (positions and
+  // the quantities update computes): for rays against the robot's own body.
+  const mjData& data() const { return *data_; }
 
   // Believed poses in the world (base) frame.
   Pose handPose() const;        // wMh

@@ -1,0 +1,91 @@
+#pragma once
+// Beyond the paper (robust.view_plan): the configuration the hand task ends
+// in, chosen for the camera's view before the approach.
+//
+// The hand task (eq. 5-7) fixes the hand marker's pose at the goal, six of
+// the nine torso and arm joints' freedoms; the other three decide where the
+// torso carries the head, so from where the camera sees the hand's markers
+// at the goal.  Left to the pseudo-inverse, the configuration the run ends
+// in is whichever the path from the start reaches, and on hard.yaml it was
+// often one from which every hand marker is seen beyond the set's 60 deg gate
+// (aruco_perception.hpp): the run then converges on the hand's memory, while
+// the feasibility oracle found, for the same goals, configurations with a
+// face at 48-60 deg (docs/measurements.md).
+//
+// The plan: once the goal is known (both markers seen), the nominal model's
+// configurations that put the hand marker at the believed goal are sought by
+// damped least squares from deterministic starts (the current configuration,
+// and the torso's joints set over a grid of their box, the arm as it is),
+// inside the limit guard's box; of those that reach it, the one from whose
+// camera centre the hand's best face and the object marker are seen closest
+// to their normals (and the two markers no farther apart than the image can
+// hold) is kept.  The hand task then drives its null space toward it (a
+// posture term, in the same exact null space as the hand view's descent,
+// hand_task.hpp), so the path and the end configuration are the planned ones
+// wherever the primary task allows.  Only the nominal model, the encoder
+// readings and the detections are used (DESIGN.md's rule).
+#include <vector>
+
+#include "reemvs/core/camera_intrinsics.hpp"
+#include "reemvs/core/joints.hpp"
+#include "reemvs/core/pose.hpp"
+#include "reemvs/sim/kinematic_model.hpp"
+
+namespace reemvs {
+
+struct ViewPlanQuery {
+  Pose wMm_goal;  // the believed goal of the hand marker seen (world frame)
+  // The hand marker seen in the frame where the model puts it (the measured
+  // calibration error): the model's marker is planned to wMm_goal * offset^-1.
+  Pose offset = Pose::Identity();
+  Pose wMo;       // the believed object-marker pose (world frame)
+  std::vector<Pose> faces{Pose::Identity()};  // the hand's markers in the hand-marker frame
+  std::vector<double> face_sides_m{0.0};      // their black squares' sides (0: the centre alone is tested)
+  double object_side_m = 0.0;                 // the object marker's
+  JointSet joints;                            // the hand task's joints, planned over
+  JointSet neck;                              // the gaze task's (pan, tilt): pointed as the gaze would
+  VecX lo, hi;                                // every joint's box (rad): the planned ones' and the neck's
+  CameraIntrinsics K;                         // the believed intrinsics
+  double margin_px = 60;                      // both markers' centres this far inside the image
+};
+
+struct ViewPlan {
+  bool found = false;
+  VecX q;                          // the configuration (every joint: the planned ones changed)
+  double hand_incidence_rad = 0;   // its best hand face's incidence from the camera centre
+  double object_incidence_rad = 0;
+  int reached = 0;                 // starts that reached the goal
+};
+
+// Reached: within these of the goal.
+inline constexpr double kPlanReachM = 0.002;
+inline constexpr double kPlanReachRad = 1.0 * M_PI / 180.0;
+// The torso grid of the starts: this many values per torso joint across its box.
+inline constexpr int kPlanTorsoSteps = 5;
+// Starts spread over the whole box of the planned joints (a Halton sequence).
+inline constexpr int kPlanSpreadStarts = 32;
+// Above this incidence of the object marker the plan's cost grows with it
+// (the object's sight, like the hand's, worsens with the angle).
+inline constexpr double kPlanObjectFreeRad = 45.0 * M_PI / 180.0;
+
+// `scratch`: a kinematic model of the robot's own (its configuration is
+// overwritten); `q_now`: the believed configuration.  At each configuration
+// reached the neck is pointed, as the gaze task points it, at the midpoint
+// of the two markers (eq. 8-11's fixed point, inside the neck's box), and
+// the view judged from the camera there: both markers' centres inside the
+// image by margin_px; then, of the hand's faces not hidden by the robot's own
+// body (rays from the camera centre to each face's centre and corners
+// against the nominal model's primitive geoms: the arm across the lid or
+// the hand's fingers over a face), the best one's incidence, and the object
+// marker's, itself not hidden by the robot.
+ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuery& query);
+
+// The damped least squares the plan runs from each start: q's planned joints
+// moved, inside their box, until the model's hand marker is at the goal
+// (wMm_goal * offset^-1) within kPlanReachM and kPlanReachRad; true when it is.
+bool reachGoal(KinematicModel& model, VecX& q, const ViewPlanQuery& query);
+
+// The incidence of a marker at wMx seen from a camera centre (rad; pi when behind it).
+double incidenceFrom(const Vec3& camera_centre, const Pose& wMx);
+
+}  // namespace reemvs

@@ -1,0 +1,216 @@
+#include "reemvs/control/view_plan.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "reemvs/control/gaze_task.hpp"
+#include "reemvs/control/linalg.hpp"
+#include "reemvs/core/measured_joints.hpp"
+
+namespace reemvs {
+
+namespace {
+// Damped least squares: the damping (m or rad), the largest step a joint
+// takes in one iteration (rad), and the iteration budget per start.
+constexpr double kDamping = 0.05;
+constexpr double kMaxStepRad = 0.3;
+constexpr int kIterations = 150;
+// The cost's weight on the distance from the current configuration (per
+// rad): between two views within a degree or so, the nearer configuration.
+constexpr double kNearWeight = 0.02;
+
+}  // namespace
+
+bool reachGoal(KinematicModel& model, VecX& q, const ViewPlanQuery& query) {
+  const Pose target = query.wMm_goal * query.offset.inverse();
+  const int n = query.joints.size();
+  for (int it = 0; it < kIterations; ++it) {
+    model.update(MeasuredJoints::fromReadings(q, 0));
+    const Pose mMg = model.handMarkerPose().inverse() * target;
+    Vec6 e;
+    e.head<3>() = mMg.translation();
+    e.tail<3>() = thetaU(mMg.linear());
+    if (e.head<3>().norm() < kPlanReachM && e.tail<3>().norm() < kPlanReachRad) return true;
+    const MatX J = model.markerFromHandTwist() * model.handJacobian(query.joints);
+    const MatX JJt = J * J.transpose() + kDamping * kDamping * MatX::Identity(6, 6);
+    VecX dq = J.transpose() * JJt.ldlt().solve(e);
+    const double biggest = dq.cwiseAbs().maxCoeff();
+    if (!std::isfinite(biggest)) return false;
+    if (biggest > kMaxStepRad) dq *= kMaxStepRad / biggest;
+    for (int k = 0; k < n; ++k) {
+      const int j = query.joints[k];
+      q[j] = std::clamp(q[j] + dq[k], query.lo[j], query.hi[j]);
+    }
+  }
+  return false;
+}
+
+namespace {
+
+// The neck turned (Gauss-Newton on eq. 11's point, inside its box) until
+// the camera's axis goes through `point`; the model is left at the result.
+constexpr int kPointIterations = 20;
+constexpr double kPointedRad = 1e-4;  // normalised image units: the midpoint centred to 0.06 px
+void pointAt(KinematicModel& model, VecX& q, const ViewPlanQuery& query, const Vec3& point) {
+  for (int it = 0; it < kPointIterations; ++it) {
+    model.update(MeasuredJoints::fromReadings(q, 0));
+    const Vec3 cP = model.cameraPose().inverse() * point;
+    if (!(cP.z() > 1e-6)) return;
+    const Vec2 s(cP.x() / cP.z(), cP.y() / cP.z());
+    if (s.norm() < kPointedRad) return;
+    const MatX J = pointInteractionMatrix(s.x(), s.y(), cP.z()) * model.cameraJacobian(query.neck);
+    const VecX dq = -(pseudoInverse(J) * s);
+    if (!dq.allFinite()) return;
+    for (int k = 0; k < query.neck.size(); ++k) {
+      const int j = query.neck[k];
+      q[j] = std::clamp(q[j] + std::clamp(dq[k], -kMaxStepRad, kMaxStepRad), query.lo[j], query.hi[j]);
+    }
+  }
+  model.update(MeasuredJoints::fromReadings(q, 0));
+}
+
+// A point at wP inside the image by margin_px, from the camera at wMc.
+bool inImage(const Pose& wMc, const Vec3& wP, const ViewPlanQuery& query) {
+  const Vec3 cP = wMc.inverse() * wP;
+  if (!(cP.z() > 0)) return false;
+  const Vec2 px = query.K.project(cP);
+  return px.x() >= query.margin_px && px.x() <= query.K.width - query.margin_px && px.y() >= query.margin_px &&
+         px.y() <= query.K.height - query.margin_px;
+}
+
+// The radical inverse of i in base b: the Halton sequence's coordinate.
+double halton(int i, int b) {
+  double f = 1, r = 0;
+  for (; i > 0; i /= b) {
+    f /= b;
+    r += f * (i % b);
+  }
+  return r;
+}
+constexpr std::array<int, 11> kPrimes = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31};
+
+// The robot's own primitive geoms that the camera renders (groups 0-2):
+// those of the bodies with the hand's root.
+std::vector<int> robotGeoms(const mjModel& m, int hand_site) {
+  const int root = m.body_rootid[m.site_bodyid[hand_site]];
+  std::vector<int> geoms;
+  for (int g = 0; g < m.ngeom; ++g) {
+    const int type = m.geom_type[g];
+    if (m.body_rootid[m.geom_bodyid[g]] != root || m.geom_group[g] > 2 || m.geom_rgba[4 * g + 3] == 0) continue;
+    if (type == mjGEOM_PLANE || type == mjGEOM_HFIELD || type == mjGEOM_MESH) continue;
+    geoms.push_back(g);
+  }
+  return geoms;
+}
+
+// m: a robot surface nearer than this to the marker's point does not hide it
+// (the plate the marker is printed on, its own edges).
+constexpr double kOwnSurfaceM = 0.003;
+// The corners tested are on a square this share of the black square's side
+// (ArUco's polygon fit absorbs a corner clipped by a few pixels; occlusion.hpp's inset).
+constexpr double kCornerInset = 0.8;
+
+// Whether a robot geom lies between the camera centre c and the marker of
+// side `side` at wMx (its centre and four corners).
+bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
+                   double side) {
+  const double h = 0.5 * kCornerInset * side;
+  const Vec2 points[5] = {{0, 0}, {h, h}, {-h, h}, {-h, -h}, {h, -h}};
+  for (const Vec2& p : points) {
+    if (side <= 0 && p.norm() > 0) break;
+    const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
+    const Vec3 ray = target - c;
+    const double dist = ray.norm();
+    if (!(dist > 0)) continue;
+    const Vec3 unit = ray / dist;
+    for (int g : geoms) {
+      const mjtNum x = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, c.data(), unit.data(),
+                                   m.geom_type[g]);
+      if (x >= 0 && x < dist - kOwnSurfaceM) return true;
+    }
+  }
+  return false;
+}
+
+double angleBetween(const Vec3& a, const Vec3& b) {
+  const double na = a.norm(), nb = b.norm();
+  if (!(na > 0 && nb > 0)) return M_PI;
+  return std::acos(std::clamp(a.dot(b) / (na * nb), -1.0, 1.0));
+}
+}  // namespace
+
+double incidenceFrom(const Vec3& camera_centre, const Pose& wMx) {
+  return angleBetween(wMx.linear().col(2), camera_centre - wMx.translation());
+}
+
+ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuery& query) {
+  ViewPlan best;
+  // The starts: the configuration now, then the torso's joints over a grid of their box.
+  std::vector<int> torso;
+  const JointSet torso_joints = JointSet::torso();
+  for (int j : torso_joints.indices())
+    if (query.joints.contains(j)) torso.push_back(j);
+  std::vector<VecX> starts{q_now};
+  const int cells = static_cast<int>(std::pow(kPlanTorsoSteps, static_cast<double>(torso.size())));
+  for (int c = 0; c < cells; ++c) {
+    VecX q = q_now;
+    int rest = c;
+    for (int j : torso) {
+      const int step = rest % kPlanTorsoSteps;
+      rest /= kPlanTorsoSteps;
+      q[j] = query.lo[j] + (query.hi[j] - query.lo[j]) * (step + 0.5) / kPlanTorsoSteps;
+    }
+    starts.push_back(q);
+  }
+  // And every planned joint over its box, at the points of a Halton sequence
+  // (deterministic: the same starts in every run).
+  for (int c = 1; c <= kPlanSpreadStarts; ++c) {
+    VecX q = q_now;
+    for (int k = 0; k < query.joints.size(); ++k) {
+      const int j = query.joints[k];
+      q[j] = query.lo[j] + (query.hi[j] - query.lo[j]) * halton(c, kPrimes[k % kPrimes.size()]);
+    }
+    starts.push_back(q);
+  }
+  const std::vector<int> geoms = robotGeoms(scratch.model(), scratch.markerSite());
+  double best_cost = 1e300;
+  for (VecX q : starts) {
+    for (int k = 0; k < query.joints.size(); ++k) {
+      const int j = query.joints[k];
+      q[j] = std::clamp(q[j], query.lo[j], query.hi[j]);
+    }
+    if (!reachGoal(scratch, q, query)) continue;
+    ++best.reached;
+    pointAt(scratch, q, query, 0.5 * (query.wMm_goal.translation() + query.wMo.translation()));
+    const Pose wMc = scratch.cameraPose();
+    if (!inImage(wMc, query.wMm_goal.translation(), query) || !inImage(wMc, query.wMo.translation(), query)) continue;
+    const Vec3 c = wMc.translation();
+    const mjModel& m = scratch.model();
+    const mjData& d = scratch.data();
+    if (hiddenByRobot(m, d, geoms, c, query.wMo, query.object_side_m)) continue;
+    // The faces as the model places them (the model's hand is where the plan put it).
+    const Pose wMm_model = scratch.handMarkerPose();
+    double hand = M_PI;
+    for (size_t k = 0; k < query.faces.size(); ++k) {
+      const double side = k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0;
+      if (!hiddenByRobot(m, d, geoms, c, wMm_model * query.faces[k], side))
+        hand = std::min(hand, incidenceFrom(c, query.wMm_goal * query.faces[k]));
+    }
+    if (hand >= M_PI / 2) continue;
+    const double object = incidenceFrom(c, query.wMo);
+    double moved = 0;
+    for (int j : query.joints.indices()) moved += std::abs(q[j] - q_now[j]);
+    const double cost = hand + std::max(0.0, object - kPlanObjectFreeRad) + kNearWeight * moved;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.found = true;
+      best.q = q;
+      best.hand_incidence_rad = hand;
+      best.object_incidence_rad = object;
+    }
+  }
+  return best;
+}
+
+}  // namespace reemvs
