@@ -8,7 +8,8 @@
 # which neither of the hand's markers is ever found: the hand is servoed on
 # the kinematic model alone and the run ends converged_remembered, 25 mm from
 # the goal in truth.  With it, the configuration that reaches the goal with
-# the best view of both markers is chosen at the first look at the can and
+# the best view of both markers is chosen at the first look at the can (the
+# hand, not yet seen, reached for on the model) and
 # driven to in the hand task's null space: the hand is seen, and the run
 # converges on detections.
 #   reemvs run scenarios/view_plan.yaml

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "reemvs/control/linalg.hpp"
 #include "reemvs/core/rng.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/ideal_perception.hpp"
@@ -91,8 +92,7 @@ Vec6 solveReach(World& w, VecX& q, const std::vector<int>& joints, const Box& bo
         J(r + 3, static_cast<Eigen::Index>(k)) = jacr[static_cast<size_t>(r * m.nv + dof)];
       }
     }
-    const MatX JJt = J * J.transpose() + kDamping * kDamping * MatX::Identity(6, 6);
-    const VecX dq = J.transpose() * JJt.ldlt().solve(e);
+    const VecX dq = dampedLeastSquaresStep(J, e, kDamping);
     for (size_t k = 0; k < joints.size(); ++k) {
       const int j = joints[k];
       q[j] = std::clamp(q[j] + dq[static_cast<Eigen::Index>(k)], box.lo[j], box.hi[j]);

@@ -16,4 +16,9 @@ MatX pseudoInverse(const MatX& A, double tol) {
   return svd.matrixV() * sinv.asDiagonal() * svd.matrixU().transpose();
 }
 
+VecX dampedLeastSquaresStep(const MatX& J, const VecX& e, double damping) {
+  const MatX JJt = J * J.transpose() + damping * damping * MatX::Identity(J.rows(), J.rows());
+  return J.transpose() * JJt.ldlt().solve(e);
+}
+
 }  // namespace reemvs

@@ -145,7 +145,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
       descent = p_.robust.hand_view_gain * (v.gradient + markerViewGradient(cMo, belief_, hp.joints, theta0));
     }
     if (p_.robust.view_plan && !kinematic) {
-      const VecX posture = viewPlanDescent(cMo);
+      const VecX posture = viewPlanDescent(in);
       if (posture.size() > 0) descent = descent.size() > 0 ? VecX(descent + posture) : posture;
     }
     const HandCommand hc = computeHandCommand(mstarMm, belief_, hp, descent);
@@ -179,16 +179,21 @@ ControlOutput ServoController::step(const ControlInput& in) {
   return out;
 }
 
-VecX ServoController::viewPlanDescent(const Pose& cMo) {
+VecX ServoController::viewPlanDescent(const ControlInput& in) {
   const JointSet& joints = p_.hand.params.joints;
-  const Pose wMo = belief_.cameraPose() * cMo;
-  const Pose goal = wMo * p_.oMmstar;
-  // Planned from the object seen (the goal measured now) and the hand's
-  // offset as measured (none before the hand is first seen: the model's
-  // hand); planned again when either has moved by kReplanM.
+  // Planned from the object seen (the goal measured in this image, through
+  // the camera pose at its readings, as the object memory stores it) and the
+  // hand's offset as measured (none before the hand is first seen: the
+  // model's hand); planned again when either has moved by kReplanM or kReplanRad.
   const Pose offset = hand_offset_.value() ? *hand_offset_.value() : Pose::Identity();
-  const auto moved = [](const Pose& a, const Pose& b) { return (a.translation() - b.translation()).norm() > kReplanM; };
-  if (d_.object_source == MarkerStatus::Fresh &&
+  const auto moved = [](const Pose& a, const Pose& b) {
+    return (a.translation() - b.translation()).norm() > kReplanM ||
+           rotationAngle(a.linear().transpose() * b.linear()) > kReplanRad;
+  };
+  const MarkerObservation& ob = in.markers.object;
+  const Pose wMo = ob.detected ? cameraPoseAt(ob.stamp) * ob.cMx.cMx() : Pose::Identity();
+  const Pose goal = wMo * p_.oMmstar;
+  if (d_.object_source == MarkerStatus::Fresh && ob.detected &&
       (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_))) {
     ViewPlanQuery query;
     query.wMm_goal = goal;
@@ -199,6 +204,7 @@ VecX ServoController::viewPlanDescent(const Pose& cMo) {
     query.object_side_m = p_.object_marker_side_m;
     query.joints = joints;
     query.neck = p_.gaze.params.joints;
+    query.gaze_desired = p_.gaze.params.desired;
     query.K = p_.K;
     query.margin_px = kPlanImageMarginPx;
     const int n = belief_.robot().size();

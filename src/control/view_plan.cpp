@@ -7,6 +7,7 @@
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/core/measured_joints.hpp"
+#include "reemvs/perception/occlusion.hpp"
 
 namespace reemvs {
 
@@ -14,6 +15,10 @@ namespace {
 // Damped least squares: the damping (m or rad), the largest step a joint
 // takes in one iteration (rad), and the iteration budget per start.
 constexpr double kDamping = 0.05;
+// The step bound keeps a start far from the goal from overshooting into the
+// box's faces; 150 iterations reach a goal within kPlanReachM from any start
+// of the shipped scenarios that reaches it at all (45-52 of the 58 on
+// hard.yaml's draws 4, 13, 17).
 constexpr double kMaxStepRad = 0.3;
 constexpr int kIterations = 150;
 // The cost's weight on the distance from the current configuration (per
@@ -33,8 +38,7 @@ bool reachGoal(KinematicModel& model, VecX& q, const ViewPlanQuery& query) {
     e.tail<3>() = thetaU(mMg.linear());
     if (e.head<3>().norm() < kPlanReachM && e.tail<3>().norm() < kPlanReachRad) return true;
     const MatX J = model.markerFromHandTwist() * model.handJacobian(query.joints);
-    const MatX JJt = J * J.transpose() + kDamping * kDamping * MatX::Identity(6, 6);
-    VecX dq = J.transpose() * JJt.ldlt().solve(e);
+    VecX dq = dampedLeastSquaresStep(J, e, kDamping);
     const double biggest = dq.cwiseAbs().maxCoeff();
     if (!std::isfinite(biggest)) return false;
     if (biggest > kMaxStepRad) dq *= kMaxStepRad / biggest;
@@ -49,18 +53,21 @@ bool reachGoal(KinematicModel& model, VecX& q, const ViewPlanQuery& query) {
 namespace {
 
 // The neck turned (Gauss-Newton on eq. 11's point, inside its box) until
-// the camera's axis goes through `point`; the model is left at the result.
-constexpr int kPointIterations = 20;
-constexpr double kPointedRad = 1e-4;  // normalised image units: the midpoint centred to 0.06 px
+// `point` is seen where the gaze task puts it (gaze_desired: the image's
+// centre by default); the model is left at the result.
+constexpr int kPointIterations = 20;  // Gauss-Newton on two joints: converged in a few (the residual test ends it)
+constexpr double kInFrontM = 1e-6;    // a point this close to the camera's plane (or behind it) cannot be pointed at
+constexpr double kPointedRad = 1e-4;  // normalised image units: 0.05 px at the head camera's 460 px focal
 void pointAt(KinematicModel& model, VecX& q, const ViewPlanQuery& query, const Vec3& point) {
   for (int it = 0; it < kPointIterations; ++it) {
     model.update(MeasuredJoints::fromReadings(q, 0));
     const Vec3 cP = model.cameraPose().inverse() * point;
-    if (!(cP.z() > 1e-6)) return;
+    if (!(cP.z() > kInFrontM)) return;
     const Vec2 s(cP.x() / cP.z(), cP.y() / cP.z());
-    if (s.norm() < kPointedRad) return;
+    const Vec2 e = s - query.gaze_desired;
+    if (e.norm() < kPointedRad) return;
     const MatX J = pointInteractionMatrix(s.x(), s.y(), cP.z()) * model.cameraJacobian(query.neck);
-    const VecX dq = -(pseudoInverse(J) * s);
+    const VecX dq = -(pseudoInverse(J) * e);
     if (!dq.allFinite()) return;
     for (int k = 0; k < query.neck.size(); ++k) {
       const int j = query.neck[k];
@@ -104,18 +111,15 @@ std::vector<int> robotGeoms(const mjModel& m, int hand_site) {
   return geoms;
 }
 
-// m: a robot surface nearer than this to the marker's point does not hide it
-// (the plate the marker is printed on, its own edges).
-constexpr double kOwnSurfaceM = 0.003;
-// The corners tested are on a square this share of the black square's side
-// (ArUco's polygon fit absorbs a corner clipped by a few pixels; occlusion.hpp's inset).
-constexpr double kCornerInset = 0.8;
-
 // Whether a robot geom lies between the camera centre c and the marker of
-// side `side` at wMx (its centre and four corners).
+// side `side` at wMx (its centre and four corners on OcclusionTest's inset
+// square), with OcclusionTest's tolerances: a geom of the marker's own body
+// (own_body; -1: none of the robot's) hides it only when nearer to the camera
+// than kToleranceM before the marker (the plate it is printed on, its edges),
+// any other as soon as it lies in front of it.
 bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
-                   double side) {
-  const double h = 0.5 * kCornerInset * side;
+                   double side, int own_body) {
+  const double h = 0.5 * OcclusionTest::kCornerInset * side;
   const Vec2 points[5] = {{0, 0}, {h, h}, {-h, h}, {-h, -h}, {h, -h}};
   for (const Vec2& p : points) {
     if (side <= 0 && p.norm() > 0) break;
@@ -127,7 +131,9 @@ bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& ge
     for (int g : geoms) {
       const mjtNum x = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, c.data(), unit.data(),
                                    m.geom_type[g]);
-      if (x >= 0 && x < dist - kOwnSurfaceM) return true;
+      const double tolerance =
+          m.geom_bodyid[g] == own_body ? OcclusionTest::kToleranceM : OcclusionTest::kOtherBodyToleranceM;
+      if (x >= 0 && x < dist - tolerance) return true;
     }
   }
   return false;
@@ -174,6 +180,7 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     starts.push_back(q);
   }
   const std::vector<int> geoms = robotGeoms(scratch.model(), scratch.markerSite());
+  const int hand_body = scratch.model().site_bodyid[scratch.markerSite()];
   double best_cost = 1e300;
   for (VecX q : starts) {
     for (int k = 0; k < query.joints.size(); ++k) {
@@ -188,17 +195,17 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     const Vec3 c = wMc.translation();
     const mjModel& m = scratch.model();
     const mjData& d = scratch.data();
-    if (hiddenByRobot(m, d, geoms, c, query.wMo, query.object_side_m)) continue;
+    const double object = incidenceFrom(c, query.wMo);
+    if (object >= M_PI / 2 || hiddenByRobot(m, d, geoms, c, query.wMo, query.object_side_m, -1)) continue;
     // The faces as the model places them (the model's hand is where the plan put it).
     const Pose wMm_model = scratch.handMarkerPose();
     double hand = M_PI;
     for (size_t k = 0; k < query.faces.size(); ++k) {
       const double side = k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0;
-      if (!hiddenByRobot(m, d, geoms, c, wMm_model * query.faces[k], side))
+      if (!hiddenByRobot(m, d, geoms, c, wMm_model * query.faces[k], side, hand_body))
         hand = std::min(hand, incidenceFrom(c, query.wMm_goal * query.faces[k]));
     }
     if (hand >= M_PI / 2) continue;
-    const double object = incidenceFrom(c, query.wMo);
     double moved = 0;
     for (int j : query.joints.indices()) moved += std::abs(q[j] - q_now[j]);
     const double cost = hand + std::max(0.0, object - kPlanObjectFreeRad) + kNearWeight * moved;

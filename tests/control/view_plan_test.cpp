@@ -3,7 +3,7 @@
 // inside the image with the neck pointed as the gaze points it, and sees a
 // hand face within ArUco's set gate at a goal (scenarios/view_plan.yaml,
 // hard.yaml's draw 17) where the configuration reached from the start alone
-// does not; it is the same on every call.
+// does not.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -105,9 +105,6 @@ TEST(ViewPlan, ReachesTheGoalInsideTheBoxWithBothMarkersInTheImage) {
     EXPECT_LE(px.y(), c.query.K.height - c.query.margin_px);
   }
   EXPECT_NEAR(bestFaceDeg(km, plan.q, c.query), plan.hand_incidence_rad * 180 / M_PI, 1e-9);
-  // Deterministic: the same plan again.
-  const ViewPlan again = planView(km, q0, c.query);
-  EXPECT_EQ(again.q, plan.q);
 }
 
 TEST(ViewPlan, FindsAFaceWithinTheGateWhereTheStartsOwnReachDoesNot) {

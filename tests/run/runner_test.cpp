@@ -11,6 +11,8 @@
 
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/core/version.hpp"
+#include "reemvs/control/hand_task.hpp"
+#include "reemvs/control/pbvs.hpp"
 #include "reemvs/control/servo_controller.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -139,6 +141,41 @@ TEST(ServoController, ThePapersCommandsNothingWhileAMarkerIsLostAndServoesWhenBo
   const ControlOutput object_lost = cycle.step(ControlInput{0.08, q, withLost(v.seen, &Observations::object), true});
   EXPECT_FALSE(object_lost.hand_active);
   EXPECT_EQ(object_lost.qdot.norm(), 0.0);
+}
+
+// The view plan (robust.view_plan) changes the hand command only in the hand
+// task's null space, toward the configuration planned: the task's own error
+// rate is the command's without it (each unscaled by its velocity scale), and
+// the difference points from the readings toward the plan.
+TEST(ServoController, TheViewPlanMovesInTheHandTasksNullSpaceTowardThePlan) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "view_plan.yaml");
+  const StartView v = startView(s);
+  ControlParams on = controlParams(s, v.K, *v.model);
+  ASSERT_TRUE(on.robust.view_plan);
+  // The limit guard off in both: its saturation in the null space would mix with the plan's term.
+  on.robust.limit_guard.enabled = false;
+  ControlParams off = on;
+  off.robust.view_plan = false;
+  ServoController planned(v.model, on), plain(v.model, off);
+  const ControlInput in{0.0, MeasuredJoints::fromReadings(v.q_true, 0.0), v.seen, true};
+  const ControlOutput with = planned.step(in), without = plain.step(in);
+  ASSERT_FALSE(with.fault.has_value());
+  ASSERT_TRUE(planned.diagnostics().view_planned);
+  ASSERT_TRUE(planned.viewPlan() && planned.viewPlan()->found);
+  EXPECT_FALSE(plain.diagnostics().view_planned);
+  EXPECT_FALSE(plain.viewPlan().has_value());
+  const JointSet& joints = on.hand.params.joints;
+  VecX a(joints.size()), b(joints.size()), toward(joints.size());
+  for (int k = 0; k < joints.size(); ++k) {
+    a[k] = with.qdot[joints[k]] / planned.diagnostics().hand_scale;
+    b[k] = without.qdot[joints[k]] / plain.diagnostics().hand_scale;
+    toward[k] = planned.viewPlan()->q[joints[k]] - v.q_true[joints[k]];
+  }
+  const Pose mstarMm = relativeToGoal(on.oMmstar, v.seen.object.cMx.cMx(), v.seen.hand.cMx.cMx());
+  const MatX J = handTaskJacobian(pbvsError(mstarMm), planned.belief(), joints);
+  ASSERT_GT((a - b).norm(), 0.0);
+  EXPECT_LT((J * (a - b)).norm(), 1e-9 * (J * b).norm());  // rounding: the projector is exact
+  EXPECT_GT(toward.dot(a - b), 0.0);
 }
 
 TEST(ServoController, TheRobustLooksForALostHandAndRemembersTheObject) {

@@ -87,8 +87,8 @@ struct RobustParams {
   double hand_view_deg = 45.0;
   double hand_view_gain = 2.0;
   // The end configuration chosen for the view (view_plan.hpp): from the
-  // first look at the object (and again when the believed goal or the
-  // hand's measured offset moves by 3 cm), the torso and arm configuration
+  // first look at the object while the hand task runs (and again when the
+  // believed goal or the hand's measured offset moves by 3 cm or 10 deg), the torso and arm configuration
   // that puts the hand at the goal with a face and the object seen nearest
   // their normals, unhidden by the robot, is driven to in the hand task's
   // null space at view_plan_gain (1/s).  On hard.yaml 22 of 26 feasible

@@ -45,6 +45,8 @@ class ServoController : public Controller {
   // What the last step computed.
   const ServoDiagnostics& diagnostics() const { return d_; }
   const KinematicModel& belief() const { return belief_; }
+  // The last view plan made (robust.view_plan), if any.
+  const std::optional<ViewPlan>& viewPlan() const { return plan_; }
   const ControlParams& params() const { return p_; }
 
  private:
@@ -62,9 +64,12 @@ class ServoController : public Controller {
   // robust.view_plan: plans (again, when the believed goal or the hand's
   // measured offset has moved by kReplanM) from this cycle's poses, and returns the posture descent toward
   // the plan over the hand task's joints (empty without a plan).
-  VecX viewPlanDescent(const Pose& cMo);
-  // m: the believed goal (or the hand's offset) moved this far since the plan was made: plan again.
-  static constexpr double kReplanM = 0.03;
+  VecX viewPlanDescent(const ControlInput& in);
+  // The believed goal (or the hand's offset) moved this far since the plan
+  // was made: plan again.  The memory gate's agreement (MarkerMemory::kAgreeM,
+  // kAgreeRad): less is the estimates' drift from image to image.
+  static constexpr double kReplanM = MarkerMemory::kAgreeM;
+  static constexpr double kReplanRad = MarkerMemory::kAgreeRad;
   // px: each marker's centre at least this far inside the image when the
   // gaze centres the two (half of a marker of 60-100 px, and ArUco's quiet zone).
   static constexpr double kPlanImageMarginPx = 60.0;

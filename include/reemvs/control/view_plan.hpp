@@ -12,14 +12,15 @@
 // the feasibility oracle found, for the same goals, configurations with a
 // face at 48-60 deg (docs/measurements.md).
 //
-// The plan: once the goal is known (both markers seen), the nominal model's
-// configurations that put the hand marker at the believed goal are sought by
-// damped least squares from deterministic starts (the current configuration,
-// and the torso's joints set over a grid of their box, the arm as it is),
-// inside the limit guard's box; of those that reach it, the one from whose
-// camera centre the hand's best face and the object marker are seen closest
-// to their normals (and the two markers no farther apart than the image can
-// hold) is kept.  The hand task then drives its null space toward it (a
+// The plan: once the goal is known (the object seen while the hand task
+// runs), the nominal model's configurations that put the hand marker at the
+// believed goal are sought by damped least squares from deterministic starts
+// (the current configuration; the torso's joints over a grid of their box,
+// the arm as it is; a Halton sequence over the box of every hand-task
+// joint), inside the limit guard's box; of those that reach it, the one from
+// whose camera centre the hand's best face and the object marker are seen
+// closest to their normals (both markers' centres inside the image, neither
+// hidden by the robot's own body) is kept.  The hand task then drives its null space toward it (a
 // posture term, in the same exact null space as the hand view's descent,
 // hand_task.hpp), so the path and the end configuration are the planned ones
 // wherever the primary task allows.  Only the nominal model, the encoder
@@ -44,6 +45,7 @@ struct ViewPlanQuery {
   double object_side_m = 0.0;                 // the object marker's
   JointSet joints;                            // the hand task's joints, planned over
   JointSet neck;                              // the gaze task's (pan, tilt): pointed as the gaze would
+  Vec2 gaze_desired = Vec2::Zero();           // where the gaze puts the markers' midpoint (normalised; eq. 8's s*)
   VecX lo, hi;                                // every joint's box (rad): the planned ones' and the neck's
   CameraIntrinsics K;                         // the believed intrinsics
   double margin_px = 60;                      // both markers' centres this far inside the image
@@ -57,15 +59,22 @@ struct ViewPlan {
   int reached = 0;                 // starts that reached the goal
 };
 
-// Reached: within these of the goal.
+// Reached: within these of the goal.  The plan is a posture for the null
+// space, not the end pose (the hand task servoes that): a few mm and a degree
+// move the camera centre by as little, a fraction of a degree of incidence.
 inline constexpr double kPlanReachM = 0.002;
 inline constexpr double kPlanReachRad = 1.0 * M_PI / 180.0;
-// The torso grid of the starts: this many values per torso joint across its box.
+// The torso grid of the starts: this many values per torso joint across its
+// box (5 x 5: torso_1's 2 rad in 0.4 rad steps, where the view changes by
+// tens of degrees from one end to the other).
 inline constexpr int kPlanTorsoSteps = 5;
-// Starts spread over the whole box of the planned joints (a Halton sequence).
+// Starts spread over the whole box of the hand task's joints (a Halton
+// sequence), for the arm's other branches: on hard.yaml's draw 17 the best
+// face found went from 67 to 52 deg with them (docs/measurements.md).
 inline constexpr int kPlanSpreadStarts = 32;
 // Above this incidence of the object marker the plan's cost grows with it
-// (the object's sight, like the hand's, worsens with the angle).
+// (the lid's detection, like the hand's, worsens with the angle: the hand
+// view's threshold, acquisition.hpp's hand_view_deg).
 inline constexpr double kPlanObjectFreeRad = 45.0 * M_PI / 180.0;
 
 // `scratch`: a kinematic model of the robot's own (its configuration is
