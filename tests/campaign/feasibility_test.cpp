@@ -72,13 +72,15 @@ TEST(Feasibility, AGoalWithThePlateTurnedAwayIsNotInView) {
 
 // A goal at which every face of the hand marker set is seen beyond the set's
 // gate from every configuration the search finds: pregrasp's goal turned
-// 40 deg about the plate's y axis (found by turning it in 10 deg steps about
-// each axis: the one turn where the gate decides).  With the built-in ArUco,
-// which does not use a member beyond the gate, the draw is not in view; ideal
+// 55 deg about the plate's y axis (turned in steps about each axis, the one
+// turn where the gate decides: at 40 deg, which the search's former 9 starts
+// called not in view, its 33 find a face within the gate; at 50 and 55 they
+// find none; beyond 55-60 ideal perception's rules fail too).  With the built-in ArUco, which
+// does not use a member beyond the gate, the draw is not in view; ideal
 // perception's rules (to 78 deg) pass it.
 TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco) {
   const std::vector<std::string> draw = {"perception.hand_markers=set",
-                                         "goal.quaternion_xyzw=[-0.631239, 0.268229, -0.182443, 0.704489]"};
+                                         "goal.quaternion_xyzw=[-0.602025, 0.357889, -0.263275, 0.663451]"};
   std::vector<std::string> aruco = draw, ideal = draw;
   aruco.push_back("perception.mode=aruco");
   ideal.push_back("perception.mode=ideal");

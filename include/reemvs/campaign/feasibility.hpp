@@ -23,7 +23,8 @@
 // view that only a narrow set of torso configurations gives could be missed.
 // report therefore counts a success as a success whatever the oracle said
 // (hard.yaml, seed 29: its 4 infeasible draws, all unreachable, timed out
-// 18-30 mm from the goal; no draw it called infeasible succeeded).
+// 18-30 mm from the goal; no draw it called infeasible succeeded; seed 31's
+// draw 3, called unreachable with 8 restarts, succeeded: kRestarts).
 #include <string>
 
 #include "reemvs/core/pose.hpp"
@@ -45,8 +46,11 @@ struct Feasibility {
 // Reached: within these of the goal (the IK converges to rounding where a goal is reachable).
 inline constexpr double kReachTranslationM = 0.001;
 inline constexpr double kReachRotationRad = 0.5 * M_PI / 180.0;
-// Starts beyond the scenario's own, drawn uniformly in the joints' boxes.
-inline constexpr int kRestarts = 8;
+// Starts beyond the scenario's own, drawn uniformly in the joints' boxes:
+// with 8, hard.yaml --seed 31's draw 3 was called unreachable (30 mm short)
+// where the view plan's run converged; 32 find it, and leave seed 29's 4 and
+// seed 31's other 5 unreachable (15-75 mm short, as with 64).
+inline constexpr int kRestarts = 32;
 // The neck grid's step (rad): 1.1 deg, a few px of image motion at the markers' distances.
 inline constexpr double kNeckGridStepRad = 0.02;
 // Both markers' corners this far inside the image (px): the quiet zone of a
