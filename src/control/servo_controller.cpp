@@ -191,10 +191,10 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
            rotationAngle(a.linear().transpose() * b.linear()) > kReplanRad;
   };
   const MarkerObservation& ob = in.markers.object;
-  const Pose wMo = ob.detected ? cameraPoseAt(ob.stamp) * ob.cMx.cMx() : Pose::Identity();
+  const bool seen = d_.object_source == MarkerStatus::Fresh && ob.detected;
+  const Pose wMo = seen ? cameraPoseAt(ob.stamp) * ob.cMx.cMx() : Pose::Identity();
   const Pose goal = wMo * p_.oMmstar;
-  if (d_.object_source == MarkerStatus::Fresh && ob.detected &&
-      (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_))) {
+  if (seen && (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_))) {
     ViewPlanQuery query;
     query.wMm_goal = goal;
     query.wMo = wMo;

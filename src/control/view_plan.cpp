@@ -7,6 +7,7 @@
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/core/measured_joints.hpp"
+#include "reemvs/perception/observation.hpp"
 #include "reemvs/perception/occlusion.hpp"
 
 namespace reemvs {
@@ -139,16 +140,7 @@ bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& ge
   return false;
 }
 
-double angleBetween(const Vec3& a, const Vec3& b) {
-  const double na = a.norm(), nb = b.norm();
-  if (!(na > 0 && nb > 0)) return M_PI;
-  return std::acos(std::clamp(a.dot(b) / (na * nb), -1.0, 1.0));
-}
 }  // namespace
-
-double incidenceFrom(const Vec3& camera_centre, const Pose& wMx) {
-  return angleBetween(wMx.linear().col(2), camera_centre - wMx.translation());
-}
 
 ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuery& query) {
   ViewPlan best;
@@ -193,9 +185,11 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     const Pose wMc = scratch.cameraPose();
     if (!inImage(wMc, query.wMm_goal.translation(), query) || !inImage(wMc, query.wMo.translation(), query)) continue;
     const Vec3 c = wMc.translation();
+    const Pose cMw = wMc.inverse();
+    const auto incidence = [&cMw](const Pose& wMx) { return incidenceDeg(cMw * wMx) * M_PI / 180.0; };
     const mjModel& m = scratch.model();
     const mjData& d = scratch.data();
-    const double object = incidenceFrom(c, query.wMo);
+    const double object = incidence(query.wMo);
     if (object >= M_PI / 2 || hiddenByRobot(m, d, geoms, c, query.wMo, query.object_side_m, -1)) continue;
     // The faces as the model places them (the model's hand is where the plan put it).
     const Pose wMm_model = scratch.handMarkerPose();
@@ -203,7 +197,7 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     for (size_t k = 0; k < query.faces.size(); ++k) {
       const double side = k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0;
       if (!hiddenByRobot(m, d, geoms, c, wMm_model * query.faces[k], side, hand_body))
-        hand = std::min(hand, incidenceFrom(c, query.wMm_goal * query.faces[k]));
+        hand = std::min(hand, incidence(query.wMm_goal * query.faces[k]));
     }
     if (hand >= M_PI / 2) continue;
     double moved = 0;

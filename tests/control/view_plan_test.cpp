@@ -14,6 +14,7 @@
 #include "reemvs/core/source_dir.hpp"
 #include "reemvs/perception/aruco_perception.hpp"
 #include "reemvs/perception/marker_layout.hpp"
+#include "reemvs/perception/observation.hpp"
 #include "reemvs/run/runner.hpp"
 #include "reemvs/scenario/scenario.hpp"
 #include "reemvs/sim/camera.hpp"
@@ -65,10 +66,10 @@ Case viewPlanCase() {
 
 double bestFaceDeg(KinematicModel& km, const VecX& q, const ViewPlanQuery& query) {
   km.update(MeasuredJoints::fromReadings(q, 0));
-  const Vec3 c = km.cameraPose().translation();
-  double best = M_PI;
-  for (const Pose& f : query.faces) best = std::min(best, incidenceFrom(c, query.wMm_goal * f));
-  return best * 180 / M_PI;
+  const Pose cMw = km.cameraPose().inverse();
+  double best = 180;
+  for (const Pose& f : query.faces) best = std::min(best, incidenceDeg(cMw * (query.wMm_goal * f)));
+  return best;
 }
 
 }  // namespace

@@ -94,7 +94,4 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
 // (wMm_goal * offset^-1) within kPlanReachM and kPlanReachRad; true when it is.
 bool reachGoal(KinematicModel& model, VecX& q, const ViewPlanQuery& query);
 
-// The incidence of a marker at wMx seen from a camera centre (rad; pi when behind it).
-double incidenceFrom(const Vec3& camera_centre, const Pose& wMx);
-
 }  // namespace reemvs
