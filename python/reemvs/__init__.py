@@ -124,17 +124,21 @@ class ControlOutput:
     """What a controller returns each cycle: qdot (rad/s, one per joint);
     hand_active and e (the hand-marker error against the goal, translation m
     then theta-u rad, paper eq. 6) from which convergence is judged;
-    acquiring (looking for a marker; too long ends the run lost); fault (a
-    message: the robot is stopped, the run ends with status fault); columns
-    (name -> value, for the names Controller.columns() declares)."""
+    acquiring (looking for a marker; too long ends the run lost);
+    seeking_view (moving to see a marker acted on from memory: no stop on a
+    remembered pose meanwhile); fault (a message: the robot is stopped, the
+    run ends with status fault); columns (name -> value, for the names
+    Controller.columns() declares)."""
 
-    __slots__ = ("qdot", "hand_active", "e", "acquiring", "fault", "columns")
+    __slots__ = ("qdot", "hand_active", "e", "acquiring", "seeking_view", "fault", "columns")
 
-    def __init__(self, qdot, hand_active=False, e=None, acquiring=False, fault=None, columns=None):
+    def __init__(self, qdot, hand_active=False, e=None, acquiring=False, fault=None, columns=None,
+                 seeking_view=False):
         self.qdot = np.asarray(qdot, dtype=float)
         self.hand_active = bool(hand_active)
         self.e = None if e is None else np.asarray(e, dtype=float)
         self.acquiring = bool(acquiring)
+        self.seeking_view = bool(seeking_view)
         self.fault = fault
         self.columns = dict(columns or {})
 

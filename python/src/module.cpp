@@ -153,6 +153,8 @@ ControlOutput outputFromPython(const py::handle& h, int n) {
   const py::object e = h.attr("e");
   if (!e.is_none()) out.e = e.cast<Vec6>();
   out.acquiring = h.attr("acquiring").cast<bool>();
+  // An object of the user's own with the fields of ControlOutput may predate this one.
+  out.seeking_view = py::getattr(h, "seeking_view", py::bool_(false)).cast<bool>();
   const py::object fault = h.attr("fault");
   if (!fault.is_none()) out.fault = fault.cast<std::string>();
   const py::dict cols = h.attr("columns");

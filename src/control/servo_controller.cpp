@@ -166,6 +166,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
       d_.jla[hp.joints[i]] = hc.jla_activation[i];
     }
     out.e = hc.e;
+    if (p_.robust.view_plan && !kinematic) seekView(in.t, hc.e, out);
     d_.blend = hc.blend;
     d_.hand_scale = hc.scale;
     out.hand_active = true;
@@ -194,10 +195,12 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
   const bool seen = d_.object_source == MarkerStatus::Fresh && ob.detected;
   const Pose wMo = seen ? cameraPoseAt(ob.stamp) * ob.cMx.cMx() : Pose::Identity();
   const Pose goal = wMo * p_.oMmstar;
-  if (seen && (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_))) {
+  const bool fresh_plan = seen && (!plan_ || moved(goal, plan_goal_) || moved(offset, plan_offset_));
+  if (fresh_plan || (replan_ && plan_)) {
     ViewPlanQuery query;
-    query.wMm_goal = goal;
-    query.wMo = wMo;
+    query.wMm_goal = fresh_plan ? goal : plan_goal_;
+    query.wMo = fresh_plan ? wMo : plan_wMo_;
+    query.refuted_cameras = refuted_;
     query.offset = offset;
     query.faces = p_.hand_faces;
     query.face_sides_m = p_.hand_face_sides_m;
@@ -217,8 +220,15 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
       query.lo[j] = info.lower + margin;
       query.hi[j] = std::max(query.lo[j], info.upper - margin);
     }
-    plan_ = planView(plan_model_, belief_.q(), query);
-    plan_goal_ = goal;
+    ViewPlan next = planView(plan_model_, belief_.q(), query);
+    if (replan_ && !fresh_plan && !next.found)
+      views_exhausted_ = true;  // no view left away from the refuted ones: the last one stays the posture
+    else
+      plan_ = std::move(next);
+    replan_ = false;
+    planned_at_ = in.t;
+    plan_goal_ = query.wMm_goal;
+    plan_wMo_ = query.wMo;
     plan_offset_ = offset;
   }
   if (!plan_ || !plan_->found) return {};
@@ -229,6 +239,37 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
   for (int k = 0; k < joints.size(); ++k)
     descent[k] = p_.robust.view_plan_gain * (belief_.q()[joints[k]] - plan_->q[joints[k]]);
   return descent;
+}
+
+void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
+  d_.views_refuted = static_cast<int>(refuted_.size());
+  const bool remembered = d_.hand_source == MarkerStatus::Remembered || d_.object_source == MarkerStatus::Remembered;
+  const bool near = e.head<3>().norm() < kSeekNearM && e.tail<3>().norm() < kSeekNearRad;
+  if (!remembered || !near || !plan_ || !plan_->found || views_exhausted_) {
+    unseen_since_ = -1;
+    return;
+  }
+  out.seeking_view = true;
+  d_.seeking_view = true;
+  const JointSet& joints = p_.hand.params.joints;
+  double off = 0;
+  for (int k = 0; k < joints.size(); ++k) off = std::max(off, std::abs(belief_.q()[joints[k]] - plan_->q[joints[k]]));
+  if (off > kArrivedRad && t - planned_at_ < kMaxTravelS) {
+    unseen_since_ = -1;  // still on its way to the view
+    return;
+  }
+  if (unseen_since_ < 0) unseen_since_ = t;
+  if (t - unseen_since_ >= kRefuteAfterS) {
+    if (static_cast<int>(refuted_.size()) >= kMaxRefutedViews) {
+      views_exhausted_ = true;
+      out.seeking_view = d_.seeking_view = false;
+      return;
+    }
+    // This view is refuted where the camera is now (the believed pose).
+    refuted_.push_back(belief_.cameraPose().translation());
+    replan_ = true;
+    unseen_since_ = -1;
+  }
 }
 
 void ServoController::recordColumns(ControlOutput& out) const {

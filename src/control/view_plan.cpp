@@ -25,6 +25,12 @@ constexpr int kIterations = 150;
 // The cost's weight on the distance from the current configuration (per
 // rad): between two views within a degree or so, the nearer configuration.
 constexpr double kNearWeight = 0.02;
+// The occlusion test's grid of rays per marker (5 x 5: points 1-2 cm apart
+// over the lid's grown square, finer than the forearm's 9 cm width).
+constexpr int kHiddenGrid = 5;
+// A marker's black square (7 modules) grown by its white quiet zone (one
+// module each side, marker_layout.hpp): 9 / 7.
+constexpr double kQuietZoneGrowth = 9.0 / 7.0;
 
 }  // namespace
 
@@ -112,18 +118,15 @@ std::vector<int> robotGeoms(const mjModel& m, int hand_site) {
   return geoms;
 }
 
-// Whether a robot geom lies between the camera centre c and the marker of
-// side `side` at wMx (its centre and four corners on OcclusionTest's inset
-// square), with OcclusionTest's tolerances: a geom of the marker's own body
-// (own_body; -1: none of the robot's) hides it only when nearer to the camera
-// than kToleranceM before the marker (the plate it is printed on, its edges),
-// any other as soon as it lies in front of it.
+// Whether a robot geom lies between the camera centre c and one of `points`
+// (in the marker's plane, its frame wMx), with OcclusionTest's tolerances: a
+// geom of the marker's own body (own_body; -1: none of the robot's) hides a
+// point only when nearer to the camera than kToleranceM before the marker
+// (the plate it is printed on, its edges), any other as soon as it lies in
+// front of it.
 bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
-                   double side, int own_body) {
-  const double h = 0.5 * OcclusionTest::kCornerInset * side;
-  const Vec2 points[5] = {{0, 0}, {h, h}, {-h, h}, {-h, -h}, {h, -h}};
+                   const std::vector<Vec2>& points, int own_body) {
   for (const Vec2& p : points) {
-    if (side <= 0 && p.norm() > 0) break;
     const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
     const Vec3 ray = target - c;
     const double dist = ray.norm();
@@ -138,6 +141,35 @@ bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& ge
     }
   }
   return false;
+}
+
+// The points a marker of side `side` is tested at.  Inset: its centre and
+// the four corners of OcclusionTest's inset square (what this image's
+// detector needs: ArUco's polygon fit absorbs a clipped corner).  Whole: a
+// kHiddenGrid x kHiddenGrid grid over its square grown by the quiet zone and
+// by clearance_m on each side (the whole quad clear, with room for the
+// model's error).  The centre alone for a side of 0.
+std::vector<Vec2> insetPoints(double side) {
+  const double h = 0.5 * OcclusionTest::kCornerInset * side;
+  if (side <= 0) return {Vec2::Zero()};
+  return {{0, 0}, {h, h}, {-h, h}, {-h, -h}, {h, -h}};
+}
+std::vector<Vec2> wholePoints(double side, double clearance_m) {
+  if (side <= 0) return {Vec2::Zero()};
+  const double h = 0.5 * side * kQuietZoneGrowth + clearance_m;
+  std::vector<Vec2> points;
+  for (int a = 0; a < kHiddenGrid; ++a)
+    for (int b = 0; b < kHiddenGrid; ++b)
+      points.emplace_back(-h + 2 * h * a / (kHiddenGrid - 1), -h + 2 * h * b / (kHiddenGrid - 1));
+  return points;
+}
+
+// How clear a marker is of the robot's body: 0 whole (wholePoints), 1 only
+// at its inset points, 2 hidden.
+int hiddenTier(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
+               double side, int own_body, double clearance_m) {
+  if (!hiddenByRobot(m, d, geoms, c, wMx, wholePoints(side, clearance_m), own_body)) return 0;
+  return hiddenByRobot(m, d, geoms, c, wMx, insetPoints(side), own_body) ? 2 : 1;
 }
 
 }  // namespace
@@ -185,29 +217,43 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     const Pose wMc = scratch.cameraPose();
     if (!inImage(wMc, query.wMm_goal.translation(), query) || !inImage(wMc, query.wMo.translation(), query)) continue;
     const Vec3 c = wMc.translation();
+    const auto near = [&](const Vec3& r) { return (c - r).norm() < query.refuted_radius_m; };
+    if (std::any_of(query.refuted_cameras.begin(), query.refuted_cameras.end(), near)) continue;
     const Pose cMw = wMc.inverse();
     const auto incidence = [&cMw](const Pose& wMx) { return incidenceDeg(cMw * wMx) * M_PI / 180.0; };
     const mjModel& m = scratch.model();
     const mjData& d = scratch.data();
     const double object = incidence(query.wMo);
-    if (object >= M_PI / 2 || hiddenByRobot(m, d, geoms, c, query.wMo, query.object_side_m, -1)) continue;
-    // The faces as the model places them (the model's hand is where the plan put it).
+    if (object >= M_PI / 2) continue;
+    const int object_tier = hiddenTier(m, d, geoms, c, query.wMo, query.object_side_m, -1, kPlanClearanceM);
+    if (object_tier == 2) continue;
+    // The faces as the model places them (the model's hand is where the plan
+    // put it); a face clear only at its inset points counts kPlanPartlyHiddenRad
+    // farther from the camera.
     const Pose wMm_model = scratch.handMarkerPose();
-    double hand = M_PI;
+    double hand = M_PI, hand_incidence = M_PI;
     for (size_t k = 0; k < query.faces.size(); ++k) {
       const double side = k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0;
-      if (!hiddenByRobot(m, d, geoms, c, wMm_model * query.faces[k], side, hand_body))
-        hand = std::min(hand, incidence(query.wMm_goal * query.faces[k]));
+      const int tier = hiddenTier(m, d, geoms, c, wMm_model * query.faces[k], side, hand_body, 0.0);
+      if (tier == 2) continue;
+      const double face = incidence(query.wMm_goal * query.faces[k]);
+      if (face >= M_PI / 2) continue;
+      if (face + tier * kPlanPartlyHiddenRad < hand) {
+        hand = face + tier * kPlanPartlyHiddenRad;
+        hand_incidence = face;
+      }
     }
-    if (hand >= M_PI / 2) continue;
+    if (hand_incidence >= M_PI / 2) continue;
     double moved = 0;
     for (int j : query.joints.indices()) moved += std::abs(q[j] - q_now[j]);
-    const double cost = hand + std::max(0.0, object - kPlanObjectFreeRad) + kNearWeight * moved;
+    const double cost = hand + std::max(0.0, object - kPlanObjectFreeRad) + object_tier * kPlanPartlyHiddenRad +
+                        kNearWeight * moved;
     if (cost < best_cost) {
       best_cost = cost;
       best.found = true;
       best.q = q;
-      best.hand_incidence_rad = hand;
+      best.hand_incidence_rad = hand_incidence;
+      best.camera = c;
       best.object_incidence_rad = object;
     }
   }

@@ -462,6 +462,7 @@ nlohmann::json MetricsAccumulator::finish(const RunResult& r, const Scenario& s)
   }
   j["seed"] = s.seed;
   j["time_to_converge_s"] = r.time_to_converge_s >= 0 ? json(r.time_to_converge_s) : json(nullptr);
+  j["seeking_view_s"] = r.seeking_view_s;
   j["final_vision_error_t_m"] = a.have_hand ? a.last_hand_et : 0.0;
   j["final_vision_error_r_rad"] = a.have_hand ? a.last_hand_er : 0.0;
   j["final_true_error_t_m"] = a.last_true_err_t;  // 0 when no row was recorded

@@ -239,13 +239,17 @@ struct Rig {
 class ConvergenceCheck {
  public:
   explicit ConvergenceCheck(const StopConfig& stop) : stop_(stop) {}
-  // True once the error has been small for the hold time; since() is then when it became small.
-  bool update(const TraceRow& row) {
+  // True once the error has been small for the hold time; since() is then
+  // when it became small.  While the controller seeks a view
+  // (ControlOutput::seeking_view), a cycle on a remembered pose holds nothing.
+  bool update(const TraceRow& row, bool seeking_view) {
     Vec6 e;
     const bool judged = judgedError(row, e);
     const bool small = judged && e.head<3>().norm() < stop_.converged_translation_m &&
                        e.tail<3>().norm() < stop_.converged_rotation_rad;
-    if (!small) {
+    const bool on_memory =
+        row.hand_status == MarkerStatus::Remembered || row.object_status == MarkerStatus::Remembered;
+    if (!small || (seeking_view && on_memory)) {
       since_ = -1;
       hand_remembered_ = object_remembered_ = false;
       return false;
@@ -325,7 +329,7 @@ class StopRules {
         configured_s_(s.robust.acquisition_timeout_s),
         timeout_s_(acquisitionTimeoutOf(s)),
         given_up_(timeout_s_) {}
-  bool update(const TraceRow& row, bool acquiring, RunResult& res) {
+  bool update(const TraceRow& row, bool acquiring, bool seeking_view, RunResult& res) {
     if (!finiteRow(row)) {
       res.status = RunStatus::Fault;
       res.message = "non-finite value in the recorded errors or joint state; robot stopped";
@@ -340,7 +344,9 @@ class StopRules {
       res.message = buf;
       return true;
     }
-    if (converged_.update(row)) {
+    if (seeking_view) res.seeking_view_s += row.t - last_t_;
+    last_t_ = row.t;
+    if (converged_.update(row, seeking_view)) {
       res.converged_on_memory = converged_.onMemory();
       res.status = res.converged_on_memory.empty() ? RunStatus::Converged : RunStatus::ConvergedRemembered;
       res.time_to_converge_s = converged_.since();
@@ -362,6 +368,7 @@ class StopRules {
   ConvergenceCheck converged_;
   double configured_s_, timeout_s_;
   AcquisitionTimeout given_up_;
+  double last_t_ = 0;  // s: the cycle before's time
 };
 
 // A run that timed out with a marker lost in its last cycle ended lost.
@@ -574,7 +581,7 @@ void Session::apply(const ControlOutput& out) {
   row.object_miss = m.object_miss;
   if (m.opt.on_row) m.opt.on_row(res.trace.back());
   res.stages.recording += since(tr);
-  if (m.stop.update(res.trace.back(), out.acquiring, res)) {
+  if (m.stop.update(res.trace.back(), out.acquiring, out.seeking_view, res)) {
     m.ended = true;
     return;
   }

@@ -122,3 +122,26 @@ TEST(ViewPlan, FindsAFaceWithinTheGateWhereTheStartsOwnReachDoesNot) {
   ASSERT_TRUE(reachGoal(km, q, c.query));
   EXPECT_GT(bestFaceDeg(km, q, c.query), ArucoPerception::kMaxSetIncidenceDeg);
 }
+
+// A view refuted at the goal (a marker the plan expected stayed unseen) is
+// not planned again: with the plan's own camera centre refuted, the next
+// plan still reaches the goal and sees both markers, from a camera centre at
+// least the refuted radius away.
+TEST(ViewPlan, PlansNoViewNearARefutedCamera) {
+  Case c = viewPlanCase();
+  KinematicModel km(c.nominal);
+  const VecX q0 = c.s.initialQ();
+  const ViewPlan first = planView(km, q0, c.query);
+  ASSERT_TRUE(first.found);
+  // The camera centre reported is the model's at the plan, the neck pointed.
+  km.update(MeasuredJoints::fromReadings(first.q, 0));
+  EXPECT_LT((km.cameraPose().translation() - first.camera).norm(), 1e-12);
+  c.query.refuted_cameras = {first.camera};
+  const ViewPlan second = planView(km, q0, c.query);
+  ASSERT_TRUE(second.found);
+  EXPECT_GE((second.camera - first.camera).norm(), c.query.refuted_radius_m);
+  EXPECT_LT(second.hand_incidence_rad, M_PI / 2);
+  // Every view refuted within a radius that covers them all: none is left.
+  c.query.refuted_radius_m = 10.0;
+  EXPECT_FALSE(planView(km, q0, c.query).found);
+}

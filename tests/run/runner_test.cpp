@@ -394,6 +394,44 @@ TEST(RunScenario, ControllersAreGivenTheBelievedIntrinsicsNotTheTrueOnes) {
 // A controller's own trace columns (Controller::columns()) follow the loop's
 // in trace.csv, an empty field in a cycle that sets none; a name that would
 // break the CSV or repeat a column is refused before the run.
+// While the controller seeks a view (ControlOutput::seeking_view), the stop
+// rule does not hold on a remembered pose: a controller at the goal on its
+// hand memory from the first cycle ends converged_remembered one hold after
+// it stops seeking, and never while it seeks.
+TEST(RunScenario, AStopOnMemoryWaitsWhileTheControllerSeeksAView) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
+                                  {"perception.mode=ideal", "stop.duration_s=3"});
+  struct AtTheGoalOnMemory : Controller {
+    explicit AtTheGoalOnMemory(double seek_until) : seek_until_(seek_until) {}
+    ControlOutput step(const ControlInput& in) override {
+      ControlOutput out;
+      out.qdot = VecX::Zero(in.joints.q().size());
+      out.hand_active = true;  // e = 0: at the goal
+      out.columns.set(kColumnHandRemembered, 1);
+      out.seeking_view = in.t < seek_until_;
+      return out;
+    }
+    double seek_until_;
+  };
+  const auto run = [&s](double seek_until) {
+    RunOptions opt;
+    opt.controller = [seek_until](ModelPtr, const ControlParams&) -> std::unique_ptr<Controller> {
+      return std::make_unique<AtTheGoalOnMemory>(seek_until);
+    };
+    return runScenario(s, opt);
+  };
+  const RunResult plain = run(0.0), seeking = run(1.0), always = run(1e9);
+  ASSERT_EQ(plain.status, RunStatus::ConvergedRemembered);
+  EXPECT_LT(plain.time_to_converge_s, 0.05);
+  EXPECT_EQ(plain.seeking_view_s, 0.0);
+  ASSERT_EQ(seeking.status, RunStatus::ConvergedRemembered);
+  EXPECT_GE(seeking.time_to_converge_s, 1.0);
+  EXPECT_LT(seeking.time_to_converge_s, 1.05);
+  EXPECT_NEAR(seeking.sim_time_s, seeking.time_to_converge_s + s.stop.converged_hold_s, 0.05);
+  EXPECT_NEAR(seeking.seeking_view_s, 1.0, 0.05);
+  EXPECT_EQ(always.status, RunStatus::Timeout);
+}
+
 TEST(RunScenario, AControllersOwnColumnsFollowTheLoopsInTheTrace) {
   const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
                                   {"perception.mode=ideal", "stop.duration_s=0.5"});

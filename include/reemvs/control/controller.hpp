@@ -97,6 +97,11 @@ struct ControlOutput {
   // acquisition time-out (robust.acquisition_timeout_s, raised to a whole head
   // scan with acquisition_timeout_from_scan), the run ends lost.
   bool acquiring = false;
+  // The controller is moving to see a marker whose remembered pose it acts
+  // on: while it says so, a stop rule that holds on a remembered pose does
+  // not end the run (converged_remembered), which goes on until the rule
+  // holds on detections, the controller stops seeking, or the duration ends.
+  bool seeking_view = false;
   TraceColumns columns;  // for the record
 };
 

@@ -29,6 +29,8 @@ struct ServoDiagnostics {
   MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
   int saturated = 0;        // joints the limit guard held at their box's edge this cycle
   bool view_planned = false;  // a view plan (robust.view_plan) drives the hand task's null space
+  bool seeking_view = false;  // ControlOutput::seeking_view: at the goal on a memory, another view sought
+  int views_refuted = 0;      // planned views tried at the goal from which a marker stayed unseen
 };
 
 // The built-in controller (the default): the paper's laws, the hand task
@@ -70,6 +72,27 @@ class ServoController : public Controller {
   // kAgreeRad): less is the estimates' drift from image to image.
   static constexpr double kReplanM = MarkerMemory::kAgreeM;
   static constexpr double kReplanRad = MarkerMemory::kAgreeRad;
+  // robust.view_plan at the goal: while the hand task's error is within
+  // kSeekNearM / kSeekNearRad and a marker is acted on from memory, the view
+  // is refuted after kRefuteAfterS (its camera centre kept, and another view
+  // planned away from it) at most kMaxRefutedViews times; until then the
+  // controller says it is seeking a view (ControlOutput::seeking_view).
+  void seekView(double t, const Vec6& e, ControlOutput& out);
+  // Near: 5 times the shipped stop thresholds (2 mm, 0.57 deg), so the
+  // controller seeks before any of them holds.
+  static constexpr double kSeekNearM = 0.01;
+  static constexpr double kSeekNearRad = 3.0 * M_PI / 180.0;
+  // A view is judged once the configuration has arrived at its plan (every
+  // planned joint within kArrivedRad of it) or kMaxTravelS after it was
+  // planned (the hand task's priority can keep the posture short of it; at
+  // view_plan_gain's 1 /s the way is 95 % gone in 3 s), and refuted when the
+  // marker stays unseen kRefuteAfterS longer (a detection comes at 25 Hz; a
+  // second covers the gaze's settling).
+  static constexpr double kArrivedRad = 0.05;
+  static constexpr double kMaxTravelS = 6.0;
+  static constexpr double kRefuteAfterS = 1.5;
+  // Views tried after the first: 3 (up to 4 x 7.5 s of seeking in a 60 s run).
+  static constexpr int kMaxRefutedViews = 3;
   // px: each marker's centre at least this far inside the image when the
   // gaze centres the two (half of a marker of 60-100 px, and ArUco's quiet zone).
   static constexpr double kPlanImageMarginPx = 60.0;
@@ -95,6 +118,12 @@ class ServoController : public Controller {
   std::optional<ViewPlan> plan_;   // the last plan made (robust.view_plan)
   Pose plan_goal_ = Pose::Identity();    // the believed goal it was made for
   Pose plan_offset_ = Pose::Identity();  // and the hand's offset
+  Pose plan_wMo_ = Pose::Identity();     // and the object marker's pose
+  std::vector<Vec3> refuted_;            // camera centres of the views refuted at the goal
+  bool replan_ = false;                  // a view was refuted: plan again from plan_goal_
+  bool views_exhausted_ = false;         // no other view to seek
+  double unseen_since_ = -1;             // s: at the goal on a memory since (-1: not)
+  double planned_at_ = -1;               // s: when the plan acted on was made
 };
 
 }  // namespace reemvs

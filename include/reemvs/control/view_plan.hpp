@@ -23,7 +23,9 @@
 // hidden by the robot's own body) is kept.  The hand task then drives its null space toward it (a
 // posture term, in the same exact null space as the hand view's descent,
 // hand_task.hpp), so the path and the end configuration are the planned ones
-// wherever the primary task allows.  Only the nominal model, the encoder
+// wherever the primary task allows.  At the goal, a planned view from which
+// a marker stays unseen is refuted and another planned away from it
+// (ServoController::seekView, ViewPlanQuery::refuted_cameras).  Only the nominal model, the encoder
 // readings and the detections are used (DESIGN.md's rule).
 #include <vector>
 
@@ -33,31 +35,6 @@
 #include "reemvs/sim/kinematic_model.hpp"
 
 namespace reemvs {
-
-struct ViewPlanQuery {
-  Pose wMm_goal;  // the believed goal of the hand marker seen (world frame)
-  // The hand marker seen in the frame where the model puts it (the measured
-  // calibration error): the model's marker is planned to wMm_goal * offset^-1.
-  Pose offset = Pose::Identity();
-  Pose wMo;       // the believed object-marker pose (world frame)
-  std::vector<Pose> faces{Pose::Identity()};  // the hand's markers in the hand-marker frame
-  std::vector<double> face_sides_m{0.0};      // their black squares' sides (0: the centre alone is tested)
-  double object_side_m = 0.0;                 // the object marker's
-  JointSet joints;                            // the hand task's joints, planned over
-  JointSet neck;                              // the gaze task's (pan, tilt): pointed as the gaze would
-  Vec2 gaze_desired = Vec2::Zero();           // where the gaze puts the markers' midpoint (normalised; eq. 8's s*)
-  VecX lo, hi;                                // every joint's box (rad): the planned ones' and the neck's
-  CameraIntrinsics K;                         // the believed intrinsics
-  double margin_px = 60;                      // both markers' centres this far inside the image
-};
-
-struct ViewPlan {
-  bool found = false;
-  VecX q;                          // the configuration (every joint: the planned ones changed)
-  double hand_incidence_rad = 0;   // its best hand face's incidence from the camera centre
-  double object_incidence_rad = 0;
-  int reached = 0;                 // starts that reached the goal
-};
 
 // Reached: within these of the goal.  The plan is a posture for the null
 // space, not the end pose (the hand task servoes that): a few mm and a degree
@@ -76,6 +53,56 @@ inline constexpr int kPlanSpreadStarts = 32;
 // (the lid's detection, like the hand's, worsens with the angle: the hand
 // view's threshold, acquisition.hpp's hand_view_deg).
 inline constexpr double kPlanObjectFreeRad = 45.0 * M_PI / 180.0;
+// The room the plan leaves between the robot's own body and the object
+// marker's square (its quiet zone included), for the nominal model's error
+// at the arm: hard.yaml's encoder biases (up to 0.04 rad, bias_bound_rad)
+// over the 0.3-0.4 m from the shoulder and elbow to the forearm that passes
+// by the lid put the true forearm 12-16 mm from the model's.  The hand's
+// faces get none: the hand marker's measured offset carries the hand's
+// own error, and the fingers are rigid with the faces.
+inline constexpr double kPlanClearanceM = 0.015;
+// A marker clear of the robot only at OcclusionTest's inset points (its
+// centre and corners: the detector may find it, cut) costs this much more
+// than one clear as a whole: more than any difference of incidence between
+// two views that both see it (under 90 deg), so any whole view wins.
+inline constexpr double kPlanPartlyHiddenRad = M_PI / 2;
+// How far a view must move the camera centre from a refuted one (m): the
+// lateral move that takes the line of sight round an occluder 3-4 cm wide
+// standing 15-20 cm before a marker 0.6 m from the camera (a can or box
+// beside the hand, hard.yaml's distractors) is about 0.1 m.
+inline constexpr double kPlanRefutedRadiusM = 0.1;
+
+struct ViewPlanQuery {
+  Pose wMm_goal;  // the believed goal of the hand marker seen (world frame)
+  // The hand marker seen in the frame where the model puts it (the measured
+  // calibration error): the model's marker is planned to wMm_goal * offset^-1.
+  Pose offset = Pose::Identity();
+  Pose wMo;       // the believed object-marker pose (world frame)
+  std::vector<Pose> faces{Pose::Identity()};  // the hand's markers in the hand-marker frame
+  std::vector<double> face_sides_m{0.0};      // their black squares' sides (0: the centre alone is tested)
+  double object_side_m = 0.0;                 // the object marker's
+  JointSet joints;                            // the hand task's joints, planned over
+  JointSet neck;                              // the gaze task's (pan, tilt): pointed as the gaze would
+  Vec2 gaze_desired = Vec2::Zero();           // where the gaze puts the markers' midpoint (normalised; eq. 8's s*)
+  VecX lo, hi;                                // every joint's box (rad): the planned ones' and the neck's
+  CameraIntrinsics K;                         // the believed intrinsics
+  double margin_px = 60;                      // both markers' centres this far inside the image
+  // Camera centres (world frame) of views tried at the goal from which a
+  // marker the plan expected stayed unseen (something the robot has no model
+  // of hides it, or the model's error does): no configuration whose camera
+  // centre is within refuted_radius_m of one is planned.
+  std::vector<Vec3> refuted_cameras;
+  double refuted_radius_m = kPlanRefutedRadiusM;
+};
+
+struct ViewPlan {
+  bool found = false;
+  VecX q;                          // the configuration (every joint: the planned ones changed)
+  double hand_incidence_rad = 0;   // its best hand face's incidence from the camera centre
+  double object_incidence_rad = 0;
+  int reached = 0;                 // starts that reached the goal
+  Vec3 camera = Vec3::Zero();      // its camera centre (world frame), the neck pointed
+};
 
 // `scratch`: a kinematic model of the robot's own (its configuration is
 // overwritten); `q_now`: the believed configuration.  At each configuration
@@ -83,10 +110,13 @@ inline constexpr double kPlanObjectFreeRad = 45.0 * M_PI / 180.0;
 // of the two markers (eq. 8-11's fixed point, inside the neck's box), and
 // the view judged from the camera there: both markers' centres inside the
 // image by margin_px; then, of the hand's faces not hidden by the robot's own
-// body (rays from the camera centre to each face's centre and corners
-// against the nominal model's primitive geoms: the arm across the lid or
-// the hand's fingers over a face), the best one's incidence, and the object
-// marker's, itself not hidden by the robot.
+// body (rays from the camera centre to a grid over each face and its quiet
+// zone against the nominal model's primitive geoms: the arm across the lid
+// or the hand's fingers over a face; a face clear only at its centre and
+// inset corners counts kPlanPartlyHiddenRad worse), the best one's
+// incidence, and the object marker's, itself not hidden by the robot (its
+// grid grown by kPlanClearanceM), and no camera centre within
+// refuted_radius_m of a refuted one.
 ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuery& query);
 
 // The damped least squares the plan runs from each start: q's planned joints

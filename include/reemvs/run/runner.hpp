@@ -44,6 +44,9 @@ struct RunResult {
   // feasibility_time_s + loop_time_s (the stepping loop) + closing the video.
   double setup_time_s = 0, loop_time_s = 0;
   double time_to_converge_s = -1;
+  // s of the run in which the controller sought a view of a marker it acted
+  // on from memory (ControlOutput::seeking_view), no stop on memory allowed.
+  double seeking_view_s = 0;
   // converged_remembered: the marker(s) whose remembered pose the stop rule's
   // hold used ("hand", "object", "hand_and_object"); else empty.
   std::string converged_on_memory;
