@@ -201,6 +201,7 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
     query.wMm_goal = fresh_plan ? goal : plan_goal_;
     query.wMo = fresh_plan ? wMo : plan_wMo_;
     query.refuted_cameras = refuted_;
+    if (p_.hand.params.projector.type != ProjectorType::None) query.jla = p_.hand.params.jla;
     query.offset = offset;
     query.faces = p_.hand_faces;
     query.face_sides_m = p_.hand_face_sides_m;

@@ -244,10 +244,16 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
       }
     }
     if (hand_incidence >= M_PI / 2) continue;
-    double moved = 0;
-    for (int j : query.joints.indices()) moved += std::abs(q[j] - q_now[j]);
+    double moved = 0, jla = 0;
+    for (int j : query.joints.indices()) {
+      moved += std::abs(q[j] - q_now[j]);
+      if (query.jla) {
+        const JointInfo& info = scratch.robot().joint(j);
+        jla += jlaActivation(q[j], info.lower, info.upper, *query.jla);
+      }
+    }
     const double cost = hand + std::max(0.0, object - kPlanObjectFreeRad) + object_tier * kPlanPartlyHiddenRad +
-                        kNearWeight * moved;
+                        kPlanJlaRad * jla + kNearWeight * moved;
     if (cost < best_cost) {
       best_cost = cost;
       best.found = true;

@@ -145,3 +145,28 @@ TEST(ViewPlan, PlansNoViewNearARefutedCamera) {
   c.query.refuted_radius_m = 10.0;
   EXPECT_FALSE(planView(km, q0, c.query).found);
 }
+
+// With the hand task's joint-limit avoidance given, the plan weighs its
+// activation (kPlanJlaRad): the configuration chosen is never deeper in
+// JLA's zones than the one chosen without it (its cost is the smaller with
+// the term), and at this goal it is shallower.
+TEST(ViewPlan, WeighsJointLimitAvoidanceAtThePlannedConfiguration) {
+  Case c = viewPlanCase();
+  KinematicModel km(c.nominal);
+  const VecX q0 = c.s.initialQ();
+  const auto activation = [&](const VecX& q) {
+    double sum = 0;
+    for (int j : c.query.joints.indices()) {
+      const JointInfo& info = km.robot().joint(j);
+      sum += jlaActivation(q[j], info.lower, info.upper, c.p.hand.params.jla);
+    }
+    return sum;
+  };
+  const ViewPlan plain = planView(km, q0, c.query);
+  c.query.jla = c.p.hand.params.jla;
+  const ViewPlan weighed = planView(km, q0, c.query);
+  ASSERT_TRUE(plain.found);
+  ASSERT_TRUE(weighed.found);
+  ASSERT_GT(activation(plain.q), 0.0) << "the plan without the term is outside JLA's zones: the case shows nothing";
+  EXPECT_LT(activation(weighed.q), activation(plain.q));
+}

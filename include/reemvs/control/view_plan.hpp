@@ -27,8 +27,10 @@
 // a marker stays unseen is refuted and another planned away from it
 // (ServoController::seekView, ViewPlanQuery::refuted_cameras).  Only the nominal model, the encoder
 // readings and the detections are used (DESIGN.md's rule).
+#include <optional>
 #include <vector>
 
+#include "reemvs/control/joint_limit_avoidance.hpp"
 #include "reemvs/core/camera_intrinsics.hpp"
 #include "reemvs/core/joints.hpp"
 #include "reemvs/core/pose.hpp"
@@ -71,6 +73,14 @@ inline constexpr double kPlanPartlyHiddenRad = M_PI / 2;
 // standing 15-20 cm before a marker 0.6 m from the camera (a can or box
 // beside the hand, hard.yaml's distractors) is about 0.1 m.
 inline constexpr double kPlanRefutedRadiusM = 0.1;
+// A planned joint inside joint-limit avoidance's zone is pushed away from
+// its limit by JLA while the posture pulls it there, and the hand's
+// convergence stalls (hard.yaml --seed 31 draws 8, 27, 28: time-outs with
+// JLA acting at the planned configuration): each unit of activation costs as
+// much as this much more incidence.  Measured on hard.yaml's seeds 29 and 31
+// (docs/measurements.md, session 19): 46 / 51 with 5 deg, 45 / 51 with 10
+// deg and without the term.
+inline constexpr double kPlanJlaRad = 5.0 * M_PI / 180.0;
 
 struct ViewPlanQuery {
   Pose wMm_goal;  // the believed goal of the hand marker seen (world frame)
@@ -93,6 +103,9 @@ struct ViewPlanQuery {
   // centre is within refuted_radius_m of one is planned.
   std::vector<Vec3> refuted_cameras;
   double refuted_radius_m = kPlanRefutedRadiusM;
+  // The hand task's joint-limit avoidance (eq. 7's secondary task), when it
+  // runs: a plan with joints in its zones costs kPlanJlaRad per unit of activation.
+  std::optional<JlaParams> jla;
 };
 
 struct ViewPlan {
