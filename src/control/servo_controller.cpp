@@ -222,10 +222,12 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
       query.hi[j] = std::max(query.lo[j], info.upper - margin);
     }
     ViewPlan next = planView(plan_model_, belief_.q(), query);
-    if (replan_ && !fresh_plan && !next.found)
-      views_exhausted_ = true;  // no view left away from the refuted ones: the last one stays the posture
-    else
+    // No view found (none left away from the refuted ones, on a refutation):
+    // the last plan, if any, stays the posture.
+    if (next.found || !plan_)
       plan_ = std::move(next);
+    else if (replan_ && !fresh_plan)
+      views_exhausted_ = true;
     replan_ = false;
     planned_at_ = in.t;
     plan_goal_ = query.wMm_goal;
@@ -243,7 +245,7 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
 }
 
 void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
-  d_.views_refuted = static_cast<int>(refuted_.size());
+  d_.views_refuted = views_refuted_;
   const bool remembered = d_.hand_source == MarkerStatus::Remembered || d_.object_source == MarkerStatus::Remembered;
   const bool near = e.head<3>().norm() < kSeekNearM && e.tail<3>().norm() < kSeekNearRad;
   if (!remembered || !near || !plan_ || !plan_->found || views_exhausted_) {
@@ -261,13 +263,16 @@ void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
   }
   if (unseen_since_ < 0) unseen_since_ = t;
   if (t - unseen_since_ >= kRefuteAfterS) {
-    if (static_cast<int>(refuted_.size()) >= kMaxRefutedViews) {
+    if (views_refuted_ >= kMaxRefutedViews) {
       views_exhausted_ = true;
       out.seeking_view = d_.seeking_view = false;
       return;
     }
-    // This view is refuted where the camera is now (the believed pose).
+    // This view is refuted where the camera is now (the believed pose) and
+    // where it was planned (the configuration may have stopped short of it).
     refuted_.push_back(belief_.cameraPose().translation());
+    if ((plan_->camera - refuted_.back()).norm() > 0) refuted_.push_back(plan_->camera);
+    ++views_refuted_;
     replan_ = true;
     unseen_since_ = -1;
   }

@@ -7,6 +7,7 @@
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/core/measured_joints.hpp"
+#include "reemvs/perception/marker_layout.hpp"
 #include "reemvs/perception/observation.hpp"
 #include "reemvs/perception/occlusion.hpp"
 
@@ -25,12 +26,12 @@ constexpr int kIterations = 150;
 // The cost's weight on the distance from the current configuration (per
 // rad): between two views within a degree or so, the nearer configuration.
 constexpr double kNearWeight = 0.02;
-// The occlusion test's grid of rays per marker (5 x 5: points 1-2 cm apart
-// over the lid's grown square, finer than the forearm's 9 cm width).
+// The occlusion test's grid of rays per marker (5 x 5: points 2.6 cm apart
+// over a hand face's square with its quiet zone, 3.3 cm over the lid's
+// grown one; finer than the forearm's 9 cm width).
 constexpr int kHiddenGrid = 5;
-// A marker's black square (7 modules) grown by its white quiet zone (one
-// module each side, marker_layout.hpp): 9 / 7.
-constexpr double kQuietZoneGrowth = 9.0 / 7.0;
+// A marker's black square grown by its white quiet zone (marker_layout.hpp).
+constexpr double kQuietZoneGrowth = 1.0 / kBlackSquareShare;
 
 }  // namespace
 
@@ -164,12 +165,13 @@ std::vector<Vec2> wholePoints(double side, double clearance_m) {
   return points;
 }
 
-// How clear a marker is of the robot's body: 0 whole (wholePoints), 1 only
-// at its inset points, 2 hidden.
+// How clear a marker is of the robot's body: 2 hidden (at one of its inset
+// points, which the grid does not contain), 1 clear only at its inset
+// points, 0 whole (wholePoints too).
 int hiddenTier(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
                double side, int own_body, double clearance_m) {
-  if (!hiddenByRobot(m, d, geoms, c, wMx, wholePoints(side, clearance_m), own_body)) return 0;
-  return hiddenByRobot(m, d, geoms, c, wMx, insetPoints(side), own_body) ? 2 : 1;
+  if (hiddenByRobot(m, d, geoms, c, wMx, insetPoints(side), own_body)) return 2;
+  return hiddenByRobot(m, d, geoms, c, wMx, wholePoints(side, clearance_m), own_body) ? 1 : 0;
 }
 
 }  // namespace

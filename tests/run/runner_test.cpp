@@ -391,9 +391,6 @@ TEST(RunScenario, ControllersAreGivenTheBelievedIntrinsicsNotTheTrueOnes) {
   EXPECT_DOUBLE_EQ(given.cy, truth.cy - 2);
 }
 
-// A controller's own trace columns (Controller::columns()) follow the loop's
-// in trace.csv, an empty field in a cycle that sets none; a name that would
-// break the CSV or repeat a column is refused before the run.
 // While the controller seeks a view (ControlOutput::seeking_view), the stop
 // rule does not hold on a remembered pose: a controller at the goal on its
 // hand memory from the first cycle ends converged_remembered one hold after
@@ -432,6 +429,9 @@ TEST(RunScenario, AStopOnMemoryWaitsWhileTheControllerSeeksAView) {
   EXPECT_EQ(always.status, RunStatus::Timeout);
 }
 
+// A controller's own trace columns (Controller::columns()) follow the loop's
+// in trace.csv, an empty field in a cycle that sets none; a name that would
+// break the CSV or repeat a column is refused before the run.
 TEST(RunScenario, AControllersOwnColumnsFollowTheLoopsInTheTrace) {
   const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml",
                                   {"perception.mode=ideal", "stop.duration_s=0.5"});

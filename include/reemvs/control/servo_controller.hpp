@@ -73,10 +73,12 @@ class ServoController : public Controller {
   static constexpr double kReplanM = MarkerMemory::kAgreeM;
   static constexpr double kReplanRad = MarkerMemory::kAgreeRad;
   // robust.view_plan at the goal: while the hand task's error is within
-  // kSeekNearM / kSeekNearRad and a marker is acted on from memory, the view
-  // is refuted after kRefuteAfterS (its camera centre kept, and another view
-  // planned away from it) at most kMaxRefutedViews times; until then the
-  // controller says it is seeking a view (ControlOutput::seeking_view).
+  // kSeekNearM / kSeekNearRad and a marker is acted on from memory (unseen,
+  // or its detections not trusted by the memory's gate), the view is refuted
+  // after kRefuteAfterS (the camera centres where it is and where it was
+  // planned kept, and another view planned away from them) at most
+  // kMaxRefutedViews times; until then the controller says it is seeking a
+  // view (ControlOutput::seeking_view).
   void seekView(double t, const Vec6& e, ControlOutput& out);
   // Near: 5 times the shipped stop thresholds (2 mm, 0.57 deg), so the
   // controller seeks before any of them holds.
@@ -119,7 +121,8 @@ class ServoController : public Controller {
   Pose plan_goal_ = Pose::Identity();    // the believed goal it was made for
   Pose plan_offset_ = Pose::Identity();  // and the hand's offset
   Pose plan_wMo_ = Pose::Identity();     // and the object marker's pose
-  std::vector<Vec3> refuted_;            // camera centres of the views refuted at the goal
+  std::vector<Vec3> refuted_;            // camera centres of the views refuted at the goal (where it was, where planned)
+  int views_refuted_ = 0;
   bool replan_ = false;                  // a view was refuted: plan again from plan_goal_
   bool views_exhausted_ = false;         // no other view to seek
   double unseen_since_ = -1;             // s: at the goal on a memory since (-1: not)

@@ -66,7 +66,9 @@ inline constexpr double kPlanClearanceM = 0.015;
 // A marker clear of the robot only at OcclusionTest's inset points (its
 // centre and corners: the detector may find it, cut) costs this much more
 // than one clear as a whole: more than any difference of incidence between
-// two views that both see it (under 90 deg), so any whole view wins.
+// two views that both see it (under 90 deg), so a whole view loses to a
+// partly hidden one only where the rest of the cost (the lid's incidence
+// beyond kPlanObjectFreeRad, JLA, the distance) is 90 deg worse.
 inline constexpr double kPlanPartlyHiddenRad = M_PI / 2;
 // How far a view must move the camera centre from a refuted one (m): the
 // lateral move that takes the line of sight round an occluder 3-4 cm wide
