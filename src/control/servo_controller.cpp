@@ -245,7 +245,6 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
 }
 
 void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
-  d_.views_refuted = views_refuted_;
   const bool remembered = d_.hand_source == MarkerStatus::Remembered || d_.object_source == MarkerStatus::Remembered;
   const bool near = e.head<3>().norm() < kSeekNearM && e.tail<3>().norm() < kSeekNearRad;
   if (!remembered || !near || !plan_ || !plan_->found || views_exhausted_) {
@@ -253,7 +252,6 @@ void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
     return;
   }
   out.seeking_view = true;
-  d_.seeking_view = true;
   const JointSet& joints = p_.hand.params.joints;
   double off = 0;
   for (int k = 0; k < joints.size(); ++k) off = std::max(off, std::abs(belief_.q()[joints[k]] - plan_->q[joints[k]]));
@@ -265,7 +263,7 @@ void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
   if (t - unseen_since_ >= kRefuteAfterS) {
     if (views_refuted_ >= kMaxRefutedViews) {
       views_exhausted_ = true;
-      out.seeking_view = d_.seeking_view = false;
+      out.seeking_view = false;
       return;
     }
     // This view is refuted where the camera is now (the believed pose) and

@@ -165,13 +165,19 @@ std::vector<Vec2> wholePoints(double side, double clearance_m) {
   return points;
 }
 
+// A marker's two point sets, made once per plan.
+struct MarkerPoints {
+  std::vector<Vec2> inset, whole;
+  MarkerPoints(double side, double clearance_m) : inset(insetPoints(side)), whole(wholePoints(side, clearance_m)) {}
+};
+
 // How clear a marker is of the robot's body: 2 hidden (at one of its inset
 // points, which the grid does not contain), 1 clear only at its inset
-// points, 0 whole (wholePoints too).
+// points, 0 whole (its grid too).
 int hiddenTier(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
-               double side, int own_body, double clearance_m) {
-  if (hiddenByRobot(m, d, geoms, c, wMx, insetPoints(side), own_body)) return 2;
-  return hiddenByRobot(m, d, geoms, c, wMx, wholePoints(side, clearance_m), own_body) ? 1 : 0;
+               const MarkerPoints& points, int own_body) {
+  if (hiddenByRobot(m, d, geoms, c, wMx, points.inset, own_body)) return 2;
+  return hiddenByRobot(m, d, geoms, c, wMx, points.whole, own_body) ? 1 : 0;
 }
 
 }  // namespace
@@ -207,6 +213,10 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
   }
   const std::vector<int> geoms = robotGeoms(scratch.model(), scratch.markerSite());
   const int hand_body = scratch.model().site_bodyid[scratch.markerSite()];
+  const MarkerPoints object_points(query.object_side_m, kPlanClearanceM);
+  std::vector<MarkerPoints> face_points;
+  for (size_t k = 0; k < query.faces.size(); ++k)
+    face_points.emplace_back(k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0, 0.0);
   double best_cost = 1e300;
   for (VecX q : starts) {
     for (int k = 0; k < query.joints.size(); ++k) {
@@ -227,7 +237,7 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     const mjData& d = scratch.data();
     const double object = incidence(query.wMo);
     if (object >= M_PI / 2) continue;
-    const int object_tier = hiddenTier(m, d, geoms, c, query.wMo, query.object_side_m, -1, kPlanClearanceM);
+    const int object_tier = hiddenTier(m, d, geoms, c, query.wMo, object_points, -1);
     if (object_tier == 2) continue;
     // The faces as the model places them (the model's hand is where the plan
     // put it); a face clear only at its inset points counts kPlanPartlyHiddenRad
@@ -235,8 +245,7 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     const Pose wMm_model = scratch.handMarkerPose();
     double hand = M_PI, hand_incidence = M_PI;
     for (size_t k = 0; k < query.faces.size(); ++k) {
-      const double side = k < query.face_sides_m.size() ? query.face_sides_m[k] : 0.0;
-      const int tier = hiddenTier(m, d, geoms, c, wMm_model * query.faces[k], side, hand_body, 0.0);
+      const int tier = hiddenTier(m, d, geoms, c, wMm_model * query.faces[k], face_points[k], hand_body);
       if (tier == 2) continue;
       const double face = incidence(query.wMm_goal * query.faces[k]);
       if (face >= M_PI / 2) continue;

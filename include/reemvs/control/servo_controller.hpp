@@ -29,8 +29,6 @@ struct ServoDiagnostics {
   MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
   int saturated = 0;        // joints the limit guard held at their box's edge this cycle
   bool view_planned = false;  // a view plan (robust.view_plan) drives the hand task's null space
-  bool seeking_view = false;  // ControlOutput::seeking_view: at the goal on a memory, another view sought
-  int views_refuted = 0;      // planned views tried at the goal from which a marker stayed unseen
 };
 
 // The built-in controller (the default): the paper's laws, the hand task
@@ -49,6 +47,8 @@ class ServoController : public Controller {
   const KinematicModel& belief() const { return belief_; }
   // The last view plan made (robust.view_plan), if any.
   const std::optional<ViewPlan>& viewPlan() const { return plan_; }
+  // Planned views refuted so far at the goal (a marker stayed unseen from them).
+  int viewsRefuted() const { return views_refuted_; }
   const ControlParams& params() const { return p_; }
 
  private:
