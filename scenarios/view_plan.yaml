@@ -3,7 +3,10 @@
 # seen): hard.yaml's draw 17 (seed 29), the can at the counter's right, turned
 # -40 deg, the goal turned about it, a step2-like start, the realistic camera
 # with its parameters drawn, biases within the stated 0.04 rad, the neck's
-# included, and three plain distractors on the table.  Without
+# included, and three plain distractors on the table (the box moved 4 cm
+# back from where the draw put it, which the fingers at the goal cut by 16 mm:
+# the feasibility oracle's `obstructed`; the runs' outcomes are unchanged by
+# the move).  Without
 # robust.view_plan the hand task reaches the goal in a configuration from
 # which neither of the hand's markers is ever found: the hand is servoed on
 # the kinematic model alone and the run ends converged_remembered, 25 mm from
@@ -57,7 +60,7 @@ distractors:
     colour: [0.358, 0.960, 0.609]
   - shape: box
     size_m: [0.0681, 0.0615, 0.2996]
-    position: [0.49588, -0.50967, 0.85]
+    position: [0.49588, -0.54967, 0.85]
     yaw_deg: 200.23
     colour: [0.648, 0.538, 0.767]
   - shape: cylinder

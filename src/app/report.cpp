@@ -82,11 +82,18 @@ Outcome byFigures(const nlohmann::json& m, const SuccessCriteria& c) {
 Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   if (m.value("status", "") == "interrupted") return Outcome::Interrupted;  // stopped by a signal before its end: run again
   const Outcome o = byFigures(m, c);
-  // A success proves the draw feasible (the oracle's search can miss a narrow
-  // way: feasibility.hpp); any other outcome of a draw it found infeasible is
-  // no controller's failure.
-  const nlohmann::json& feasible = fieldAt(fieldAt(m, "feasibility"), "feasible");
-  if (o != Outcome::Success && feasible.is_boolean() && !feasible.get<bool>()) return Outcome::Infeasible;
+  // A success proves the draw reachable and in view (the oracle's search can
+  // miss a narrow way: feasibility.hpp); any other outcome of a draw it found
+  // infeasible is no controller's failure.  An obstructed goal is no search's
+  // verdict: the hand converged through a distractor the simulation lets it
+  // pass, which no real hand could, so not even a success counts.
+  const nlohmann::json& verdict = fieldAt(m, "feasibility");
+  const nlohmann::json& feasible = fieldAt(verdict, "feasible");
+  if (feasible.is_boolean() && !feasible.get<bool>()) {
+    const nlohmann::json& reason = fieldAt(verdict, "reason");
+    if (o != Outcome::Success || (reason.is_string() && reason.get<std::string>() == "obstructed"))
+      return Outcome::Infeasible;
+  }
   return o;
 }
 

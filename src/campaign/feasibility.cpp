@@ -101,6 +101,89 @@ Vec6 solveReach(World& w, VecX& q, const std::vector<int>& joints, const Box& bo
   return e;
 }
 
+// Points over a geom of the hand, in its own frame, no farther apart than
+// kObstructionSpacingM along each side (its surface and inside).
+std::vector<Vec3> geomPoints(int type, const mjtNum* size) {
+  const auto steps = [](double half) { return 1 + 2 * static_cast<int>(std::ceil(half / kObstructionSpacingM)); };
+  const auto at = [](double half, int k, int n) { return n == 1 ? 0.0 : -half + 2 * half * k / (n - 1); };
+  std::vector<Vec3> out;
+  switch (type) {
+    case mjGEOM_BOX: {
+      const int nx = steps(size[0]), ny = steps(size[1]), nz = steps(size[2]);
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j)
+          for (int k = 0; k < nz; ++k) out.emplace_back(at(size[0], i, nx), at(size[1], j, ny), at(size[2], k, nz));
+      break;
+    }
+    case mjGEOM_CAPSULE:
+    case mjGEOM_CYLINDER: {
+      // Along the axis (a capsule's caps to its tips), on the axis and on a ring of 8 at the radius.
+      const double r = size[0], half = size[1] + (type == mjGEOM_CAPSULE ? r : 0.0);
+      const int nz = steps(half);
+      for (int k = 0; k < nz; ++k) {
+        const double z = at(half, k, nz);
+        const double rho = type == mjGEOM_CAPSULE ? std::sqrt(std::max(0.0, r * r - std::pow(std::max(0.0, std::abs(z) - size[1]), 2))) : r;
+        out.emplace_back(0, 0, z);
+        for (int a = 0; a < 8; ++a) out.emplace_back(rho * std::cos(a * M_PI / 4), rho * std::sin(a * M_PI / 4), z);
+      }
+      break;
+    }
+    case mjGEOM_SPHERE:
+      out.emplace_back(0, 0, 0);
+      for (int c = 0; c < 3; ++c)
+        for (double sgn : {-1.0, 1.0}) out.push_back(sgn * size[0] * Vec3::Unit(c));
+      break;
+    default:  // no other type on REEM's hand
+      break;
+  }
+  return out;
+}
+
+// Is the point p (the geom's frame) inside a box or cylinder of these sizes?
+bool inside(int type, const mjtNum* size, const Vec3& p) {
+  if (type == mjGEOM_BOX) return std::abs(p.x()) < size[0] && std::abs(p.y()) < size[1] && std::abs(p.z()) < size[2];
+  if (type == mjGEOM_CYLINDER) return p.head<2>().squaredNorm() < size[0] * size[0] && std::abs(p.z()) < size[1];
+  return false;
+}
+
+Pose geomPose(const mjData& d, int g) {
+  Mat3 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = d.geom_xmat[9 * g + 3 * r + c];
+  return makePose(R, Vec3(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]));
+}
+
+// The first distractor (its slot's name) that the hand, put at the goal,
+// passes through: the geoms of the hand marker's body and of the bodies fixed
+// to it, moved rigidly from where they are (w placed) to where the goal puts
+// them, their points tested against each distractor's shape.  "" when none.
+std::string handObstructedBy(const World& w, int hand_site, const Pose& goal) {
+  const mjModel& m = w.model();
+  const mjData& d = w.data();
+  const int hand_body = m.site_bodyid[hand_site];
+  const auto fixedToHand = [&](int b) {
+    for (; b != hand_body; b = m.body_parentid[b])
+      if (b == 0 || m.body_jntnum[b] > 0) return false;
+    return true;
+  };
+  const Pose move = goal * w.siteWorldPose(hand_site).inverse();  // the hand now -> the hand at the goal
+  std::vector<Vec3> points;                                        // world, at the goal
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (!fixedToHand(m.geom_bodyid[g])) continue;
+    const Pose at = move * geomPose(d, g);
+    for (const Vec3& p : geomPoints(m.geom_type[g], m.geom_size + 3 * g)) points.push_back(at * p);
+  }
+  for (int k = 0; k < distractorSlots(m); ++k) {
+    const std::string slot = "distractor_" + std::to_string(k + 1);
+    const int shape = mj_name2id(&m, mjOBJ_GEOM, (slot + "_shape").c_str());
+    if (shape < 0) continue;
+    const Pose to_shape = geomPose(d, shape).inverse();
+    for (const Vec3& p : points)
+      if (inside(m.geom_type[shape], m.geom_size + 3 * shape, to_shape * p)) return slot;
+  }
+  return "";
+}
+
 }  // namespace
 
 Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
@@ -130,6 +213,17 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
   w.setMocapSchedule(distractorSchedule(m, s));
   w.showMocapScheduleAt(s.stop.duration_s * kEndOfRun);
   const Pose goal = w.siteWorldPose(object_site) * s.goal();
+  place(w, q0);  // the distractors' geoms where the schedule put them
+  const std::string obstruction = handObstructedBy(w, hand_site, goal);
+  if (!obstruction.empty()) {
+    Feasibility f;
+    f.feasible = false;
+    f.reason = "obstructed";
+    f.detail = "the hand at the goal passes through " + obstruction +
+               " (the simulated distractors are never touched; a real hand could not be there)";
+    f.q = q0;
+    return f;
+  }
 
   // A marker is seen when the sight rules pass and its corners are inside the image with the margin.
   const auto seen = [&](const Pose& wMc, const MarkerSpec& spec, const Pose& wMx, const OcclusionTest& occ) {

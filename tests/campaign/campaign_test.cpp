@@ -207,6 +207,8 @@ TEST(CampaignReport, SuccessIsConvergedAccurateInsideLimitsAndWithinBounds) {
   EXPECT_EQ(with("status", "converged_remembered"), Outcome::Remembered);
   // A success proves the draw feasible, whatever the oracle's search found.
   EXPECT_EQ(with("feasibility", {{"feasible", false}, {"reason", "not_in_view"}}), Outcome::Success);
+  // ... but not one through a distractor: no real hand could be there.
+  EXPECT_EQ(with("feasibility", {{"feasible", false}, {"reason", "obstructed"}}), Outcome::Infeasible);
   nlohmann::json timed_out = m;
   timed_out["status"] = "timeout";
   timed_out["feasibility"] = {{"feasible", false}, {"reason", "unreachable"}};

@@ -94,11 +94,35 @@ TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco)
   EXPECT_TRUE(fi.feasible) << fi.detail;
 }
 
-// A box over the whole can (its lid inside): the lid is hidden from every
+// The hand at pregrasp's goal: the palm centred at (0.558, -0.067, 1.113),
+// the fingers' box at (0.644, 0.002, 1.093) (measured).  A post standing
+// through the fingers makes the goal one no real hand can take, the
+// simulation's distractors being untouchable; the same post 6 cm to the side
+// (clear of the hand by more than the points' spacing), or gone before the
+// run's end, does not.
+TEST(Feasibility, AGoalThroughADistractorIsObstructed) {
+  const auto post = [](const std::string& position, const std::string& until = "") {
+    return pregrasp({"distractors=[{shape: cylinder, size_m: [0.03, 0.03, 0.4], position: " + position + until + "}]"});
+  };
+  const Scenario through = post("[0.644, 0.002, 0.85]");
+  const Feasibility f = checkFeasibility(through, *loadScenarioModel(through));
+  EXPECT_FALSE(f.feasible);
+  EXPECT_EQ(f.reason, "obstructed") << f.detail;
+  EXPECT_NE(f.detail.find("distractor_1"), std::string::npos) << f.detail;
+  const Scenario beside = post("[0.644, 0.09, 0.85]");
+  const Feasibility b = checkFeasibility(beside, *loadScenarioModel(beside));
+  EXPECT_NE(b.reason, "obstructed") << b.detail;
+  const Scenario gone = post("[0.644, 0.002, 0.85]", ", until_s: 30");
+  const Feasibility g = checkFeasibility(gone, *loadScenarioModel(gone));
+  EXPECT_NE(g.reason, "obstructed") << g.detail;
+}
+
+// A box over the whole can (its lid inside; clear of the hand at the goal,
+// which a box 20 cm wide and 35 cm tall would cut): the lid is hidden from every
 // configuration, so the goal is not in view; the same box taken away before
 // the run's end does not count, the oracle judging the scene at the end.
 TEST(Feasibility, ADistractorHidingTheLidToTheEndIsNotInView) {
-  const std::string box = "distractors=[{shape: box, size_m: [0.2, 0.2, 0.35], position: [0.38, -0.05, 0.85]";
+  const std::string box = "distractors=[{shape: box, size_m: [0.14, 0.14, 0.26], position: [0.38, -0.05, 0.85]";
   const Scenario hidden = pregrasp({box + "}]"});
   const Feasibility f = checkFeasibility(hidden, *loadScenarioModel(hidden));
   EXPECT_FALSE(f.feasible);

@@ -12,6 +12,15 @@
 // detector applies)?  A draw that is not is no test of a controller: `report`
 // counts it apart and computes the success rate over the feasible draws.
 //
+// First, whether the goal is one a hand can take at all: the simulation's
+// distractors are never touched (no contacts), so a hand can converge
+// through one; a goal at which the hand's geoms (those fixed to the hand
+// marker's body) would pass through a distractor's shape is "obstructed",
+// whatever the run does (points kObstructionSpacingM apart over each geom,
+// tested against each box or cylinder; hard.yaml draws 1 in 30 such goals:
+// seed 29's draw 17, the fingers 16 mm into a box; seed 31's draw 20, the
+// palm 16 mm into a cylinder).
+//
 // Reach: damped least squares on the hand-marker site's pose (MuJoCo's site
 // Jacobian), joints clipped into their box each step, from the scenario's
 // start and from kRestarts configurations drawn in the box (seeded by the
@@ -35,8 +44,10 @@ namespace reemvs {
 
 struct Feasibility {
   bool feasible = true;
-  // "" when feasible; "unreachable" (no configuration puts the hand at the
-  // goal) or "not_in_view" (one does, but from no neck pose are both markers seen).
+  // "" when feasible; "obstructed" (the hand at the goal would pass through a
+  // distractor: the simulation lets it, no real hand could), "unreachable" (no
+  // configuration puts the hand at the goal) or "not_in_view" (one does, but
+  // from no neck pose are both markers seen).
   std::string reason;
   std::string detail;                                 // a sentence
   double reach_error_t_m = 0, reach_error_r_rad = 0;  // the best configuration's residual
@@ -51,6 +62,10 @@ inline constexpr double kReachRotationRad = 0.5 * M_PI / 180.0;
 // where the view plan's run converged; 32 find it, and leave seed 29's 4 and
 // seed 31's other 5 unreachable (15-75 mm short, as with 64).
 inline constexpr int kRestarts = 32;
+// The hand's geoms are tested against the distractors at points this far
+// apart (m) over each: a distractor entering the hand by less than about half
+// of it can be missed (a graze, which the hand's detections survive).
+inline constexpr double kObstructionSpacingM = 0.005;
 // The neck grid's step (rad): 1.1 deg, a few px of image motion at the markers' distances.
 inline constexpr double kNeckGridStepRad = 0.02;
 // Both markers' corners this far inside the image (px): the quiet zone of a
