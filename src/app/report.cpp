@@ -91,7 +91,7 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   const nlohmann::json& feasible = fieldAt(verdict, "feasible");
   if (feasible.is_boolean() && !feasible.get<bool>()) {
     const nlohmann::json& reason = fieldAt(verdict, "reason");
-    if (o != Outcome::Success || (reason.is_string() && reason.get<std::string>() == "obstructed"))
+    if (o != Outcome::Success || (reason.is_string() && reason.get_ref<const std::string&>() == "obstructed"))
       return Outcome::Infeasible;
   }
   return o;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/core/rng.hpp"
@@ -102,7 +103,10 @@ Vec6 solveReach(World& w, VecX& q, const std::vector<int>& joints, const Box& bo
 }
 
 // Points over a geom of the hand, in its own frame, no farther apart than
-// kObstructionSpacingM along each side (its surface and inside).
+// about kObstructionSpacingM (its surface and inside).  A box: a grid over its
+// extents.  A cylinder, a capsule or a sphere (a capsule without length):
+// layers along its axis, each with rings out to its radius there.  Other types
+// (none on REEM's hand): the geom's origin alone.
 std::vector<Vec3> geomPoints(int type, const mjtNum* size) {
   const auto steps = [](double half) { return 1 + 2 * static_cast<int>(std::ceil(half / kObstructionSpacingM)); };
   const auto at = [](double half, int k, int n) { return n == 1 ? 0.0 : -half + 2 * half * k / (n - 1); };
@@ -116,24 +120,29 @@ std::vector<Vec3> geomPoints(int type, const mjtNum* size) {
       break;
     }
     case mjGEOM_CAPSULE:
-    case mjGEOM_CYLINDER: {
-      // Along the axis (a capsule's caps to its tips), on the axis and on a ring of 8 at the radius.
-      const double r = size[0], half = size[1] + (type == mjGEOM_CAPSULE ? r : 0.0);
+    case mjGEOM_CYLINDER:
+    case mjGEOM_SPHERE: {
+      const double r = size[0];
+      const double shaft = type == mjGEOM_CYLINDER ? size[1] : type == mjGEOM_CAPSULE ? size[1] : 0.0;
+      const double half = shaft + (type == mjGEOM_CYLINDER ? 0.0 : r);
       const int nz = steps(half);
       for (int k = 0; k < nz; ++k) {
         const double z = at(half, k, nz);
-        const double rho = type == mjGEOM_CAPSULE ? std::sqrt(std::max(0.0, r * r - std::pow(std::max(0.0, std::abs(z) - size[1]), 2))) : r;
+        const double beyond = std::max(0.0, std::abs(z) - shaft);  // into a cap
+        const double rho = type == mjGEOM_CYLINDER ? r : std::sqrt(std::max(0.0, r * r - beyond * beyond));
         out.emplace_back(0, 0, z);
-        for (int a = 0; a < 8; ++a) out.emplace_back(rho * std::cos(a * M_PI / 4), rho * std::sin(a * M_PI / 4), z);
+        const int rings = static_cast<int>(std::ceil(rho / kObstructionSpacingM));
+        for (int ring = 1; ring <= rings; ++ring) {
+          const double radius = rho * ring / rings;
+          const int around = std::max(6, static_cast<int>(std::ceil(2 * M_PI * radius / kObstructionSpacingM)));
+          for (int a = 0; a < around; ++a)
+            out.emplace_back(radius * std::cos(2 * M_PI * a / around), radius * std::sin(2 * M_PI * a / around), z);
+        }
       }
       break;
     }
-    case mjGEOM_SPHERE:
+    default:
       out.emplace_back(0, 0, 0);
-      for (int c = 0; c < 3; ++c)
-        for (double sgn : {-1.0, 1.0}) out.push_back(sgn * size[0] * Vec3::Unit(c));
-      break;
-    default:  // no other type on REEM's hand
       break;
   }
   return out;
@@ -161,6 +170,13 @@ std::string handObstructedBy(const World& w, int hand_site, const Pose& goal) {
   const mjModel& m = w.model();
   const mjData& d = w.data();
   const int hand_body = m.site_bodyid[hand_site];
+  // The hand marker set's other plates are on the hand only where they are
+  // shown (perception.hand_markers: set puts them in the primary plate's group).
+  const std::vector<int> extra_plates = extraHandPlates(m);
+  const int shown_group = m.geom_group[requireId(m, mjOBJ_GEOM, handMarkerSpec(m).plate_geom)];
+  const auto absent = [&](int g) {
+    return std::find(extra_plates.begin(), extra_plates.end(), g) != extra_plates.end() && m.geom_group[g] != shown_group;
+  };
   const auto fixedToHand = [&](int b) {
     for (; b != hand_body; b = m.body_parentid[b])
       if (b == 0 || m.body_jntnum[b] > 0) return false;
@@ -169,7 +185,7 @@ std::string handObstructedBy(const World& w, int hand_site, const Pose& goal) {
   const Pose move = goal * w.siteWorldPose(hand_site).inverse();  // the hand now -> the hand at the goal
   std::vector<Vec3> points;                                        // world, at the goal
   for (int g = 0; g < m.ngeom; ++g) {
-    if (!fixedToHand(m.geom_bodyid[g])) continue;
+    if (!fixedToHand(m.geom_bodyid[g]) || absent(g)) continue;
     const Pose at = move * geomPose(d, g);
     for (const Vec3& p : geomPoints(m.geom_type[g], m.geom_size + 3 * g)) points.push_back(at * p);
   }
@@ -221,7 +237,8 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
     f.reason = "obstructed";
     f.detail = "the hand at the goal passes through " + obstruction +
                " (the simulated distractors are never touched; a real hand could not be there)";
-    f.q = q0;
+    f.reach_error_t_m = f.reach_error_r_rad = std::numeric_limits<double>::quiet_NaN();  // not searched: null in metrics.json
+    f.q = VecX();
     return f;
   }
 

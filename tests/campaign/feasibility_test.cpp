@@ -97,9 +97,9 @@ TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco)
 // The hand at pregrasp's goal: the palm centred at (0.558, -0.067, 1.113),
 // the fingers' box at (0.644, 0.002, 1.093) (measured).  A post standing
 // through the fingers makes the goal one no real hand can take, the
-// simulation's distractors being untouchable; the same post 6 cm to the side
+// simulation's distractors being untouchable; the same post 9 cm to the side
 // (clear of the hand by more than the points' spacing), or gone before the
-// run's end, does not.
+// run's end (where the oracle judges the scene), does not.
 TEST(Feasibility, AGoalThroughADistractorIsObstructed) {
   const auto post = [](const std::string& position, const std::string& until = "") {
     return pregrasp({"distractors=[{shape: cylinder, size_m: [0.03, 0.03, 0.4], position: " + position + until + "}]"});
@@ -115,6 +115,21 @@ TEST(Feasibility, AGoalThroughADistractorIsObstructed) {
   const Scenario gone = post("[0.644, 0.002, 0.85]", ", until_s: 30");
   const Feasibility g = checkFeasibility(gone, *loadScenarioModel(gone));
   EXPECT_NE(g.reason, "obstructed") << g.detail;
+}
+
+// Every shipped scenario is a goal the robot can take (README: "Every shipped
+// scenario is feasible"): a scenario edited into an infeasible one, by a
+// distractor through the hand or a goal out of reach, fails here.
+TEST(Feasibility, EveryShippedScenarioIsFeasible) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(kSourceDir) / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = loadScenario(entry.path());
+    const Feasibility f = checkFeasibility(s, *loadScenarioModel(s));
+    EXPECT_TRUE(f.feasible) << entry.path().filename() << ": " << f.reason << ": " << f.detail;
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);  // the shipped set (18 files when written)
 }
 
 // A box over the whole can (its lid inside; clear of the hand at the goal,

@@ -611,9 +611,9 @@ TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
 // Without the plan the hand is servoed on the kinematic model alone and the
 // run ends converged_remembered (measured: 24.9 mm from the goal in truth,
 // both markers seen in no frame); with it the hand is seen and the run
-// converges on detections (measured: 1.53 mm / 0.14 deg, both seen in 69 %
+// converges on detections (measured: 1.55 mm / 0.17 deg, both seen in 63 %
 // of the frames).
-constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.69)
+constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.63)
 TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
   const RunRecord planned = run("view_plan");
   EXPECT_TRUE(converged(planned)) << planned.r.message << " " << num(planned, "final_true_error_t_m");

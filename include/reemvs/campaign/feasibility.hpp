@@ -19,7 +19,12 @@
 // whatever the run does (points kObstructionSpacingM apart over each geom,
 // tested against each box or cylinder; hard.yaml draws 1 in 30 such goals:
 // seed 29's draw 17, the fingers 16 mm into a box; seed 31's draw 20, the
-// palm 16 mm into a cylinder).
+// palm 16 mm into a cylinder).  As the view, it is judged with the
+// distractors where they stand at the run's end (a run stopped earlier, on
+// convergence, may have met another scene: campaign draws keep theirs for the
+// whole run), and for the hand only: the forearm's place depends on the
+// configuration, which the search below may choose round a distractor.  The
+// verdict leaves the reach unsearched (reach errors NaN, no configuration).
 //
 // Reach: damped least squares on the hand-marker site's pose (MuJoCo's site
 // Jacobian), joints clipped into their box each step, from the scenario's
@@ -62,9 +67,9 @@ inline constexpr double kReachRotationRad = 0.5 * M_PI / 180.0;
 // where the view plan's run converged; 32 find it, and leave seed 29's 4 and
 // seed 31's other 5 unreachable (15-75 mm short, as with 64).
 inline constexpr int kRestarts = 32;
-// The hand's geoms are tested against the distractors at points this far
-// apart (m) over each: a distractor entering the hand by less than about half
-// of it can be missed (a graze, which the hand's detections survive).
+// The hand's geoms are tested against the distractors at points about this
+// far apart (m) over each: a distractor's edge or corner entering the hand by
+// less than about this can be missed (a graze).
 inline constexpr double kObstructionSpacingM = 0.005;
 // The neck grid's step (rad): 1.1 deg, a few px of image motion at the markers' distances.
 inline constexpr double kNeckGridStepRad = 0.02;
