@@ -176,7 +176,10 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
     std::printf("outputs in %s\n", dir.path().string().c_str());
   }
   if (r.status == RunStatus::Interrupted) return 128 + interruptSignal();
-  return r.status == RunStatus::Converged ? 0 : 1;
+  // Converged through a distractor (the feasibility oracle's "obstructed"):
+  // no real hand could have, so no success either (as report counts it).
+  const bool obstructed = r.feasibility && !r.feasibility->feasible && r.feasibility->reason == "obstructed";
+  return r.status == RunStatus::Converged && !obstructed ? 0 : 1;
 }
 // Says why the directory stays INCOMPLETE; the exit code that says so.
 int outputsIncomplete(const std::exception& e, const std::filesystem::path& out, const RunDirectoryOptions& o) {

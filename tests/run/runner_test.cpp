@@ -543,6 +543,37 @@ TEST(RunScenario, AControllerThatThrowsEndsTheRunWithAFault) {
   for (const TraceRow& row : r.trace) EXPECT_EQ(fields(traceCsvRow(row)), fields(traceCsvHeader()));
 }
 
+// A run that converges with the hand through a distractor (the simulation's
+// are never touched) is no success: exit 1, as for a run that did not
+// converge, while metrics.json says converged and why it does not count.  The
+// same run without the post exits 0.
+TEST(RunToDirectory, ARunConvergedThroughADistractorExitsOne) {
+  // A post through the fingers at pregrasp's goal (feasibility_test.cpp's), clear of the camera's view of the plates.
+  const std::string post = "distractors=[{shape: cylinder, size_m: [0.03, 0.03, 0.4], position: [0.644, 0.002, 0.85]}]";
+  for (const bool with_post : {true, false}) {
+    std::vector<std::string> sets = {"perception.mode=ideal"};
+    if (with_post) sets.push_back(post);
+    const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "pregrasp.yaml", sets);
+    const fs::path dir = fs::temp_directory_path() / ("reemvs_obstructed_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    RunDirectoryOptions o;
+    o.quiet = true;
+    o.plots = false;
+    const int code = runToDirectory(loadModel(s.modelPath()), s, dir, o);
+    std::ifstream in(dir / "metrics.json");
+    const nlohmann::json m = nlohmann::json::parse(in);
+    EXPECT_EQ(m["status"], "converged") << with_post;
+    if (with_post) {
+      EXPECT_EQ(code, 1);
+      EXPECT_EQ(m["feasibility"]["reason"], "obstructed");
+    } else {
+      EXPECT_EQ(code, 0);
+      EXPECT_TRUE(m["feasibility"]["feasible"].get<bool>());
+    }
+    fs::remove_all(dir);
+  }
+}
+
 // Exit code 3 says an output could not be written, nothing else: a run that
 // fails for another reason once its directory exists (a controller whose
 // constructor throws) raises that error, and the directory stays marked.
