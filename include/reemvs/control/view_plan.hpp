@@ -70,11 +70,16 @@ inline constexpr double kPlanClearanceM = 0.015;
 // partly hidden one only where the rest of the cost (the lid's incidence
 // beyond kPlanObjectFreeRad, JLA, the distance) is 90 deg worse.
 inline constexpr double kPlanPartlyHiddenRad = M_PI / 2;
-// How far a view must move the camera centre from a refuted one (m): the
+// How far a view must move the camera centre from a refuted one (m).  The
 // lateral move that takes the line of sight round an occluder 3-4 cm wide
 // standing 15-20 cm before a marker 0.6 m from the camera (a can or box
-// beside the hand, hard.yaml's distractors) is about 0.1 m.
-inline constexpr double kPlanRefutedRadiusM = 0.1;
+// beside the hand, hard.yaml's distractors) is about 0.1 m; but the camera
+// centres that reach a goal span a few tenths of a metre (torso and neck),
+// and a view is refuted at two centres (where the camera is, where it was
+// planned): with 0.1 m, hard.yaml seed 29's draw 6 had no view left within
+// the set's gate after two refutations; with 0.05 m its third view, 60 deg
+// on the model, saw the hand and the run converged (measured, session 20).
+inline constexpr double kPlanRefutedRadiusM = 0.05;
 // A planned joint inside joint-limit avoidance's zone is pushed away from
 // its limit by JLA while the posture pulls it there, and the hand's
 // convergence stalls (hard.yaml --seed 31 draws 8, 27, 28: time-outs with
