@@ -91,9 +91,10 @@ struct RobustParams {
   // believed goal or the hand's measured offset moves by 3 cm or 10 deg), the torso and arm configuration
   // that puts the hand at the goal with a face and the object seen nearest
   // their normals, unhidden by the robot, is driven to in the hand task's
-  // null space at view_plan_gain (1/s).  On hard.yaml 22 of 26 feasible
-  // draws succeed with it against 17 without, on robustness_robust.yaml 60
-  // of 60 against 54 (docs/measurements.md); the robust campaigns turn it
+  // null space at view_plan_gain (1/s).  On hard.yaml 23 of 25 feasible
+  // draws succeed with it (seed 29; 23 of 25 on seed 31) against 17 of 26
+  // without, on robustness_robust.yaml 60 of 60 against 54
+  // (docs/measurements.md, session 20); the robust campaigns turn it
   // on.  Off by default, as the hand view: on, every run converges to another
   // configuration, and the paper scenarios keep the defaults of the other
   // switches.
