@@ -12,6 +12,7 @@
 #include "reemvs/app/json_fields.hpp"
 #include "reemvs/app/run_directory.hpp"
 #include "reemvs/app/spawn.hpp"
+#include "reemvs/campaign/feasibility.hpp"
 #include "reemvs/core/data_dir.hpp"
 #include "reemvs/core/errors.hpp"
 #include "reemvs/run/outputs.hpp"
@@ -91,7 +92,7 @@ Outcome classify(const nlohmann::json& m, const SuccessCriteria& c) {
   const nlohmann::json& feasible = fieldAt(verdict, "feasible");
   if (feasible.is_boolean() && !feasible.get<bool>()) {
     const nlohmann::json& reason = fieldAt(verdict, "reason");
-    if (o != Outcome::Success || (reason.is_string() && reason.get_ref<const std::string&>() == "obstructed"))
+    if (o != Outcome::Success || (reason.is_string() && reason.get_ref<const std::string&>() == kReasonObstructed))
       return Outcome::Infeasible;
   }
   return o;

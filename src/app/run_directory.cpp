@@ -178,7 +178,7 @@ int runInto(RunDirectory& dir, const ModelPtr& model, const Scenario& s, const R
   if (r.status == RunStatus::Interrupted) return 128 + interruptSignal();
   // Converged through a distractor (the feasibility oracle's "obstructed"):
   // no real hand could have, so no success either (as report counts it).
-  const bool obstructed = r.feasibility && !r.feasibility->feasible && r.feasibility->reason == "obstructed";
+  const bool obstructed = r.feasibility && r.feasibility->obstructed();
   return r.status == RunStatus::Converged && !obstructed ? 0 : 1;
 }
 // Says why the directory stays INCOMPLETE; the exit code that says so.

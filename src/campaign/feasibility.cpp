@@ -155,13 +155,6 @@ bool inside(int type, const mjtNum* size, const Vec3& p) {
   return false;
 }
 
-Pose geomPose(const mjData& d, int g) {
-  Mat3 R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = d.geom_xmat[9 * g + 3 * r + c];
-  return makePose(R, Vec3(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]));
-}
-
 // The first distractor (its slot's name) that the hand, put at the goal,
 // passes through: the geoms of the hand marker's body and of the bodies fixed
 // to it, moved rigidly from where they are (w placed) to where the goal puts
@@ -186,14 +179,14 @@ std::string handObstructedBy(const World& w, int hand_site, const Pose& goal) {
   std::vector<Vec3> points;                                        // world, at the goal
   for (int g = 0; g < m.ngeom; ++g) {
     if (!fixedToHand(m.geom_bodyid[g]) || absent(g)) continue;
-    const Pose at = move * geomPose(d, g);
+    const Pose at = move * poseFromMujoco(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g);
     for (const Vec3& p : geomPoints(m.geom_type[g], m.geom_size + 3 * g)) points.push_back(at * p);
   }
   for (int k = 0; k < distractorSlots(m); ++k) {
-    const std::string slot = "distractor_" + std::to_string(k + 1);
+    const std::string slot = distractorSlotName(k);
     const int shape = mj_name2id(&m, mjOBJ_GEOM, (slot + "_shape").c_str());
     if (shape < 0) continue;
-    const Pose to_shape = geomPose(d, shape).inverse();
+    const Pose to_shape = poseFromMujoco(d.geom_xpos + 3 * shape, d.geom_xmat + 9 * shape).inverse();
     for (const Vec3& p : points)
       if (inside(m.geom_type[shape], m.geom_size + 3 * shape, to_shape * p)) return slot;
   }
@@ -229,12 +222,11 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
   w.setMocapSchedule(distractorSchedule(m, s));
   w.showMocapScheduleAt(s.stop.duration_s * kEndOfRun);
   const Pose goal = w.siteWorldPose(object_site) * s.goal();
-  place(w, q0);  // the distractors' geoms where the schedule put them
   const std::string obstruction = handObstructedBy(w, hand_site, goal);
   if (!obstruction.empty()) {
     Feasibility f;
     f.feasible = false;
-    f.reason = "obstructed";
+    f.reason = kReasonObstructed;
     f.detail = "the hand at the goal passes through " + obstruction +
                " (the simulated distractors are never touched; a real hand could not be there)";
     f.reach_error_t_m = f.reach_error_r_rad = std::numeric_limits<double>::quiet_NaN();  // not searched: null in metrics.json

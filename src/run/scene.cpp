@@ -10,7 +10,6 @@ namespace reemvs {
 
 namespace {
 
-std::string slotName(int k) { return "distractor_" + std::to_string(k + 1); }
 std::string markerMaterial(int id) { return "aruco_" + std::to_string(id); }
 
 // The group the slots' geoms are drawn in once used (mjvOption's default shows 0-2).
@@ -40,9 +39,11 @@ double plateSide(const Distractor& d) {
 
 }  // namespace
 
+std::string distractorSlotName(int k) { return "distractor_" + std::to_string(k + 1); }
+
 int distractorSlots(const mjModel& m) {
   int k = 0;
-  while (mj_name2id(&m, mjOBJ_BODY, slotName(k).c_str()) >= 0) ++k;
+  while (mj_name2id(&m, mjOBJ_BODY, distractorSlotName(k).c_str()) >= 0) ++k;
   return k;
 }
 
@@ -55,11 +56,11 @@ void checkSceneAgainstModel(const Scenario& s, const mjModel& m) {
   for (size_t i = 0; i < s.distractors.size(); ++i) {
     const std::string key = "distractors[" + std::to_string(i) + "]";
     const int k = static_cast<int>(i);
-    const int body = mj_name2id(&m, mjOBJ_BODY, slotName(k).c_str());
-    if (m.body_mocapid[body] < 0) throw s.errorAt(key, "the model's " + slotName(k) + " is not a mocap body");
+    const int body = mj_name2id(&m, mjOBJ_BODY, distractorSlotName(k).c_str());
+    if (m.body_mocapid[body] < 0) throw s.errorAt(key, "the model's " + distractorSlotName(k) + " is not a mocap body");
     for (const char* part : {"_shape", "_plate"})
-      if (mj_name2id(&m, mjOBJ_GEOM, (slotName(k) + part).c_str()) < 0)
-        throw s.errorAt(key, "the model has no geom " + slotName(k) + part + " (" + s.modelPath().string() + ")");
+      if (mj_name2id(&m, mjOBJ_GEOM, (distractorSlotName(k) + part).c_str()) < 0)
+        throw s.errorAt(key, "the model has no geom " + distractorSlotName(k) + part + " (" + s.modelPath().string() + ")");
     const int id = s.distractors[i].marker_id;
     if (id >= 0 && mj_name2id(&m, mjOBJ_MATERIAL, markerMaterial(id).c_str()) < 0) {
       std::string have;
@@ -114,8 +115,8 @@ void dressScene(mjModel& m, const Scenario& s) {
   for (size_t i = 0; i < s.distractors.size(); ++i) {
     const Distractor& d = s.distractors[i];
     const int k = static_cast<int>(i);
-    const int shape = requireId(m, mjOBJ_GEOM, slotName(k) + "_shape");
-    const int plate = requireId(m, mjOBJ_GEOM, slotName(k) + "_plate");
+    const int shape = requireId(m, mjOBJ_GEOM, distractorSlotName(k) + "_shape");
+    const int plate = requireId(m, mjOBJ_GEOM, distractorSlotName(k) + "_plate");
     const Vec3 half = d.size_m / 2;
     m.geom_type[shape] = d.shape == DistractorShape::Box ? mjGEOM_BOX : mjGEOM_CYLINDER;
     if (d.shape == DistractorShape::Box) {
@@ -145,7 +146,7 @@ std::vector<MocapPresence> distractorSchedule(const mjModel& m, const Scenario& 
   for (size_t i = 0; i < s.distractors.size(); ++i) {
     const Distractor& d = s.distractors[i];
     MocapPresence p;
-    p.mocap = m.body_mocapid[requireId(m, mjOBJ_BODY, slotName(static_cast<int>(i)))];
+    p.mocap = m.body_mocapid[requireId(m, mjOBJ_BODY, distractorSlotName(static_cast<int>(i)))];
     p.pose = makePose(Eigen::AngleAxisd(d.yaw_deg * M_PI / 180.0, Vec3::UnitZ()).toRotationMatrix(), d.position);
     p.from_s = d.from_s, p.until_s = d.until_s;
     out.push_back(p);

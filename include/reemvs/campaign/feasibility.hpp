@@ -47,6 +47,9 @@
 
 namespace reemvs {
 
+// The reason of a goal no real hand could take (below): no success counts there.
+inline constexpr const char* kReasonObstructed = "obstructed";
+
 struct Feasibility {
   bool feasible = true;
   // "" when feasible; "obstructed" (the hand at the goal would pass through a
@@ -57,6 +60,8 @@ struct Feasibility {
   std::string detail;                                 // a sentence
   double reach_error_t_m = 0, reach_error_r_rad = 0;  // the best configuration's residual
   VecX q;                                             // the configuration found (every joint; the neck's that sees both)
+  // The hand at the goal would pass through a distractor: not even a run that converged is a success.
+  bool obstructed() const { return !feasible && reason == kReasonObstructed; }
 };
 
 // Reached: within these of the goal (the IK converges to rounding where a goal is reachable).

@@ -3,6 +3,7 @@
 // the materials' colours (appearance) and the lights (lighting.turn_deg,
 // lighting.count).  The true world only: the controllers' nominal model
 // knows nothing of them.
+#include <string>
 #include <vector>
 
 #include "reemvs/scenario/scenario.hpp"
@@ -14,6 +15,8 @@ namespace reemvs {
 // The model's slot bodies for distractors: distractor_1, distractor_2, ...
 // (mocap bodies with geoms distractor_<k>_shape and distractor_<k>_plate).
 int distractorSlots(const mjModel& m);
+// Slot k's body name (k from 0): distractor_<k + 1>.
+std::string distractorSlotName(int k);
 
 // Throws InputError (Scenario::errorAt: file, key and line) where the model
 // cannot show what the scenario asks: more distractors than slots, a marker id
