@@ -92,6 +92,10 @@ MarkerStatus ServoController::handPose(const ControlInput& in, Pose& cMm) {
   return MarkerStatus::Remembered;
 }
 
+double ServoController::guardMarginAt(int j, bool neck) const {
+  return p_.robust.limit_guard.enabled ? p_.robust.guardMargin(belief_.robot().joint(j).name, neck) : 0.0;
+}
+
 VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, bool neck) const {
   const int n = joints.size();
   VecX q(n), qmin(n), qmax(n), margin(n);
@@ -100,7 +104,7 @@ VelocityBox ServoController::guardBox(const JointSet& joints, double vmax, bool 
     q[k] = belief_.q()[joints[k]];
     qmin[k] = j.lower;
     qmax[k] = j.upper;
-    margin[k] = p_.robust.guardMargin(j.name, neck);
+    margin[k] = guardMarginAt(joints[k], neck);
   }
   return limitVelocityBox(q, qmin, qmax, vmax, p_.robust.limit_guard, margin);
 }
@@ -216,8 +220,7 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
     query.hi = VecX(n);
     for (int j = 0; j < n; ++j) {
       const JointInfo& info = belief_.robot().joint(j);
-      const double margin =
-          p_.robust.limit_guard.enabled ? p_.robust.guardMargin(info.name, query.neck.contains(j)) : 0.0;
+      const double margin = guardMarginAt(j, query.neck.contains(j));
       query.lo[j] = info.lower + margin;
       query.hi[j] = std::max(query.lo[j], info.upper - margin);
     }
@@ -236,12 +239,16 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
   }
   if (!plan_ || !plan_->found) return {};
   d_.view_planned = true;
-  VecX descent(joints.size());
   // The gradient of view_plan_gain / 2 |q - q_plan|^2 (computeHandCommand
   // projects its negative into the hand task's null space).
-  for (int k = 0; k < joints.size(); ++k)
-    descent[k] = p_.robust.view_plan_gain * (belief_.q()[joints[k]] - plan_->q[joints[k]]);
-  return descent;
+  return p_.robust.view_plan_gain * offPlan();
+}
+
+VecX ServoController::offPlan() const {
+  const JointSet& joints = p_.hand.params.joints;
+  VecX off(joints.size());
+  for (int k = 0; k < joints.size(); ++k) off[k] = belief_.q()[joints[k]] - plan_->q[joints[k]];
+  return off;
 }
 
 void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
@@ -252,9 +259,7 @@ void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
     return;
   }
   out.seeking_view = true;
-  const JointSet& joints = p_.hand.params.joints;
-  double off = 0;
-  for (int k = 0; k < joints.size(); ++k) off = std::max(off, std::abs(belief_.q()[joints[k]] - plan_->q[joints[k]]));
+  const double off = offPlan().cwiseAbs().maxCoeff();
   if (off > kArrivedRad && t - planned_at_ < kMaxTravelS) {
     unseen_since_ = -1;  // still on its way to the view
     return;

@@ -119,31 +119,6 @@ std::vector<int> robotGeoms(const mjModel& m, int hand_site) {
   return geoms;
 }
 
-// Whether a robot geom lies between the camera centre c and one of `points`
-// (in the marker's plane, its frame wMx), with OcclusionTest's tolerances: a
-// geom of the marker's own body (own_body; -1: none of the robot's) hides a
-// point only when nearer to the camera than kToleranceM before the marker
-// (the plate it is printed on, its edges), any other as soon as it lies in
-// front of it.
-bool hiddenByRobot(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
-                   const std::vector<Vec2>& points, int own_body) {
-  for (const Vec2& p : points) {
-    const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
-    const Vec3 ray = target - c;
-    const double dist = ray.norm();
-    if (!(dist > 0)) continue;
-    const Vec3 unit = ray / dist;
-    for (int g : geoms) {
-      const mjtNum x = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, c.data(), unit.data(),
-                                   m.geom_type[g]);
-      const double tolerance =
-          m.geom_bodyid[g] == own_body ? OcclusionTest::kToleranceM : OcclusionTest::kOtherBodyToleranceM;
-      if (x >= 0 && x < dist - tolerance) return true;
-    }
-  }
-  return false;
-}
-
 // The points a marker of side `side` is tested at.  Inset: its centre and
 // the four corners of OcclusionTest's inset square (what this image's
 // detector needs: ArUco's polygon fit absorbs a clipped corner).  Whole: a
@@ -173,11 +148,13 @@ struct MarkerPoints {
 
 // How clear a marker is of the robot's body: 2 hidden (at one of its inset
 // points, which the grid does not contain), 1 clear only at its inset
-// points, 0 whole (its grid too).
+// points, 0 whole (its grid too).  own_body: the marker's body (the hand's,
+// whose own geoms hide a point only beyond OcclusionTest::kToleranceM before
+// the marker), or -1 (the object marker: every robot geom in front hides it).
 int hiddenTier(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const Vec3& c, const Pose& wMx,
                const MarkerPoints& points, int own_body) {
-  if (hiddenByRobot(m, d, geoms, c, wMx, points.inset, own_body)) return 2;
-  return hiddenByRobot(m, d, geoms, c, wMx, points.whole, own_body) ? 1 : 0;
+  if (OcclusionTest::firstOccluder(m, d, geoms, own_body, c, wMx, points.inset) >= 0) return 2;
+  return OcclusionTest::firstOccluder(m, d, geoms, own_body, c, wMx, points.whole) >= 0 ? 1 : 0;
 }
 
 }  // namespace

@@ -28,20 +28,25 @@ bool OcclusionTest::hidden(const mjModel& m, const mjData& d, const Vec3& wPc, c
 }
 
 int OcclusionTest::occluder(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const {
-  for (const Vec2& p : points_) {
+  return firstOccluder(m, d, geoms_, m.geom_bodyid[plate_geom_], wPc, wMx, points_);
+}
+
+int OcclusionTest::firstOccluder(const mjModel& m, const mjData& d, const std::vector<int>& geoms, int own_body,
+                                 const Vec3& wPc, const Pose& wMx, const std::vector<Vec2>& points) {
+  for (const Vec2& p : points) {
     const Vec3 target = wMx * Vec3(p.x(), p.y(), 0);
     const Vec3 ray = target - wPc;
     const double dist = ray.norm();
     if (dist < 1e-9) continue;
     const Vec3 dir = ray / dist;
-    for (int g : geoms_) {
+    for (int g : geoms) {
       // Cull by the geom's bounding sphere against the segment camera -> point.
       const Vec3 c(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);
       const double along = std::clamp((c - wPc).dot(dir), 0.0, dist);
       if ((wPc + along * dir - c).norm() > m.geom_rbound[g] && m.geom_rbound[g] > 0) continue;
       const mjtNum hit = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, wPc.data(), dir.data(),
                                      m.geom_type[g]);
-      const double tolerance = m.geom_bodyid[g] == m.geom_bodyid[plate_geom_] ? kToleranceM : kOtherBodyToleranceM;
+      const double tolerance = m.geom_bodyid[g] == own_body ? kToleranceM : kOtherBodyToleranceM;
       if (hit >= 0 && hit < dist - tolerance) return g;  // something in front of the marker
     }
   }

@@ -101,6 +101,10 @@ class ServoController : public Controller {
   // The limit guard's box over a task's joints at the believed configuration,
   // with the gaze task's (neck) margins or the hand task's.
   VelocityBox guardBox(const JointSet& joints, double vmax, bool neck) const;
+  // The guard's margin at joint j (index into the robot): 0 with the guard off.
+  double guardMarginAt(int j, bool neck) const;
+  // The believed configuration less the view plan's, over the hand task's joints.
+  VecX offPlan() const;
 
   bool hand_ever_seen_ = false;  // a hand detection has come (acquisition_reach until then)
   ControlParams p_;

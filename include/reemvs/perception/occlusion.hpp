@@ -51,6 +51,14 @@ class OcclusionTest {
   // The same test: the first geom found in front of the marker, -1 when none is.
   int occluder(const mjModel& m, const mjData& d, const Vec3& wPc, const Pose& wMx) const;
 
+  // The ray test itself, for any geoms and points: the first of `geoms`
+  // that lies between wPc and one of `points` (in the plane of the marker
+  // frame wMx), with the tolerances above (kToleranceM for a geom of
+  // own_body, the marker's own; -1 for none), or -1.  The view planner
+  // (control/view_plan.cpp) runs it on the robot's own geoms.
+  static int firstOccluder(const mjModel& m, const mjData& d, const std::vector<int>& geoms, int own_body,
+                           const Vec3& wPc, const Pose& wMx, const std::vector<Vec2>& points);
+
  private:
   int plate_geom_;
   double side_;
