@@ -100,6 +100,8 @@ perception:
   hold_time_s: 1                   # 0..3600 s: a marker unseen for longer is lost (2013: 1 s)
   follow_markers: true             # ArUco follows each marker from its last corners (edge fit, code read back) and
                                    # searches the image only when that fails; false: the search on every image
+  set_plate_gate_deg: 70           # 0..90 deg: with hand_markers set, ArUco does not use the primary or lower plate
+                                   # seen beyond this incidence (the smaller dorsal marker: 60 deg)
   calibration:                     # what ArUco believes about the camera, against the truth (calibration error)
     focal_scale: 1                 # 0.5..2: believed fx, fy = true x this
     principal_offset_px: [0, 0]    # |x| <= 100 px: believed cx, cy = true + this

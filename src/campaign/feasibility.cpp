@@ -254,7 +254,7 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
         const Pose wMm = w.siteWorldPose(hand_site);
         for (size_t k = 0; k < hand_set.members.size(); ++k) {
           const Pose wMx = wMm * hand_set.members[k].mMx;
-          if (set_gate && incidenceDeg(wMc.inverse() * wMx) > ArucoPerception::kMaxSetIncidenceDeg) continue;
+          if (set_gate && incidenceDeg(wMc.inverse() * wMx) > memberGateDeg(hand_set, k, s.perception.set_plate_gate_deg)) continue;
           if (seen(wMc, hand_set.members[k].spec, wMx, hand_occlusion[k])) return true;
         }
       }

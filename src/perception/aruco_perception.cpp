@@ -143,7 +143,7 @@ std::optional<Observations> ArucoPerception::detectInSearchRegion(const cv::Mat&
   const bool search_due = hand_.members.size() > 1 && frames_followed_ + 1 >= kSearchEveryFrames;
   if (all && !search_due) {
     // The memories observationsFound updates, kept in case a set's gate
-    // refuses a followed face (turned beyond kMaxSetIncidenceDeg): then the
+    // refuses a followed face (turned beyond its memberGateDeg): then the
     // region is searched for another.
     const auto previous = previous_;
     const auto followed = followed_;
@@ -210,7 +210,7 @@ Observations ArucoPerception::observationsFound(double stamp) {
       const MarkerSpec& spec = hand_.members[static_cast<size_t>(member)].spec;
       MarkerObservation ob = estimate(spec.id, spec.side, corners_[k], stamp, previous_[spec.id]);
       if (ob.detected && hand_.members.size() > 1) {
-        if (incidenceDeg(ob.cMx.cMx()) > kMaxSetIncidenceDeg || ob.reprojection_error > kMaxSetReprojectionPx) continue;
+        if (incidenceDeg(ob.cMx.cMx()) > memberGateDeg(hand_, static_cast<size_t>(member), plate_gate_deg_) || ob.reprojection_error > kMaxSetReprojectionPx) continue;
       }
       if (ob.detected) hand_seen.emplace_back(member, ob);
     } else if (ids_[k] == object_.id && !out.object.detected) {

@@ -30,12 +30,12 @@ double projectedMarkerWidth(const CameraIntrinsics& K, const Pose& cMx, double s
 }
 
 IdealPerception::IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
-                                 const IdealPerceptionParams& params, std::uint64_t seed)
-    : K_(K), hand_(hand), object_(object), params_(params), member_rules_(params),
+                                 const IdealPerceptionParams& params, std::uint64_t seed, double plate_gate_deg)
+    : K_(K), hand_(hand), object_(object), params_(params), member_rules_(hand.members.size(), params),
       noise_(seed, kStreamPerceptionNoise), dropout_(seed, kStreamPerceptionDropout) {
   // ArUco perception does not use a member of a set seen beyond its gate (aruco_perception.hpp).
-  if (hand_.members.size() > 1)
-    member_rules_.max_incidence_deg = std::min(params_.max_incidence_deg, ArucoPerception::kMaxSetIncidenceDeg);
+  for (size_t k = 0; k < hand_.members.size(); ++k)
+    member_rules_[k].max_incidence_deg = std::min(params_.max_incidence_deg, memberGateDeg(hand_, k, plate_gate_deg));
 }
 
 bool inBand(const std::vector<MissedBand>& bands, int id, const Pose& cMx) {
@@ -63,7 +63,7 @@ Observations IdealPerception::observe(const Pose& cMm, const Pose& cMo, double s
   for (size_t k = 0; k < hand_.members.size() && seen < 0; ++k) {
     const HandMarker& hm = hand_.members[k];
     const bool occluded = params_.occlusion && k < hidden.hand.size() && hidden.hand[k];
-    if (!occluded && idealRulesPass(K_, member_rules_, hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed))
+    if (!occluded && idealRulesPass(K_, member_rules_[k], hm.spec.id, hm.spec.side, cMm * hm.mMx, !followed))
       seen = static_cast<int>(k);
   }
   const HandMarker& shown = hand_.members[static_cast<size_t>(std::max(seen, 0))];

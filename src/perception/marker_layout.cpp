@@ -60,6 +60,14 @@ int textureMarkerId(const mjModel& m, const std::string& plate_geom) {
   return ids.size() == 1 ? ids.front() : -1;
 }
 
+double memberGateDeg(const HandMarkerSet& set, size_t k, double plate_gate_deg) {
+  if (set.members.size() <= 1) return 90.0;
+  // A member whose black square is the primary's size (to the plate geom's
+  // float rounding) has the plates' gate.
+  constexpr double kSameSideM = 1e-6;
+  return set.members.at(k).spec.side >= set.primary().side - kSameSideM ? plate_gate_deg : kSetMemberGateDeg;
+}
+
 int HandMarkerSet::find(int id) const {
   for (size_t k = 0; k < members.size(); ++k)
     if (members[k].spec.id == id) return static_cast<int>(k);

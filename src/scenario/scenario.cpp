@@ -142,6 +142,7 @@ void visitPerception(A& p, PerceptionConfig& pc) {
   p.choice("hand_markers", pc.hand_markers);
   p.number("hold_time_s", pc.hold_time_s, between(0, 3600, "0..3600 s"));
   p.boolean("follow_markers", pc.follow_markers);
+  p.number("set_plate_gate_deg", pc.set_plate_gate_deg, between(0, 90, "0..90 deg"));
   p.section("calibration", [&](auto& k) {
     k.number("focal_scale", pc.calibration.focal_scale, between(0.5, 2, "0.5..2"));
     k.vector("principal_offset_px", pc.calibration.principal_offset_px, between(-100, 100, "|x| <= 100 px"));

@@ -70,21 +70,25 @@ TEST(Feasibility, AGoalWithThePlateTurnedAwayIsNotInView) {
   EXPECT_LT(f.reach_error_t_m, kReachTranslationM);
 }
 
-// A goal at which every face of the hand marker set is seen beyond the set's
-// gate from every configuration the search finds: pregrasp's goal turned
-// 55 deg about the plate's y axis (turned in steps about each axis, the one
-// turn where the gate decides: at 40 deg, which the search's former 9 starts
-// called not in view, its 33 find a face within the gate; at 50 and 55 they
-// find none; beyond 55-60 ideal perception's rules fail too).  With the built-in ArUco, which
-// does not use a member beyond the gate, the draw is not in view; ideal
-// perception's rules (to 78 deg) pass it.
+// A goal at which every face of the hand marker set is seen beyond its
+// member's gate from every configuration the search finds, with the plates'
+// gate at 60 deg (perception.set_plate_gate_deg, the gate before session 21):
+// pregrasp's goal turned 55 deg about the plate's y axis (turned in steps
+// about each axis, the one turn where the gate decides: at 40 deg, which the
+// search's former 9 starts called not in view, its 33 find a face within the
+// gate; at 50 and 55 they find none; beyond 55-60 ideal perception's rules
+// fail too).  With the built-in ArUco, which does not use a member beyond its
+// gate, the draw is not in view; ideal perception's rules (to 78 deg) pass
+// it; and with the plates' default gate (70 deg) ArUco's test passes it too.
 TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco) {
   const std::vector<std::string> draw = {"perception.hand_markers=set",
                                          "goal.quaternion_xyzw=[-0.602025, 0.357889, -0.263275, 0.663451]"};
-  std::vector<std::string> aruco = draw, ideal = draw;
+  std::vector<std::string> aruco = draw, ideal = draw, aruco_default = draw;
   aruco.push_back("perception.mode=aruco");
+  aruco.push_back("perception.set_plate_gate_deg=60");
   ideal.push_back("perception.mode=ideal");
-  const Scenario sa = pregrasp(aruco), si = pregrasp(ideal);
+  aruco_default.push_back("perception.mode=aruco");
+  const Scenario sa = pregrasp(aruco), si = pregrasp(ideal), sd = pregrasp(aruco_default);
   const Feasibility fa = checkFeasibility(sa, *loadScenarioModel(sa));
   EXPECT_FALSE(fa.feasible);
   EXPECT_EQ(fa.reason, "not_in_view") << fa.detail;
@@ -92,6 +96,8 @@ TEST(Feasibility, AGoalWhoseHandFacesAreAllBeyondTheSetsGateIsNotInViewForArUco)
   EXPECT_LT(fa.reach_error_t_m, kReachTranslationM);
   const Feasibility fi = checkFeasibility(si, *loadScenarioModel(si));
   EXPECT_TRUE(fi.feasible) << fi.detail;
+  const Feasibility fd = checkFeasibility(sd, *loadScenarioModel(sd));
+  EXPECT_TRUE(fd.feasible) << fd.detail;
 }
 
 // The hand at pregrasp's goal: the palm centred at (0.558, -0.067, 1.113),

@@ -114,13 +114,13 @@ TEST(ViewPlan, FindsAFaceWithinTheGateWhereTheStartsOwnReachDoesNot) {
   const VecX q0 = c.s.initialQ();
   const ViewPlan plan = planView(km, q0, c.query);
   ASSERT_TRUE(plan.found);
-  EXPECT_LT(plan.hand_incidence_rad * 180 / M_PI, ArucoPerception::kMaxSetIncidenceDeg);
+  EXPECT_LT(plan.hand_incidence_rad * 180 / M_PI, kSetMemberGateDeg);
   // The configuration the damped least squares reaches from the start
   // alone (the nearest solution, as the hand task's pseudo-inverse would
   // take): every face beyond the gate.
   VecX q = q0;
   ASSERT_TRUE(reachGoal(km, q, c.query));
-  EXPECT_GT(bestFaceDeg(km, q, c.query), ArucoPerception::kMaxSetIncidenceDeg);
+  EXPECT_GT(bestFaceDeg(km, q, c.query), kSetMemberGateDeg);
 }
 
 // A view refuted at the goal (a marker the plan expected stayed unseen) is

@@ -43,7 +43,7 @@ struct Sample {
   int in_view = 0, plate_seen = 0, set_seen = 0, fused = 0, other_face_only = 0;
   std::vector<double> t_share, r_deg;
   // Poses where the plate alone is found and the set is not: the set's gate
-  // refused the plate's detection (ArucoPerception::kMaxSetIncidenceDeg,
+  // refused the plate's detection (memberGateDeg,
   // kMaxSetReprojectionPx).  Per such pose: whether the gate explains it, and
   // the plate-only pose's errors there.
   int plate_only = 0, plate_only_gated = 0;
@@ -86,7 +86,7 @@ Sample sampleHandPoses() {
     const double d = cMm.translation().norm();
     if (b.detected && !a.detected) {
       ++out.plate_only;
-      out.plate_only_gated += incidenceDeg(b.cMx.cMx()) > ArucoPerception::kMaxSetIncidenceDeg ||
+      out.plate_only_gated += incidenceDeg(b.cMx.cMx()) > memberGateDeg(set, 0) ||
                               b.reprojection_error > ArucoPerception::kMaxSetReprojectionPx;
       out.plate_only_t_share.push_back((b.cMx.translation() - cMm.translation()).norm() / d);
       out.plate_only_r_deg.push_back(rotationAngle(cMm.linear().transpose() * b.cMx.rotation()) * 180 / M_PI);

@@ -611,9 +611,9 @@ TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
 // Without the plan the hand is servoed on the kinematic model alone and the
 // run ends converged_remembered (measured: 24.9 mm from the goal in truth,
 // both markers seen in no frame); with it the hand is seen and the run
-// converges on detections (measured: 1.55 mm / 0.17 deg, both seen in 63 %
-// of the frames).
-constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.63)
+// converges on detections (measured: 1.52 mm / 0.16 deg at 38.3 s, both
+// seen in 69 % of the frames).
+constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.69)
 TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
   const RunRecord planned = run("view_plan");
   EXPECT_TRUE(converged(planned)) << planned.r.message << " " << num(planned, "final_true_error_t_m");
@@ -622,6 +622,25 @@ TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
   EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
   EXPECT_EQ(without.r.converged_on_memory, "hand");
   EXPECT_LT(num(without, "markers_visible_fraction"), kViewPlanSeenAtLeast);
+}
+
+// The gate of the hand set's large plates (perception.set_plate_gate_deg,
+// markers.hpp's memberGateDeg): hard.yaml's draw 3 of seed 41
+// (scenarios/plate_gate.yaml), whose plate is seen 60-66 deg from its normal
+// as the hand arrives.  At 60 deg, every member's gate before session 21, the
+// plate is refused from 29 s on and the run ends converged_remembered
+// (measured: 4.29 mm / 0.62 deg from the goal in truth, both markers seen in
+// 34 % of the frames); at the plates' measured 70 deg it converges on
+// detections (measured: 1.63 mm / 0.15 deg at 37.1 s, both seen in 70 %).
+constexpr double kPlateGateSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.70)
+TEST(Regression, ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered) {
+  const RunRecord gated = run("plate_gate");
+  EXPECT_TRUE(converged(gated)) << gated.r.message << " " << num(gated, "final_true_error_t_m");
+  EXPECT_GE(num(gated, "markers_visible_fraction"), kPlateGateSeenAtLeast);
+  const RunRecord old = run("plate_gate", [](Scenario& s) { s.perception.set_plate_gate_deg = kSetMemberGateDeg; });
+  EXPECT_EQ(old.r.status, RunStatus::ConvergedRemembered) << old.r.message;
+  EXPECT_EQ(old.r.converged_on_memory, "hand");
+  EXPECT_LT(num(old, "markers_visible_fraction"), kPlateGateSeenAtLeast);
 }
 
 // Noise on the pose estimate: the 2013 rule (each cycle's error below 2 mm /

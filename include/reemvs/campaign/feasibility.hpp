@@ -8,7 +8,7 @@
 // the image with a margin, by the scenario's sight rules (perception.ideal:
 // incidence, size; occlusion by the scene's geometry, the robot's own
 // included; with ArUco and a hand marker set, a member counts only within
-// the set's gate, ArucoPerception::kMaxSetIncidenceDeg, which the built-in
+// its gate in the set, memberGateDeg (markers.hpp), which the built-in
 // detector applies)?  A draw that is not is no test of a controller: `report`
 // counts it apart and computes the success rate over the feasible draws.
 //

@@ -25,17 +25,30 @@
 // with the smallest reprojection error): the pose that best explains every
 // corner seen, each weighted alike, so a marker seen large and square-on
 // pulls as much as its corners' accuracy earns it.  With a set, a member is
-// not used when seen at more than kMaxSetIncidenceDeg from its normal (the
-// rig's accuracy figures hold up to 60 deg of tilt; the gate took the set's
-// p95 translation error on the hand rig from 0.76 % to 0.14 % of the
-// distance), or when its corners fit the square worse than
+// not used when seen beyond its gate (markers.hpp's memberGateDeg): 70 deg
+// from its normal for a member as large as the primary plate (the primary
+// and the lower plate; perception.set_plate_gate_deg), 60 deg for a smaller
+// one (the dorsal marker); or when its corners fit the square worse than
 // kMaxSetReprojectionPx: a plate partly hidden (the dorsal marker under the
 // overhang of the paper's plate, seen from above) is still found by ArUco
 // with displaced corners, and gave hand poses 3.5 cm off on which the servo
 // converged (robustness campaign, draw 44: 0.72-1.27 px against 0.000-0.01 px
-// for the markers seen whole).  The set has other faces for those views, and
-// the controller's hand memory bridges images with none.  The single plate
-// (the paper) keeps every detection.
+// for the markers seen whole).  The gates, measured on 6,000 rendered poses
+// of the hand (the wrist over its range, each member alone, corners within
+// kMaxSetReprojectionPx; docs/measurements.md, session 21): the two large
+// plates' hand pose has translation error p95 0.034-0.042 % of the distance
+// at 45-65 deg of incidence, 0.12-0.14 % at 65-70 deg (2 of 362 poses beyond
+// 1 %), 0.79-0.85 % at 70-75 deg (8 of 299 beyond 1 %); the dorsal marker's
+// (6 cm instead of 8 cm, seen past the plate's edge) has p95 0.9-2.5 % at
+// every incidence from 45 deg, so it keeps the 60 deg of the first gate (the
+// rig's accuracy figures hold to 60 deg of tilt; that gate took the set's p95
+// translation error on the hand rig from 0.76 % to 0.14 %).  On hard.yaml,
+// four seeds, the plates' 70 deg took the feasible draws' success from 91 /
+// 102 to 97 / 103 with no run converged beyond 5 mm in truth: five of the
+// runs that had converged on the hand's memory, their plate at 60-66 deg at
+// the goal, converged on detections.  The set has other faces for the views
+// a gate refuses, and the controller's hand memory bridges images with none.
+// The single plate (the paper) keeps every detection.
 #include <array>
 #include <map>
 #include <opencv2/aruco.hpp>
@@ -59,8 +72,7 @@ class ArucoPerception : public Detector {
   // few px per image at the 0.2 rad/s velocity bound).
   static constexpr double kRoiGrowth = 0.25;
   static constexpr int kRoiMarginPx = 24;
-  // A member of a hand marker set seen beyond this incidence is not used (see above).
-  static constexpr double kMaxSetIncidenceDeg = 60.0;
+
   // ... or whose RMS corner reprojection error exceeds this (px; see above).
   static constexpr double kMaxSetReprojectionPx = 0.3;
   // Following (setFollowing): with a hand marker set, the search runs on
@@ -112,6 +124,9 @@ class ArucoPerception : public Detector {
   // faces), the search is skipped; otherwise the region is searched for the
   // others, and a marker followed is kept (the search never replaces it).
   void setFollowing(bool enabled) { follow_ = enabled; }
+  // The gate of the set's members as large as the primary plate (deg; see
+  // above, scenario key perception.set_plate_gate_deg; kSetPlateGateDeg by default).
+  void setPlateGateDeg(double deg) { plate_gate_deg_ = deg; }
   int followedImages() const { return follow_hits_; }
   const CameraIntrinsics& intrinsics() const { return K_; }
 
@@ -167,6 +182,7 @@ class ArucoPerception : public Detector {
   std::map<int, Followed> followed_;
   std::map<int, cv::Mat> bits_;  // by id: the code to read back (marker_follow.hpp)
   bool follow_ = true;
+  double plate_gate_deg_ = kSetPlateGateDeg;
   int frames_followed_ = 0;  // images followed since the last search
   int follow_hits_ = 0;
 };

@@ -86,12 +86,13 @@ struct Occlusion {
 
 class IdealPerception {
  public:
+  // plate_gate_deg: ArUco's gate for the set's large plates (markers.hpp's memberGateDeg).
   IdealPerception(const CameraIntrinsics& K, const HandMarkerSet& hand, const MarkerSpec& object,
-                  const IdealPerceptionParams& params, std::uint64_t seed);
+                  const IdealPerceptionParams& params, std::uint64_t seed, double plate_gate_deg = kSetPlateGateDeg);
 
   // cMm_true, cMo_true: ground truth (optical frame) at image time `stamp`.
   // The hand is detected when any member of its set would be, within the
-  // set's incidence gate as ArUco applies it (its pose is then the primary
+  // member's incidence gate as ArUco applies it (its pose is then the primary
   // frame's, with the noise of one marker).  `followed`:
   // the detector follows both markers from the previous image (ArUco with
   // perception.follow_markers, both found in it).  The missed bands (and
@@ -108,10 +109,10 @@ class IdealPerception {
   HandMarkerSet hand_;
   MarkerSpec object_;
   IdealPerceptionParams params_;
-  // The rules for the hand's members: params_, and with a set (more than one
-  // member) at most ArucoPerception::kMaxSetIncidenceDeg of incidence, the
-  // gate ArUco applies to a set's members (a face turned further is not used).
-  IdealPerceptionParams member_rules_;
+  // The rules for each of the hand's members: params_, and with a set (more
+  // than one member) at most memberGateDeg (markers.hpp) of incidence, the
+  // gate ArUco applies to that member (a face turned further is not used).
+  std::vector<IdealPerceptionParams> member_rules_;
   Rng noise_, dropout_;
 };
 

@@ -60,4 +60,14 @@ struct HandMarkerSet {
   std::vector<HandMarker> members;
 };
 
+// The incidence beyond which the built-in ArUco does not use a member of a
+// hand marker set (the measurements behind both values are in
+// aruco_perception.hpp): for a member as large as the primary plate, the
+// scenario's perception.set_plate_gate_deg (kSetPlateGateDeg unless it says
+// otherwise); for a smaller one (the dorsal marker), kSetMemberGateDeg.
+inline constexpr double kSetPlateGateDeg = 70.0;
+inline constexpr double kSetMemberGateDeg = 60.0;
+// Member k's gate (deg); 90 (none) when the set is the single plate.
+double memberGateDeg(const HandMarkerSet& set, size_t k, double plate_gate_deg = kSetPlateGateDeg);
+
 }  // namespace reemvs

@@ -108,6 +108,10 @@ struct PerceptionConfig {
   // searches only when that fails (ArucoPerception::setFollowing); false
   // searches every image, as before issue 33.
   bool follow_markers = true;
+  // ArUco's gate for the hand set's members as large as the primary plate
+  // (deg of incidence; markers.hpp, aruco_perception.hpp): beyond it such a
+  // member is not used.  The smaller dorsal marker keeps kSetMemberGateDeg.
+  double set_plate_gate_deg = kSetPlateGateDeg;
   CalibrationError calibration{};
   // A detector looks at images: every frame with ArUco perception, the
   // frames in ArUco's bands with ideal perception.
