@@ -3,13 +3,16 @@
 # turned about the can and the can moved to the counter's right edge, the
 # realistic camera with its parameters drawn, biases within the stated 0.04
 # rad, the neck's included.  Without robust.hand_view the controller converges
-# to a configuration whose best hand face is 63 deg from its line of sight,
-# beyond the hand marker set's 60 deg gate: ArUco stops using the hand, and
-# the run ends converged_remembered on the hand's memory.  With it, the torso
-# and arm turn the hand's face back toward the camera in the hand task's null
-# space while both markers are seen, and the run converges on detections.
+# to a configuration whose best hand face, the plate, is 63 deg from its line
+# of sight.  With the set's large plates gated at 60 deg, as every member was
+# before session 21 (perception.set_plate_gate_deg=60), ArUco then stops using
+# the hand, and the run ends converged_remembered on the hand's memory; at
+# their measured 70 deg the plate is used and it converges all the same.
+# With the hand view, the torso and arm turn the hand's face back toward the
+# camera (45 deg) in the hand task's null space while both markers are seen,
+# and the run converges on detections under either gate.
 #   reemvs run scenarios/hand_view.yaml
-#   reemvs run scenarios/hand_view.yaml --set robust.hand_view=false
+#   reemvs run scenarios/hand_view.yaml --set robust.hand_view=false --set perception.set_plate_gate_deg=60
 name: hand_view
 initial_q:
   torso_2: 0.2487

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -145,4 +146,87 @@ TEST(HandMarkerSet, SeesTheHandFromMoreSidesAsAccuratelyAsOneMarker) {
   EXPECT_LE(pt, kP95TranslationShare);
   EXPECT_LE(mr, kMedianRotationDeg);
   EXPECT_LE(pr, kP95RotationDeg);
+}
+
+// The gates (markers.hpp's memberGateDeg) where the members' accuracy puts
+// them: each member detected alone (its corners within the set's
+// kMaxSetReprojectionPx) on rendered hand poses, the hand frame's translation
+// error binned by the member's true incidence.  The two large plates keep
+// their accuracy to their 70 deg gate and lose it beyond (measured on 6,000
+// poses: p95 0.12-0.14 % of the distance at 65-70 deg, 0.79-0.85 % at 70-75
+// deg, 0.03-0.04 % below 60 deg; docs/measurements.md, session 21); the
+// smaller dorsal marker, seen past the primary plate's edge, is worse than
+// they are even inside its 60 deg gate (p95 2.0-2.5 % at 45-60 deg).
+constexpr double kPlateWithinGateP95Share = 0.002;  // the plates' p95 from 60 deg to their gate (measured 0.0012, 0.0009)
+constexpr double kPlateBeyondGateP95Share = 0.004;  // ... exceeded in the 5 deg beyond it (measured 0.0069, 0.0079)
+TEST(HandMarkerSet, EachMembersGateIsWhereItsAccuracyEnds) {
+  const ModelPtr compiled = loadModel(std::filesystem::path(kSourceDir) / "models" / "scene_pregrasp.xml");
+  std::shared_ptr<mjModel> m(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
+  showHandMarkerSet(*m);
+  World w(m);
+  const Scenario s;
+  const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+  const CameraIntrinsics K = intrinsicsFromModel(*m, cam, s.camera.width, s.camera.height);
+  const HandMarkerSet set = handMarkers(*m, HandMarkers::Set);
+  ASSERT_EQ(set.members.size(), 3u);
+  ASSERT_EQ(memberGateDeg(set, 0), kSetPlateGateDeg);
+  ASSERT_EQ(memberGateDeg(set, 2), kSetPlateGateDeg);
+  ASSERT_EQ(memberGateDeg(set, 1), kSetMemberGateDeg);
+  const MarkerSpec object = objectMarkerSpec(*m);
+  const int hand_site = requireId(*m, mjOBJ_SITE, set.primary().site);
+  OffscreenRenderer renderer(*m);
+  constexpr int kSamples = 3000;
+  Rng rng(77, 0);
+  const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
+  // errors[member][bin]: bin 0 below 60 deg (from 45), 1 from 60 deg to the member's gate, 2 the 5 deg beyond it.
+  std::vector<std::array<std::vector<double>, 3>> errors(set.members.size());
+  for (int i = 0; i < kSamples; ++i) {
+    VecX q = s.initialQ();
+    q[2] = -0.5, q[3] = 0.77;
+    for (int j = 4; j <= 7; ++j) q[j] += u(-0.2, 0.2);
+    q[8] = u(-2.0, 2.0);
+    q[9] = u(-1.2, 1.2);
+    q[10] = u(-1.5, 1.5);
+    w.reset(q);
+    w.setObjectPose(makePose(Mat3::Identity(), Vec3(3, 3, 0)));
+    w.syncPositions();
+    const Pose cMm = opticalCameraPose(w.data(), cam).inverse() * w.siteWorldPose(hand_site);
+    const Vec2 px = K.project(cMm.translation());
+    if (cMm.translation().z() < 0.2 || px.x() < 60 || px.y() < 60 || px.x() > K.width - 60 || px.y() > K.height - 60) continue;
+    std::vector<std::pair<size_t, int>> wanted;  // (member, bin)
+    for (size_t k = 0; k < set.members.size(); ++k) {
+      const double inc = incidenceDeg(cMm * set.members[k].mMx), gate = memberGateDeg(set, k);
+      const int bin = inc < 45 ? -1 : inc < 60 ? 0 : inc < gate ? 1 : inc < gate + 5 ? 2 : -1;
+      if (bin >= 0) wanted.emplace_back(k, bin);
+    }
+    if (wanted.empty()) continue;
+    const cv::Mat& img = renderer.render(*m, w.data(), cam, K.width, K.height, s.camera.render);
+    for (const auto& [k, bin] : wanted) {
+      ArucoPerception alone(K, HandMarkerSet(std::vector<HandMarker>{set.members[k]}), object);
+      const MarkerObservation b = alone.detect(img, 0.0).hand;
+      if (!b.detected || b.reprojection_error > ArucoPerception::kMaxSetReprojectionPx) continue;
+      // The hand frame's pose, through the member's place in it (the set of one does that).
+      errors[k][static_cast<size_t>(bin)].push_back((b.cMx.translation() - cMm.translation()).norm() /
+                                                    cMm.translation().norm());
+    }
+  }
+  double p95[3][3] = {};
+  for (size_t k = 0; k < 3; ++k)
+    for (size_t bin = 0; bin < 3; ++bin) {
+      if (errors[k][bin].empty()) continue;  // the dorsal marker's 60 deg to its 60 deg gate
+      p95[k][bin] = percentile(errors[k][bin], 0.95);
+      std::printf("member %zu (gate %.0f deg), %s: %zu detections, translation p95 %.3f %% of the distance\n", k,
+                  memberGateDeg(set, k), bin == 0 ? "45-60 deg" : bin == 1 ? "60 deg to the gate" : "5 deg beyond the gate",
+                  errors[k][bin].size(), 100 * p95[k][bin]);
+    }
+  constexpr size_t kEnough = 20;  // detections per bin tested (measured: 52-363 at these 3,000 poses)
+  for (size_t k : {size_t{0}, size_t{2}}) {
+    ASSERT_GE(errors[k][1].size(), kEnough) << "member " << k;
+    ASSERT_GE(errors[k][2].size(), kEnough) << "member " << k;
+    EXPECT_LE(p95[k][1], kPlateWithinGateP95Share) << "member " << k;
+    EXPECT_GT(p95[k][2], kPlateBeyondGateP95Share) << "member " << k;
+  }
+  // The dorsal marker inside its gate, worse than either plate beyond 60 deg inside theirs.
+  ASSERT_GE(errors[1][0].size(), kEnough);
+  EXPECT_GT(p95[1][0], std::max(p95[0][1], p95[2][1]));
 }

@@ -590,16 +590,21 @@ TEST(Regression, NoRunClaimsConvergenceOnARememberedPose) {
 
 // A goal at which the hand ends seen at a grazing angle (scenarios/hand_view.yaml,
 // hard.yaml's draw 13): without robust.hand_view its best face ends 63 deg from
-// its line of sight, beyond the set's 60 deg gate, and the run converges on the
-// hand's memory (measured: 3.0 mm in truth, both markers seen in 33 % of the
-// frames); with it the torso and arm turn the plate back toward the camera
-// (45 deg at the end) and the run converges on detections (1.7 mm, 92 %).
+// its line of sight, beyond the large plates' gate as it was before session 21
+// (60 deg, perception.set_plate_gate_deg), and the run converges on the hand's
+// memory (measured: 2.7 mm in truth, both markers seen in 39 % of the frames;
+// at the plates' 70 deg the plate is used and it converges, 1.66 mm, 92 %);
+// with it the torso and arm turn the plate back toward the camera (45 deg at
+// the end) and the run converges on detections (1.7 mm, 92 %).
 constexpr double kHandViewSeenAtLeast = 0.8;  // both markers seen in at least this share of the frames (measured 0.92)
 TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
   const RunRecord fixed = run("hand_view");
   EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
   EXPECT_GE(num(fixed, "markers_visible_fraction"), kHandViewSeenAtLeast);
-  const RunRecord without = run("hand_view", [](Scenario& s) { s.robust.hand_view = false; });
+  const RunRecord without = run("hand_view", [](Scenario& s) {
+    s.robust.hand_view = false;
+    s.perception.set_plate_gate_deg = kSetMemberGateDeg;
+  });
   EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
   EXPECT_EQ(without.r.converged_on_memory, "hand");
   EXPECT_LT(num(without, "markers_visible_fraction"), kHandViewSeenAtLeast);

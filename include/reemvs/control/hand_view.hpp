@@ -6,7 +6,8 @@
 // the hand at a grazing view from one configuration, another one of the same
 // hand pose may see a face squarely: on hard.yaml the feasibility oracle found
 // faces at 48-60 deg where the controller converged with its best at 61-81
-// deg, beyond the set's 60 deg gate, and ended on its memory of the hand.
+// deg, beyond the set's gate (then 60 deg for every member), and ended on its
+// memory of the hand.
 //
 // Cost h(q) = 1/2 max(0, theta(q) - theta0)^2, theta the smallest incidence
 // (the angle between a face's normal and its line of sight to the camera) over

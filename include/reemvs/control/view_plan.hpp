@@ -7,8 +7,9 @@
 // torso carries the head, so from where the camera sees the hand's markers
 // at the goal.  Left to the pseudo-inverse, the configuration the run ends
 // in is whichever the path from the start reaches, and on hard.yaml it was
-// often one from which every hand marker is seen beyond the set's 60 deg gate
-// (aruco_perception.hpp): the run then converges on the hand's memory, while
+// often one from which every hand marker is seen beyond the set's gate (60
+// deg for every member then, aruco_perception.hpp): the run then converges
+// on the hand's memory, while
 // the feasibility oracle found, for the same goals, configurations with a
 // face at 48-60 deg (docs/measurements.md).
 //
