@@ -1,11 +1,11 @@
-# A goal at which the hand's plate is seen 60-66 deg from its normal from
+# A goal at which the hand's plate is seen 60-68 deg from its normal from
 # every view the controller finds (the harder-world issue's "convergence
 # declared on memories" failure, its last cause on hard.yaml): hard.yaml's
 # draw 3 (seed 41), the can at the counter's left, a step2-like start, the
 # realistic camera with its parameters drawn, biases within the stated
 # 0.04 rad, the neck's included.  With the set's large plates gated at 60 deg,
 # as every member was before session 21 (--set perception.set_plate_gate_deg=60),
-# the plate is refused from 28 s on, as the hand arrives: the hand is servoed
+# the plate is refused from 29 s on, as the hand arrives: the hand is servoed
 # on its memory and the run ends converged_remembered, 4.3 mm / 0.6 deg from
 # the goal in truth.  At the plates' measured gate (70 deg; the plates' pose
 # error at 60-70 deg is that of 45-60 deg, aruco_perception.hpp) the plate is

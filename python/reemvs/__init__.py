@@ -168,8 +168,9 @@ class Detector:
     """Base of a detector written in Python (see the module's docstring).
     setup(params) once: params.K (believed intrinsics: fx, fy, cx, cy, width,
     height), params.hand (a list of markers: id, side in m, pose_in_hand_marker
-    4 x 4; report the hand as cMm, the first member's frame), params.object
-    (id, side)."""
+    4 x 4, gate_deg: the incidence beyond which the built-in ArUco does not
+    use that member, which the feasibility oracle assumes; report the hand as
+    cMm, the first member's frame), params.object (id, side)."""
 
     def setup(self, params):
         self.params = params

@@ -250,9 +250,12 @@ class PyDetector : public Detector {
       d["K"] = ns(py::dict(py::arg("width") = p.K.width, py::arg("height") = p.K.height, py::arg("fx") = p.K.fx,
                            py::arg("fy") = p.K.fy, py::arg("cx") = p.K.cx, py::arg("cy") = p.K.cy));
       py::list hand;
-      for (const HandMarker& m : p.hand.members)
+      for (size_t k = 0; k < p.hand.members.size(); ++k) {
+        const HandMarker& m = p.hand.members[k];
         hand.append(ns(py::dict(py::arg("id") = m.spec.id, py::arg("side") = m.spec.side,
-                                py::arg("pose_in_hand_marker") = toMatrix(m.mMx))));
+                                py::arg("pose_in_hand_marker") = toMatrix(m.mMx),
+                                py::arg("gate_deg") = memberGateDeg(p.hand, k, p.set_plate_gate_deg))));
+      }
       d["hand"] = hand;
       d["object"] = ns(py::dict(py::arg("id") = p.object.id, py::arg("side") = p.object.side));
       obj_.attr("setup")(ns(d));

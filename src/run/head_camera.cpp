@@ -41,13 +41,13 @@ HeadCamera::HeadCamera(const mjModel& m, const CameraConfig& camera, const Perce
              ImageChainSetup{K_, K_believed_, camera.effects.distortion + perception.calibration.distortion_offset, seed}),
       ideal_(K_, hand_set_, object_spec_, perception.ideal, seed, perception.set_plate_gate_deg),
       object_occlusion_(m, object_spec_) {
-  const DetectorParams dp{K_believed_, hand_set_, object_spec_};
+  const DetectorParams dp{K_believed_, hand_set_, object_spec_, perception.set_plate_gate_deg};
   detector_ = detector ? detector(dp) : std::make_unique<ArucoPerception>(dp.K, dp.hand, dp.object);
   if (!detector_) throw std::invalid_argument("the detector factory made no detector");
   builtin_ = dynamic_cast<ArucoPerception*>(detector_.get());
   if (builtin_) {
     builtin_->setFollowing(perception.follow_markers);
-    builtin_->setPlateGateDeg(perception.set_plate_gate_deg);
+    builtin_->setPlateGateDeg(dp.set_plate_gate_deg);
   }
   for (const HandMarker& hm : hand_set_.members) hand_occlusion_.emplace_back(m, hm.spec);
   const bool aruco = perception.mode == PerceptionMode::Aruco;

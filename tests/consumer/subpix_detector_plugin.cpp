@@ -14,6 +14,7 @@ class SubpixDetector : public reemvs::Detector {
  public:
   explicit SubpixDetector(const reemvs::DetectorParams& p) : aruco_(p.K, p.hand, p.object), K_(p.K) {
     aruco_.setEdgeRefinement(false);
+    aruco_.setPlateGateDeg(p.set_plate_gate_deg);
     aruco_.setRegionOfInterest(false);
   }
   reemvs::Observations detect(const cv::Mat& bgr, double stamp) override {

@@ -588,6 +588,10 @@ TEST(Regression, NoRunClaimsConvergenceOnARememberedPose) {
   EXPECT_EQ(run("pregrasp", withMemories).r.status, RunStatus::Converged);
 }
 
+// The hand marker set's gate for its large plates before session 21 (every
+// member's then; perception.set_plate_gate_deg, 70 deg since).
+constexpr double kGateBeforeSession21Deg = 60.0;
+
 // A goal at which the hand ends seen at a grazing angle (scenarios/hand_view.yaml,
 // hard.yaml's draw 13): without robust.hand_view its best face ends 63 deg from
 // its line of sight, beyond the large plates' gate as it was before session 21
@@ -603,7 +607,7 @@ TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
   EXPECT_GE(num(fixed, "markers_visible_fraction"), kHandViewSeenAtLeast);
   const RunRecord without = run("hand_view", [](Scenario& s) {
     s.robust.hand_view = false;
-    s.perception.set_plate_gate_deg = kSetMemberGateDeg;
+    s.perception.set_plate_gate_deg = kGateBeforeSession21Deg;
   });
   EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
   EXPECT_EQ(without.r.converged_on_memory, "hand");
@@ -631,7 +635,7 @@ TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
 
 // The gate of the hand set's large plates (perception.set_plate_gate_deg,
 // markers.hpp's memberGateDeg): hard.yaml's draw 3 of seed 41
-// (scenarios/plate_gate.yaml), whose plate is seen 60-66 deg from its normal
+// (scenarios/plate_gate.yaml), whose plate is seen 60-68 deg from its normal
 // as the hand arrives.  At 60 deg, every member's gate before session 21, the
 // plate is refused from 29 s on and the run ends converged_remembered
 // (measured: 4.29 mm / 0.62 deg from the goal in truth, both markers seen in
@@ -642,7 +646,7 @@ TEST(Regression, ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered) {
   const RunRecord gated = run("plate_gate");
   EXPECT_TRUE(converged(gated)) << gated.r.message << " " << num(gated, "final_true_error_t_m");
   EXPECT_GE(num(gated, "markers_visible_fraction"), kPlateGateSeenAtLeast);
-  const RunRecord old = run("plate_gate", [](Scenario& s) { s.perception.set_plate_gate_deg = kSetMemberGateDeg; });
+  const RunRecord old = run("plate_gate", [](Scenario& s) { s.perception.set_plate_gate_deg = kGateBeforeSession21Deg; });
   EXPECT_EQ(old.r.status, RunStatus::ConvergedRemembered) << old.r.message;
   EXPECT_EQ(old.r.converged_on_memory, "hand");
   EXPECT_LT(num(old, "markers_visible_fraction"), kPlateGateSeenAtLeast);

@@ -36,16 +36,16 @@
 // for the markers seen whole).  The gates, measured on 6,000 rendered poses
 // of the hand (the wrist over its range, each member alone, corners within
 // kMaxSetReprojectionPx; docs/measurements.md, session 21): the two large
-// plates' hand pose has translation error p95 0.034-0.042 % of the distance
-// at 45-65 deg of incidence, 0.12-0.14 % at 65-70 deg (2 of 362 poses beyond
-// 1 %), 0.79-0.85 % at 70-75 deg (8 of 299 beyond 1 %); the dorsal marker's
+// plates' hand pose has translation error p95 0.010-0.042 % of the distance
+// at 45-65 deg of incidence, 0.12-0.14 % at 65-70 deg (2 of 302 poses beyond
+// 1 %), 0.79-0.85 % at 70-75 deg (8 of 268 beyond 1 %); the dorsal marker's
 // (6 cm instead of 8 cm, seen past the plate's edge) has p95 0.9-2.5 % at
 // every incidence from 45 deg, so it keeps the 60 deg of the first gate (the
 // rig's accuracy figures hold to 60 deg of tilt; that gate took the set's p95
 // translation error on the hand rig from 0.76 % to 0.14 %).  On hard.yaml,
 // four seeds, the plates' 70 deg took the feasible draws' success from 91 /
 // 102 to 97 / 103 with no run converged beyond 5 mm in truth: five of the
-// runs that had converged on the hand's memory, their plate at 60-66 deg at
+// runs that had converged on the hand's memory, their plate at 60-68 deg at
 // the goal, converged on detections.  The set has other faces for the views
 // a gate refuses, and the controller's hand memory bridges images with none.
 // The single plate (the paper) keeps every detection.
@@ -73,7 +73,9 @@ class ArucoPerception : public Detector {
   static constexpr double kRoiGrowth = 0.25;
   static constexpr int kRoiMarginPx = 24;
 
-  // ... or whose RMS corner reprojection error exceeds this (px; see above).
+  // A member of a hand marker set whose RMS corner reprojection error
+  // exceeds this (px) is not used (see above), nor one beyond its gate
+  // (markers.hpp's memberGateDeg).
   static constexpr double kMaxSetReprojectionPx = 0.3;
   // Following (setFollowing): with a hand marker set, the search runs on
   // every this-many-th image all the same, so that a face that turns into

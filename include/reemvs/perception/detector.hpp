@@ -29,6 +29,12 @@ struct DetectorParams {
   CameraIntrinsics K{};
   HandMarkerSet hand{MarkerSpec{}};
   MarkerSpec object{};
+  // The scenario's perception.set_plate_gate_deg: the incidence beyond which
+  // the built-in ArUco does not use a member of the set as large as the
+  // primary plate (markers.hpp's memberGateDeg gives each member's gate).
+  // The feasibility oracle and ideal perception assume it; a detector may
+  // follow it or say why not.
+  double set_plate_gate_deg = kSetPlateGateDeg;
 };
 
 class Detector {

@@ -26,7 +26,9 @@ namespace reemvs {
 
 // Raised whenever Detector, DetectorParams, the observation types or
 // DetectorPluginInfo change: a plugin built with another value is refused.
-inline constexpr int kDetectorPluginAbi = 1;
+// 2: DetectorParams::set_plate_gate_deg, and ArucoPerception's layout (its
+// per-member gates), which a plugin may hold by value.
+inline constexpr int kDetectorPluginAbi = 2;
 
 struct DetectorPluginInfo {
   int abi = 0;                      // kDetectorPluginAbi the plugin was built with
