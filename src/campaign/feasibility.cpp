@@ -123,7 +123,7 @@ std::vector<Vec3> geomPoints(int type, const mjtNum* size) {
     case mjGEOM_CYLINDER:
     case mjGEOM_SPHERE: {
       const double r = size[0];
-      const double shaft = type == mjGEOM_CYLINDER ? size[1] : type == mjGEOM_CAPSULE ? size[1] : 0.0;
+      const double shaft = type == mjGEOM_SPHERE ? 0.0 : size[1];
       const double half = shaft + (type == mjGEOM_CYLINDER ? 0.0 : r);
       const int nz = steps(half);
       for (int k = 0; k < nz; ++k) {
@@ -209,8 +209,12 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
   const int cam = requireId(m, mjOBJ_CAMERA, s.camera.name);
   const CameraIntrinsics K = intrinsicsFromModel(m, cam, s.camera.width, s.camera.height);
   // The built-in ArUco does not use a member of a set seen beyond its gate
-  // (aruco_perception.hpp), so neither does the view test.
+  // (aruco_perception.hpp), so neither does the view test: gate_deg, each
+  // member's (no gate but ArUco's).
   const bool set_gate = s.perception.mode == PerceptionMode::Aruco && hand_set.members.size() > 1;
+  std::vector<double> gate_deg(hand_set.members.size(), std::numeric_limits<double>::infinity());
+  if (set_gate)
+    for (size_t k = 0; k < gate_deg.size(); ++k) gate_deg[k] = memberGateDeg(hand_set, k, s.perception.set_plate_gate_deg);
   std::vector<OcclusionTest> hand_occlusion;
   for (const HandMarker& h : hand_set.members) hand_occlusion.emplace_back(m, h.spec);
   const OcclusionTest object_occlusion(m, object);
@@ -254,7 +258,7 @@ Feasibility checkFeasibility(const Scenario& s, const mjModel& compiled) {
         const Pose wMm = w.siteWorldPose(hand_site);
         for (size_t k = 0; k < hand_set.members.size(); ++k) {
           const Pose wMx = wMm * hand_set.members[k].mMx;
-          if (set_gate && incidenceDeg(wMc.inverse() * wMx) > memberGateDeg(hand_set, k, s.perception.set_plate_gate_deg)) continue;
+          if (incidenceDeg(wMc.inverse() * wMx) > gate_deg[k]) continue;
           if (seen(wMc, hand_set.members[k].spec, wMx, hand_occlusion[k])) return true;
         }
       }

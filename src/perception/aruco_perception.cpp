@@ -210,7 +210,8 @@ Observations ArucoPerception::observationsFound(double stamp) {
       const MarkerSpec& spec = hand_.members[static_cast<size_t>(member)].spec;
       MarkerObservation ob = estimate(spec.id, spec.side, corners_[k], stamp, previous_[spec.id]);
       if (ob.detected && hand_.members.size() > 1) {
-        if (incidenceDeg(ob.cMx.cMx()) > memberGateDeg(hand_, static_cast<size_t>(member), plate_gate_deg_) || ob.reprojection_error > kMaxSetReprojectionPx) continue;
+        const double gate_deg = memberGateDeg(hand_, static_cast<size_t>(member), plate_gate_deg_);
+        if (incidenceDeg(ob.cMx.cMx()) > gate_deg || ob.reprojection_error > kMaxSetReprojectionPx) continue;
       }
       if (ob.detected) hand_seen.emplace_back(member, ob);
     } else if (ids_[k] == object_.id && !out.object.detected) {

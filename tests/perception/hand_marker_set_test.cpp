@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "reemvs/core/rng.hpp"
@@ -51,22 +52,31 @@ struct Sample {
   std::vector<double> plate_only_t_share, plate_only_r_deg;
 };
 
-Sample sampleHandPoses() {
+// The scene's model with the hand marker set shown (a copy: the compiled one hides it).
+std::shared_ptr<mjModel> sceneWithTheSetShown() {
   const ModelPtr compiled = loadModel(std::filesystem::path(kSourceDir) / "models" / "scene_pregrasp.xml");
   std::shared_ptr<mjModel> m(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
   showHandMarkerSet(*m);
-  World w(m);
-  const Scenario s;
-  const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
-  const CameraIntrinsics K = intrinsicsFromModel(*m, cam, s.camera.width, s.camera.height);
-  const HandMarkerSet set = handMarkers(*m, HandMarkers::Set), plate = handMarkers(*m, HandMarkers::Plate);
-  const MarkerSpec object = objectMarkerSpec(*m);
-  const int hand_site = requireId(*m, mjOBJ_SITE, set.primary().site);
-  OffscreenRenderer renderer(*m);
-  Rng rng(1606, 0);
-  const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
-  Sample out;
-  for (int i = 0; i < kPoses; ++i) {
+  return m;
+}
+
+// The scene with the set shown, its head camera, and hand poses drawn about
+// pregrasp's (the same draws for a given generator).
+struct HandRig {
+  std::shared_ptr<mjModel> m = sceneWithTheSetShown();
+  World w{m};
+  Scenario s;
+  int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
+  CameraIntrinsics K = intrinsicsFromModel(*m, cam, s.camera.width, s.camera.height);
+  HandMarkerSet set = handMarkers(*m, HandMarkers::Set);
+  MarkerSpec object = objectMarkerSpec(*m);
+  int hand_site = requireId(*m, mjOBJ_SITE, set.primary().site);
+  OffscreenRenderer renderer{*m};
+
+  // A pose of the arm drawn from rng, placed: the hand marker in the optical
+  // frame when it is in view (0.2 m or more ahead, 60 px inside the image).
+  std::optional<Pose> drawHandPose(Rng& rng) {
+    const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
     VecX q = s.initialQ();
     q[2] = -0.5, q[3] = 0.77;  // the head as in pregrasp, on the hand
     for (int j = 4; j <= 7; ++j) q[j] += u(-0.2, 0.2);  // arm_right_1..4: the hand about its start
@@ -78,10 +88,26 @@ Sample sampleHandPoses() {
     w.syncPositions();
     const Pose cMm = opticalCameraPose(w.data(), cam).inverse() * w.siteWorldPose(hand_site);
     const Vec2 px = K.project(cMm.translation());
-    if (cMm.translation().z() < 0.2 || px.x() < 60 || px.y() < 60 || px.x() > K.width - 60 || px.y() > K.height - 60) continue;
+    if (cMm.translation().z() < 0.2 || px.x() < 60 || px.y() < 60 || px.x() > K.width - 60 || px.y() > K.height - 60)
+      return std::nullopt;
+    return cMm;
+  }
+  const cv::Mat& render() { return renderer.render(*m, w.data(), cam, K.width, K.height, s.camera.render); }
+};
+
+Sample sampleHandPoses() {
+  HandRig rig;
+  const HandMarkerSet& set = rig.set;
+  const HandMarkerSet plate = handMarkers(*rig.m, HandMarkers::Plate);
+  Rng rng(1606, 0);
+  Sample out;
+  for (int i = 0; i < kPoses; ++i) {
+    const std::optional<Pose> drawn = rig.drawHandPose(rng);
+    if (!drawn) continue;
+    const Pose& cMm = *drawn;
     ++out.in_view;
-    const cv::Mat& img = renderer.render(*m, w.data(), cam, K.width, K.height, s.camera.render);
-    ArucoPerception with_set(K, set, object), with_plate(K, plate, object);
+    const cv::Mat& img = rig.render();
+    ArucoPerception with_set(rig.K, set, rig.object), with_plate(rig.K, plate, rig.object);
     const MarkerObservation a = with_set.detect(img, 0.0).hand, b = with_plate.detect(img, 0.0).hand;
     out.plate_seen += b.detected;
     const double d = cMm.translation().norm();
@@ -160,39 +186,20 @@ TEST(HandMarkerSet, SeesTheHandFromMoreSidesAsAccuratelyAsOneMarker) {
 constexpr double kPlateWithinGateP95Share = 0.002;  // the plates' p95 from 60 deg to their gate (measured 0.0012, 0.0009)
 constexpr double kPlateBeyondGateP95Share = 0.004;  // ... exceeded in the 5 deg beyond it (measured 0.0069, 0.0079)
 TEST(HandMarkerSet, EachMembersGateIsWhereItsAccuracyEnds) {
-  const ModelPtr compiled = loadModel(std::filesystem::path(kSourceDir) / "models" / "scene_pregrasp.xml");
-  std::shared_ptr<mjModel> m(mj_copyModel(nullptr, compiled.get()), MjModelDeleter{});
-  showHandMarkerSet(*m);
-  World w(m);
-  const Scenario s;
-  const int cam = requireId(*m, mjOBJ_CAMERA, s.camera.name);
-  const CameraIntrinsics K = intrinsicsFromModel(*m, cam, s.camera.width, s.camera.height);
-  const HandMarkerSet set = handMarkers(*m, HandMarkers::Set);
+  HandRig rig;
+  const HandMarkerSet& set = rig.set;
   ASSERT_EQ(set.members.size(), 3u);
   ASSERT_EQ(memberGateDeg(set, 0), kSetPlateGateDeg);
   ASSERT_EQ(memberGateDeg(set, 2), kSetPlateGateDeg);
   ASSERT_EQ(memberGateDeg(set, 1), kSetMemberGateDeg);
-  const MarkerSpec object = objectMarkerSpec(*m);
-  const int hand_site = requireId(*m, mjOBJ_SITE, set.primary().site);
-  OffscreenRenderer renderer(*m);
   constexpr int kSamples = 3000;
   Rng rng(77, 0);
-  const auto u = [&](double a, double b) { return a + (b - a) * rng.uniform(); };
   // errors[member][bin]: bin 0 below 60 deg (from 45), 1 from 60 deg to the member's gate, 2 the 5 deg beyond it.
   std::vector<std::array<std::vector<double>, 3>> errors(set.members.size());
   for (int i = 0; i < kSamples; ++i) {
-    VecX q = s.initialQ();
-    q[2] = -0.5, q[3] = 0.77;
-    for (int j = 4; j <= 7; ++j) q[j] += u(-0.2, 0.2);
-    q[8] = u(-2.0, 2.0);
-    q[9] = u(-1.2, 1.2);
-    q[10] = u(-1.5, 1.5);
-    w.reset(q);
-    w.setObjectPose(makePose(Mat3::Identity(), Vec3(3, 3, 0)));
-    w.syncPositions();
-    const Pose cMm = opticalCameraPose(w.data(), cam).inverse() * w.siteWorldPose(hand_site);
-    const Vec2 px = K.project(cMm.translation());
-    if (cMm.translation().z() < 0.2 || px.x() < 60 || px.y() < 60 || px.x() > K.width - 60 || px.y() > K.height - 60) continue;
+    const std::optional<Pose> drawn = rig.drawHandPose(rng);
+    if (!drawn) continue;
+    const Pose& cMm = *drawn;
     std::vector<std::pair<size_t, int>> wanted;  // (member, bin)
     for (size_t k = 0; k < set.members.size(); ++k) {
       const double inc = incidenceDeg(cMm * set.members[k].mMx), gate = memberGateDeg(set, k);
@@ -200,9 +207,9 @@ TEST(HandMarkerSet, EachMembersGateIsWhereItsAccuracyEnds) {
       if (bin >= 0) wanted.emplace_back(k, bin);
     }
     if (wanted.empty()) continue;
-    const cv::Mat& img = renderer.render(*m, w.data(), cam, K.width, K.height, s.camera.render);
+    const cv::Mat& img = rig.render();
     for (const auto& [k, bin] : wanted) {
-      ArucoPerception alone(K, HandMarkerSet(std::vector<HandMarker>{set.members[k]}), object);
+      ArucoPerception alone(rig.K, HandMarkerSet(std::vector<HandMarker>{set.members[k]}), rig.object);
       const MarkerObservation b = alone.detect(img, 0.0).hand;
       if (!b.detected || b.reprojection_error > ArucoPerception::kMaxSetReprojectionPx) continue;
       // The hand frame's pose, through the member's place in it (the set of one does that).

@@ -71,8 +71,9 @@ struct RobustParams {
   // null space at hand_view_gain (1/s) to bring it back.  Off by default: it
   // changes the configuration every run converges to.  hand_view_deg: below
   // the set's gates (60 and 70 deg, markers.hpp) with room for the approach
-  // (faces at 45-55 deg keep the rig's accuracy, aruco_perception.hpp).  The gain: the null space keeps
-  // about a tenth of the gradient (tests/control/hand_view_test.cpp), so it is
+  // (faces at 45-55 deg keep the rig's accuracy, aruco_perception.hpp).  The
+  // gain: the null space keeps about a tenth of the gradient
+  // (tests/control/hand_view_test.cpp), so it is
   // high; on hard.yaml's draw 13 (scenarios/hand_view.yaml) gain 2 converges
   // on detections (1.7 mm from the goal in truth) where without it the hand is
   // remembered, and gain 8 took 53 s instead of 28 s on draw 27 (an earlier

@@ -9,9 +9,8 @@
 // in is whichever the path from the start reaches, and on hard.yaml it was
 // often one from which every hand marker is seen beyond the set's gate (60
 // deg for every member then, aruco_perception.hpp): the run then converges
-// on the hand's memory, while
-// the feasibility oracle found, for the same goals, configurations with a
-// face at 48-60 deg (docs/measurements.md).
+// on the hand's memory, while the feasibility oracle found, for the same
+// goals, configurations with a face at 48-60 deg (docs/measurements.md).
 //
 // The plan: once the goal is known (the object seen while the hand task
 // runs), the nominal model's configurations that put the hand marker at the
