@@ -5,7 +5,7 @@
 # elbow must bend further: it enters its avoidance zone at 8.4 s with
 # ||e|| = 0.20 (above e0 = 0.1; hand_only_joint_limit enters at 0.05), the
 # avoidance then moves the arm in the null space of ||e|| rather than of e,
-# and the rotation error about y (e_4) rises from 0.0095 to 0.021 rad while
+# and the rotation error about y (e_4) rises from 0.011 to 0.0215 rad while
 # ||e|| keeps decreasing (ideal perception; tests/regression asserts it).
 # 3.5 cm or more toward the robot the goal is out of the arm's reach with
 # the elbow kept inside its limits: the runs time out.

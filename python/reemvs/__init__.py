@@ -147,7 +147,10 @@ class Controller:
     """Base of a controller written in Python.  setup(params, kinematics) is
     called once before the first cycle: params has goal (oMm*, 4 x 4), K
     (the believed intrinsics), hand_joints, hand_lambda, hand_max_velocity,
-    gaze_joints, gaze_lambda, gaze_max_velocity, joint_names; kinematics is
+    gaze_joints, gaze_lambda, gaze_max_velocity, joint_names, hand_faces
+    (each hand marker in the hand-marker frame, 4 x 4, the plate first),
+    hand_face_sides_m, hand_face_gates_deg (the detector's gate of each: 90
+    for a plate alone); kinematics is
     the robot's nominal model (Kinematics: update(q), hand_marker_pose(),
     camera_pose(), hand_task_jacobian(mstarMm, joints), ...).  An exception
     in step() ends the run with status fault and the traceback in its message."""

@@ -176,6 +176,16 @@ py::object paramsToPython(const ControlParams& p) {
   d["camera"] = p.camera;
   d["hand_frame"] = p.hand_frame;
   d["hand_marker_frame"] = p.hand_marker_frame;
+  // The hand's markers in {m} (4 x 4 each, the plate first), their black
+  // squares' sides (m) and their gates (deg: the incidence beyond which the
+  // detector does not use a member; 90: no gate).
+  py::list faces;
+  for (const Pose& f : p.hand_faces) faces.append(toMatrix(f));
+  d["hand_faces"] = faces;
+  d["hand_face_sides_m"] = p.hand_face_sides_m;
+  std::vector<double> gates_deg;
+  for (double g : p.hand_face_gates_rad) gates_deg.push_back(g * 180.0 / M_PI);
+  d["hand_face_gates_deg"] = gates_deg;
   std::vector<std::string> names;
   for (auto j : kReemJointNames) names.emplace_back(j);
   d["joint_names"] = names;

@@ -82,6 +82,18 @@ def test_a_controller_that_raises_or_sends_nonsense_stops_the_robot():
         assert all(np.isfinite(r.trace[c]).all() for c in r.trace if c.startswith("qdot_cmd_"))
 
 
+def test_a_controller_is_told_the_hand_markers_and_their_gates():
+    plate = reemvs.Session(PREGRASP, perception="ideal", duration=1).params
+    assert len(plate.hand_faces) == 1 and np.array_equal(plate.hand_faces[0], np.eye(4))
+    assert plate.hand_face_gates_deg == [90.0]
+    s = reemvs.Session(reemvs.data_path("scenarios/plate_gate.yaml"), perception="ideal", duration=1,
+                       set={"perception.set_plate_gate_deg": 65}).params
+    # The set: the plate, the dorsal marker (6 cm, 60 deg) and the lower plate (8 cm, the plates' gate).
+    assert len(s.hand_faces) == 3 and np.array_equal(s.hand_faces[0], np.eye(4))
+    assert s.hand_face_gates_deg == pytest.approx([65.0, 60.0, 65.0])
+    assert s.hand_face_sides_m[0] == pytest.approx(s.hand_face_sides_m[2]) and s.hand_face_sides_m[2] > s.hand_face_sides_m[1] > 0
+
+
 def test_a_session_reproduces_run_byte_for_byte():
     law = PlainPbvs()
     ran = reemvs.run(PREGRASP, perception="ideal", duration=2, controller=law)

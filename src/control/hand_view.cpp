@@ -36,20 +36,29 @@ VecX incidenceDescent(double theta, const Vec3& n, const Vec3& d, double r, cons
 }
 }  // namespace
 
+double gateShortfallRad(const std::vector<double>& gates_rad, size_t k) {
+  if (k >= gates_rad.size()) return 0.0;
+  return *std::max_element(gates_rad.begin(), gates_rad.end()) - gates_rad[k];
+}
+
 HandView handViewGradient(const Pose& cMm, const std::vector<Pose>& faces, const KinematicModel& model,
-                          const JointSet& joints, double threshold_rad) {
+                          const JointSet& joints, double threshold_rad, const std::vector<double>& gates_rad) {
   HandView out;
   out.gradient = VecX::Zero(joints.size());
   out.incidence_rad = M_PI;
   Sight best{};
+  double best_counted = M_PI, best_shortfall = 0;
   for (size_t k = 0; k < faces.size(); ++k) {
     Sight s{};
-    if (sightOf(cMm * faces[k], s) && s.theta < out.incidence_rad) {
+    const double shortfall = gateShortfallRad(gates_rad, k);
+    if (sightOf(cMm * faces[k], s) && s.theta + shortfall < best_counted) {
+      best_counted = s.theta + shortfall, best_shortfall = shortfall;
       out.incidence_rad = s.theta, out.face = static_cast<int>(k);
       best = s;
     }
   }
-  if (out.face >= 0) out.gradient = incidenceDescent(best.theta, best.n, best.d, best.r, model, joints, threshold_rad);
+  if (out.face >= 0)
+    out.gradient = incidenceDescent(best.theta, best.n, best.d, best.r, model, joints, threshold_rad - best_shortfall);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "reemvs/control/linalg.hpp"
+#include "reemvs/control/velocity_scaling.hpp"
 
 namespace reemvs {
 
@@ -87,6 +88,20 @@ GuardedVelocity saturateInNullSpace(const MatX& J, const VecX& qdot, const Veloc
   // What the last re-solve left outside (all joints saturated, or rounding): clipped.
   g.qdot = out.cwiseMax(box.lo).cwiseMin(box.hi);
   return g;
+}
+
+GuardedScaled guardThenScale(const MatX& J, const VecX& qdot, const VelocityBox& positions, double vmax) {
+  if (!(vmax > 0)) throw std::invalid_argument("guardThenScale: vmax must be > 0");
+  GuardedScaled out;
+  const GuardedVelocity g = saturateInNullSpace(J, qdot, positions);
+  const ScaledVelocity s = scaleToBounds(g.qdot, VecX::Constant(qdot.size(), vmax));
+  const VelocityBox bounded{positions.lo.cwiseMax(-vmax).cwiseMin(vmax), positions.hi.cwiseMax(-vmax).cwiseMin(vmax)};
+  out.qdot = clipToBox(s.qdot, bounded).qdot;
+  out.saturated = g.saturated;
+  out.scale = s.factor;
+  out.finite = s.finite && out.qdot.allFinite();
+  if (!out.finite) out.qdot.setZero();
+  return out;
 }
 
 }  // namespace reemvs

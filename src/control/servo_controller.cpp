@@ -1,6 +1,7 @@
 #include "reemvs/control/servo_controller.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "reemvs/core/joints.hpp"
 
@@ -145,7 +146,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
     if (p_.robust.hand_view && !kinematic && d_.hand_source == MarkerStatus::Fresh &&
         d_.object_source == MarkerStatus::Fresh) {
       const double theta0 = p_.robust.hand_view_deg * M_PI / 180;
-      const HandView v = handViewGradient(cMm, p_.hand_faces, belief_, hp.joints, theta0);
+      const HandView v = handViewGradient(cMm, p_.hand_faces, belief_, hp.joints, theta0, p_.hand_face_gates_rad);
       descent = p_.robust.hand_view_gain * (v.gradient + markerViewGradient(cMo, belief_, hp.joints, theta0));
     }
     if (p_.robust.view_plan && !kinematic) {
@@ -160,9 +161,23 @@ ControlOutput ServoController::step(const ControlInput& in) {
       return out;
     }
     qdot_h = hc.qdot;
+    double hand_scale = hc.scale;
     if (p_.robust.limit_guard.enabled) {
-      const GuardedVelocity g = saturateInNullSpace(hc.J, hc.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false));
+      // Guarded before it is scaled (limit_guard.hpp's guardThenScale):
+      // hard.yaml --seed 37 draw 6, scaled first, had torso_2 pressed toward
+      // its limit and held still by the guard set the whole command's factor
+      // to 0.22-0.5 for 60 s, and timed out 20 mm from the goal.
+      const GuardedScaled g = guardThenScale(hc.J, hc.qdot_primary + hc.qdot_secondary,
+                                             guardBox(hp.joints, std::numeric_limits<double>::infinity(), false),
+                                             hp.max_velocity);
+      if (!g.finite) {
+        out.qdot.setZero();
+        out.fault = "non-finite guarded hand command; robot stopped";
+        recordColumns(out);
+        return out;
+      }
       qdot_h = g.qdot;
+      hand_scale = g.scale;
       d_.saturated += g.saturated;
     }
     for (int i = 0; i < hp.joints.size(); ++i) {
@@ -172,7 +187,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
     out.e = hc.e;
     if (p_.robust.view_plan && !kinematic) seekView(in.t, hc.e, out);
     d_.blend = hc.blend;
-    d_.hand_scale = hc.scale;
+    d_.hand_scale = hand_scale;
     out.hand_active = true;
   }
   if (p_.gaze.enabled) runGaze(hand_ok, object_ok, cMm, cMo, qdot_h, out);
@@ -209,6 +224,7 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
     query.offset = offset;
     query.faces = p_.hand_faces;
     query.face_sides_m = p_.hand_face_sides_m;
+    query.face_gates_rad = p_.hand_face_gates_rad;
     query.object_side_m = p_.object_marker_side_m;
     query.joints = joints;
     query.neck = p_.gaze.params.joints;

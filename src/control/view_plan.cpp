@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "reemvs/control/gaze_task.hpp"
+#include "reemvs/control/hand_view.hpp"
 #include "reemvs/control/linalg.hpp"
 #include "reemvs/core/measured_joints.hpp"
 #include "reemvs/perception/marker_layout.hpp"
@@ -218,17 +219,20 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
     if (object_tier == 2) continue;
     // The faces as the model places them (the model's hand is where the plan
     // put it); a face clear only at its inset points counts kPlanPartlyHiddenRad
-    // farther from the camera.
+    // farther from the camera, and each face counts against its own gate.
     const Pose wMm_model = scratch.handMarkerPose();
     double hand = M_PI, hand_incidence = M_PI;
+    int hand_face = -1;
     for (size_t k = 0; k < query.faces.size(); ++k) {
       const int tier = hiddenTier(m, d, geoms, c, wMm_model * query.faces[k], face_points[k], hand_body);
       if (tier == 2) continue;
       const double face = incidence(query.wMm_goal * query.faces[k]);
       if (face >= M_PI / 2) continue;
-      if (face + tier * kPlanPartlyHiddenRad < hand) {
-        hand = face + tier * kPlanPartlyHiddenRad;
+      const double counted = face + gateShortfallRad(query.face_gates_rad, k) + tier * kPlanPartlyHiddenRad;
+      if (counted < hand) {
+        hand = counted;
         hand_incidence = face;
+        hand_face = static_cast<int>(k);
       }
     }
     if (hand_incidence >= M_PI / 2) continue;
@@ -247,6 +251,7 @@ ViewPlan planView(KinematicModel& scratch, const VecX& q_now, const ViewPlanQuer
       best.found = true;
       best.q = q;
       best.hand_incidence_rad = hand_incidence;
+      best.hand_face = hand_face;
       best.camera = c;
       best.object_incidence_rad = object;
     }

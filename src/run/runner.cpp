@@ -122,9 +122,11 @@ ControlParams controlParams(const Scenario& s, const CameraIntrinsics& believed,
   p.hand_marker_frame = handMarkerSpec(m).site;
   p.hand_faces.clear();
   p.hand_face_sides_m.clear();
-  for (const HandMarker& h : handMarkers(m, s.perception.hand_markers).members) {
-    p.hand_faces.push_back(h.mMx);
-    p.hand_face_sides_m.push_back(h.spec.side);
+  const HandMarkerSet set = handMarkers(m, s.perception.hand_markers);
+  for (size_t k = 0; k < set.members.size(); ++k) {
+    p.hand_faces.push_back(set.members[k].mMx);
+    p.hand_face_sides_m.push_back(set.members[k].spec.side);
+    p.hand_face_gates_rad.push_back(memberGateDeg(set, k, s.perception.set_plate_gate_deg) * M_PI / 180.0);
   }
   p.object_marker_side_m = objectMarkerSpec(m).side;
   p.hand = s.hand;

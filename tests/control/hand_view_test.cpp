@@ -80,6 +80,43 @@ TEST(HandView, NothingBelowTheThresholdOrWithNoFaceTowardTheCamera) {
   EXPECT_EQ(away.gradient.norm(), 0.0);
 }
 
+// Each face counts against its own gate: a face seen more squarely than
+// another, but with a gate narrower by more than the difference, is ranked
+// after it; and the face chosen is descended until it is as far inside its
+// own gate as the widest gate's face would be inside the threshold.
+TEST(HandView, EachFaceIsRankedAndDescendedAgainstItsOwnGate) {
+  const Scenario s;
+  KinematicModel km(sceneModel());
+  const JointSet joints = JointSet::torsoAndRightArm();
+  km.update(MeasuredJoints::fromReadings(s.initialQ(), 0.0));
+  const Pose cMm = km.cameraPose().inverse() * km.handMarkerPose();
+  const Pose square = turnedFace(20), grazing = turnedFace(40);
+  const double th_square = handViewGradient(cMm, {square}, km, joints, 0.0).incidence_rad;
+  const double th_grazing = handViewGradient(cMm, {grazing}, km, joints, 0.0).incidence_rad;
+  ASSERT_LT(th_square, th_grazing);
+  ASSERT_LT(th_grazing, M_PI / 2);
+  // The same gate for both (none given): the squarer face.
+  EXPECT_EQ(handViewGradient(cMm, {square, grazing}, km, joints, 0.0).face, 0);
+  // The squarer face's gate narrower by 5 deg more than it is squarer: the other.
+  const double kGate = 70 * M_PI / 180, kBeyond = 5 * M_PI / 180;
+  const std::vector<double> gates = {kGate - (th_grazing - th_square) - kBeyond, kGate};
+  const HandView ranked = handViewGradient(cMm, {square, grazing}, km, joints, 0.0, gates);
+  EXPECT_EQ(ranked.face, 1);
+  EXPECT_DOUBLE_EQ(ranked.incidence_rad, th_grazing);
+  // A face with a gate 10 deg narrower than the widest (here a face turned
+  // away, never ranked first) is descended to 10 deg below the threshold: a
+  // threshold 5 deg above its incidence gives no gradient alone, and one with
+  // the gates.
+  const double kNarrower = 10 * M_PI / 180, theta0 = th_square + 5 * M_PI / 180;
+  EXPECT_EQ(handViewGradient(cMm, {square}, km, joints, theta0).gradient.norm(), 0.0);
+  const HandView narrow =
+      handViewGradient(cMm, {square, turnedFace(180)}, km, joints, theta0, {kGate - kNarrower, kGate});
+  EXPECT_EQ(narrow.face, 0);
+  const HandView alone = handViewGradient(cMm, {square}, km, joints, theta0 - kNarrower);
+  EXPECT_GT(alone.gradient.norm(), 0.0);
+  EXPECT_LT((narrow.gradient - alone.gradient).norm(), 1e-12);
+}
+
 TEST(HandView, DescentInTheNullSpaceTurnsTheFaceTowardTheCameraAndHoldsTheHand) {
   // The hand task at its goal (zero error) with a face seen at a grazing
   // angle: integrating the command with the view's descent lowers the face's

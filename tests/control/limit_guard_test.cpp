@@ -1,8 +1,11 @@
 // The joint-limit guard (control/limit_guard.hpp) and the head scan (control/acquisition.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "reemvs/control/acquisition.hpp"
 #include "reemvs/control/limit_guard.hpp"
+#include "reemvs/control/velocity_scaling.hpp"
 #include "reemvs/core/rng.hpp"
 
 using namespace reemvs;
@@ -80,6 +83,50 @@ TEST(LimitGuard, SaturationInTheNullSpaceKeepsTheTaskWhenTheOthersCan) {
     EXPECT_LE(g.qdot[i], box.hi[i] + kTight);
     EXPECT_GE(g.qdot[i], box.lo[i] - kTight);
   }
+}
+
+// Guarded before it is scaled: joint 0, pressed toward its limit (box edge
+// 0), no longer sets the factor.  A 1-D task on 3 joints, the unscaled
+// command [3, 0.1, 0.1] (task velocity 3.2), the bound 1 rad/s.  Scaled first
+// (factor 1/3), then guarded, the two free joints would carry 1.07 of task
+// velocity; guarded first, they take up the whole 3.2 (1.6 each) and the
+// scaling brings them to the bound: twice the task velocity, in its direction.
+TEST(LimitGuard, TheGuardBeforeTheScalingLetsTheFreeJointsSetTheFactor) {
+  MatX J(1, 3);
+  J << 1, 1, 1;
+  const VecX qdot = vec({3.0, 0.1, 0.1});
+  const double vmax = 1.0;
+  const VelocityBox positions{vec({-5.0, -5.0, -5.0}), vec({0.0, 5.0, 5.0})};
+  const GuardedScaled g = guardThenScale(J, qdot, positions, vmax);
+  ASSERT_TRUE(g.finite);
+  EXPECT_EQ(g.saturated, 1);
+  EXPECT_NEAR(g.qdot[0], 0.0, kTight);
+  EXPECT_NEAR(g.qdot[1], vmax, kTight);
+  EXPECT_NEAR(g.qdot[2], vmax, kTight);
+  EXPECT_NEAR(g.scale, 1.0 / 1.6, kTight);
+  // The old order, for the record of what it cost.
+  const ScaledVelocity first = scaleToBounds(qdot, VecX::Constant(3, vmax));
+  const VelocityBox bounded{positions.lo.cwiseMax(-vmax), positions.hi.cwiseMin(vmax)};
+  const GuardedVelocity then = saturateInNullSpace(J, first.qdot, bounded);
+  EXPECT_NEAR((J * then.qdot)[0], 3.2 / 3.0, 1e-9);
+  EXPECT_NEAR((J * g.qdot)[0], 2.0, 1e-9);
+}
+
+// Inside its margin a joint must move back out at the box's lower edge (> 0);
+// the scaling does not cut that speed, and nothing leaves the bounded box.
+TEST(LimitGuard, TheGuardBeforeTheScalingKeepsTheSpeedBackOut) {
+  MatX J(1, 2);
+  J << 1, 1;
+  const VecX qdot = vec({0.3, 4.0});
+  const VelocityBox positions{vec({0.2, -5.0}), vec({0.2, 5.0})};
+  const GuardedScaled g = guardThenScale(J, qdot, positions, 1.0);
+  ASSERT_TRUE(g.finite);
+  EXPECT_NEAR(g.qdot[0], 0.2, kTight);
+  EXPECT_LE(std::abs(g.qdot[1]), 1.0 + kTight);
+  const VecX bad = vec({std::nan(""), 0.0});
+  const GuardedScaled f = guardThenScale(J, bad, positions, 1.0);
+  EXPECT_FALSE(f.finite);
+  EXPECT_EQ(f.qdot.norm(), 0.0);
 }
 
 TEST(LimitGuard, SaturationInTheNullSpaceIsAlwaysInsideTheBox) {

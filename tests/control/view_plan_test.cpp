@@ -123,6 +123,33 @@ TEST(ViewPlan, FindsAFaceWithinTheGateWhereTheStartsOwnReachDoesNot) {
   EXPECT_GT(bestFaceDeg(km, q, c.query), kSetMemberGateDeg);
 }
 
+// Given each face's gate (the detector's, as the controller passes them),
+// the plan ranks its views by how far inside its own gate the best face is
+// seen: the face it reports is inside its gate, and no other face at the plan
+// is seen farther inside its own.
+TEST(ViewPlan, RanksEachFaceAgainstItsOwnGate) {
+  Case c = viewPlanCase();
+  c.query.face_gates_rad = c.p.hand_face_gates_rad;
+  ASSERT_EQ(c.query.face_gates_rad.size(), c.query.faces.size());
+  KinematicModel km(c.nominal);
+  const ViewPlan plan = planView(km, c.s.initialQ(), c.query);
+  ASSERT_TRUE(plan.found);
+  ASSERT_GE(plan.hand_face, 0);
+  const auto k = static_cast<size_t>(plan.hand_face);
+  EXPECT_LT(plan.hand_incidence_rad, c.query.face_gates_rad[k]);
+  km.update(MeasuredJoints::fromReadings(plan.q, 0));
+  const Pose cMw = km.cameraPose().inverse();
+  const double chosen = plan.hand_incidence_rad - c.query.face_gates_rad[k];
+  for (size_t f = 0; f < c.query.faces.size(); ++f) {
+    const double inc = incidenceDeg(cMw * (c.query.wMm_goal * c.query.faces[f])) * M_PI / 180;
+    if (f == k) EXPECT_NEAR(inc, plan.hand_incidence_rad, 1e-9);
+    // A face ranked lower may only be hidden (the plan counts a hidden face out).
+    else if (inc - c.query.face_gates_rad[f] < chosen - 1e-9)
+      ADD_FAILURE() << "face " << f << " is seen " << (chosen - (inc - c.query.face_gates_rad[f])) * 180 / M_PI
+                    << " deg farther inside its gate than the face the plan chose (" << k << ")";
+  }
+}
+
 // A view refuted at the goal (a marker the plan expected stayed unseen) is
 // not planned again: with the plan's own camera centre refuted, the next
 // plan still reaches the goal and sees both markers, from a camera centre at

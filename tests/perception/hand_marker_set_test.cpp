@@ -140,6 +140,12 @@ TEST(HandMarkerSet, IsReadFromTheModel) {
   EXPECT_NEAR(set.members[1].mMx.linear().col(2).dot(Vec3(0, -1, 0)), 1.0, 1e-9);
   EXPECT_NEAR(set.members[2].mMx.linear().col(2).dot(Vec3(0, 0, -1)), 1.0, 1e-9);
   EXPECT_EQ(handMarkers(*m, HandMarkers::Plate).members.size(), 1u);
+  // The gates: the primary and the lower plate (8 cm) the plates' gate, as
+  // the scenario sets it; the 6 cm dorsal marker its own; a plate alone none.
+  EXPECT_EQ(memberGateDeg(set, 0, 65.0), 65.0);
+  EXPECT_EQ(memberGateDeg(set, 1, 65.0), kSetMemberGateDeg);
+  EXPECT_EQ(memberGateDeg(set, 2, 65.0), 65.0);
+  EXPECT_EQ(memberGateDeg(handMarkers(*m, HandMarkers::Plate), 0, 65.0), 90.0);
   // Hidden from the camera until the set is shown.
   for (int g : extraHandPlates(*m)) EXPECT_GE(m->geom_group[g], 3);
 }

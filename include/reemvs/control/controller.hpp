@@ -127,6 +127,9 @@ struct ControlParams {
   // Their black squares' sides and the object marker's (m; 0: not given),
   // as the nominal model sizes them.
   std::vector<double> hand_face_sides_m{0.0};
+  // Their gates (rad): the incidence beyond which the detector does not use
+  // a member (markers.hpp's memberGateDeg; empty: the same for every face).
+  std::vector<double> hand_face_gates_rad;
   double object_marker_side_m = 0.0;
 };
 

@@ -33,13 +33,24 @@ namespace reemvs {
 struct HandView {
   VecX gradient;             // grad h over the joints (zero when theta <= theta0)
   double incidence_rad = 0;  // theta: the best face's incidence
-  int face = -1;             // which face (index into the faces given) has the smallest incidence; -1: none given
+  int face = -1;             // which face (index into the faces given) is ranked first; -1: none given
 };
 
+// Each face's incidence as counted against its own gate (the detector's: a
+// face beyond it is not used, markers.hpp's memberGateDeg): the face's
+// incidence plus how much narrower its gate is than the widest given.  The
+// faces are ranked by it, and the one ranked first is descended until it is
+// below the threshold: a face whose gate is 10 deg narrower than the plates'
+// is taken only when it is seen more than 10 deg more squarely, and kept 10
+// deg further inside.  gates_rad shorter than faces (empty: the same gate for
+// every face): the missing faces take the widest gate given.
+double gateShortfallRad(const std::vector<double>& gates_rad, size_t k);
+
 // cMm: the hand marker {m} in the camera's optical frame; faces: each hand
-// marker's pose in {m} (the set's members; the paper's plate alone: identity).
+// marker's pose in {m} (the set's members; the paper's plate alone: identity);
+// gates_rad: their gates (gateShortfallRad).
 HandView handViewGradient(const Pose& cMm, const std::vector<Pose>& faces, const KinematicModel& model,
-                          const JointSet& joints, double threshold_rad);
+                          const JointSet& joints, double threshold_rad, const std::vector<double>& gates_rad = {});
 
 // The same cost for one marker at cMx (the object's lid): the camera moved so
 // that the lid, which the hand's turn must not lose, stays in front of it.

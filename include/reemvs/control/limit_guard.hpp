@@ -68,4 +68,20 @@ GuardedVelocity clipToBox(const VecX& qdot, const VelocityBox& box);
 // re-solve leaves outside is clipped.  Always inside the box.
 GuardedVelocity saturateInNullSpace(const MatX& J, const VecX& qdot, const VelocityBox& box);
 
+// A redundant task's command guarded before it is scaled (paper, Sec. IV's
+// velocity scaling): qdot, not yet scaled, saturated in the null space on
+// `positions` (the box limitVelocityBox gives with vmax infinite: the
+// limits' part alone), then scaled to vmax (scaleToBounds), then clipped to
+// the box bounded at vmax (a joint inside its margin keeps the speed back out
+// that the scaling may have cut).  Scaled first, a joint pressed toward its
+// limit would set the factor of every joint, although the guard then holds it
+// still.  finite false (qdot zero): a non-finite value appeared.
+struct GuardedScaled {
+  VecX qdot;
+  int saturated = 0;
+  double scale = 1.0;  // the velocity-scaling factor of the guarded command
+  bool finite = true;
+};
+GuardedScaled guardThenScale(const MatX& J, const VecX& qdot, const VelocityBox& positions, double vmax);
+
 }  // namespace reemvs

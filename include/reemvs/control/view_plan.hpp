@@ -97,6 +97,11 @@ struct ViewPlanQuery {
   Pose wMo;       // the believed object-marker pose (world frame)
   std::vector<Pose> faces{Pose::Identity()};  // the hand's markers in the hand-marker frame
   std::vector<double> face_sides_m{0.0};      // their black squares' sides (0: the centre alone is tested)
+  // Their gates (rad; empty: the same for every face): a face counts its
+  // incidence plus how much narrower its gate is than the widest
+  // (hand_view.hpp's gateShortfallRad), so that a view is ranked by how far
+  // inside its own gate its best face is seen.
+  std::vector<double> face_gates_rad;
   double object_side_m = 0.0;                 // the object marker's
   JointSet joints;                            // the hand task's joints, planned over
   JointSet neck;                              // the gaze task's (pan, tilt): pointed as the gaze would
@@ -119,6 +124,7 @@ struct ViewPlan {
   bool found = false;
   VecX q;                          // the configuration (every joint: the planned ones changed)
   double hand_incidence_rad = 0;   // its best hand face's incidence from the camera centre
+  int hand_face = -1;              // which face that is (index into the query's faces)
   double object_incidence_rad = 0;
   int reached = 0;                 // starts that reached the goal
   Vec3 camera = Vec3::Zero();      // its camera centre (world frame), the neck pointed
