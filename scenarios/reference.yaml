@@ -184,6 +184,7 @@ robust:                            # beyond the paper (control/acquisition.hpp);
   hand_view_gain: 2.0              # 0..100 1/s
   view_plan: false                 # the end configuration chosen for the camera's view of both markers, driven to in the hand task's null space; at the goal on a memory, other views sought (no stop on the memory meanwhile)
   view_plan_gain: 1.0              # 0..100 1/s
+  view_plan_reconfigure: true      # with view_plan: a view not reached through the null space is gone to in joint space, once in a run
   scan_pan: [-0.9, 0.3]            # head_1 range of the scan (rad), min < max
   scan_tilt: [0.25, 0.7]           # head_2 range of the scan (rad), min < max
 

@@ -34,10 +34,12 @@ cd "$B"
 # hand view's two 25 s ArUco runs through the realistic camera, whose code (the
 # view's descent, the memory gate) the control unit tests run here; and the
 # view plan's two 30-35 s ArUco runs (its planner: ViewPlan.* here); and the
-# plates' gate's two 37-49 s ArUco runs, and the 3,000 rendered poses that
+# plates' gate's two 37-49 s ArUco runs and the reconfiguration's two 42-54 s
+# ones (the controller's code paths: ViewPlan.* and the closed-loop unit
+# tests here), and the 3,000 rendered poses that
 # measure each hand member's accuracy against its gate (the gates themselves:
 # HandMarkerSet.IsReadFromTheModel and the detector's tests here); and the
 # clutter's three 26-60 s ArUco runs (a distractor hiding the lid, markers of
 # other ids), whose code (the scene's slots, the mocap schedule, the oracle's
 # view of them) Scene.*, Feasibility.* and Campaign.* run here.
-ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal|ObjectMemoryCarriesTheServoPastADistractorHidingTheLid|MarkersOfOtherIdsInViewAreIgnored|ViewPlanBringsTheHandIntoSightAtItsGoal|ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered)|HandMarkerSet\.EachMembersGateIsWhereItsAccuracyEnds' "$@"
+ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal|ObjectMemoryCarriesTheServoPastADistractorHidingTheLid|MarkersOfOtherIdsInViewAreIgnored|ViewPlanBringsTheHandIntoSightAtItsGoal|ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered|AViewOnAnotherBranchIsReachedInJointSpace)|HandMarkerSet\.EachMembersGateIsWhereItsAccuracyEnds' "$@"

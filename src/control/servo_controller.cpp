@@ -8,6 +8,7 @@
 #include "reemvs/control/gaze_task.hpp"
 #include "reemvs/control/hand_task.hpp"
 #include "reemvs/control/hand_view.hpp"
+#include "reemvs/control/velocity_scaling.hpp"
 
 namespace reemvs {
 
@@ -180,6 +181,16 @@ ControlOutput ServoController::step(const ControlInput& in) {
       hand_scale = g.scale;
       d_.saturated += g.saturated;
     }
+    if (reconfigure_since_ >= 0) {
+      const VecX off = offPlan();
+      if (off.cwiseAbs().maxCoeff() < kArrivedRad || in.t - reconfigure_since_ > kMaxReconfigureS) {
+        reconfigure_since_ = -1;
+        planned_at_ = in.t;  // the view is judged again from here
+      } else {
+        const ScaledVelocity v = scaleToBounds(-kReconfigureGain * off, VecX::Constant(hp.joints.size(), hp.max_velocity));
+        qdot_h = clipToBox(v.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false)).qdot;
+      }
+    }
     for (int i = 0; i < hp.joints.size(); ++i) {
       out.qdot[hp.joints[i]] = qdot_h[i];
       d_.jla[hp.joints[i]] = hc.jla_activation[i];
@@ -269,6 +280,10 @@ VecX ServoController::offPlan() const {
 
 void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
   const bool remembered = d_.hand_source == MarkerStatus::Remembered || d_.object_source == MarkerStatus::Remembered;
+  if (reconfigure_since_ >= 0) {
+    out.seeking_view = true;
+    return;
+  }
   const bool near = e.head<3>().norm() < kSeekNearM && e.tail<3>().norm() < kSeekNearRad;
   if (!remembered || !near || !plan_ || !plan_->found || views_exhausted_) {
     unseen_since_ = -1;
@@ -282,6 +297,12 @@ void ServoController::seekView(double t, const Vec6& e, ControlOutput& out) {
   }
   if (unseen_since_ < 0) unseen_since_ = t;
   if (t - unseen_since_ >= kRefuteAfterS) {
+    if (p_.robust.view_plan_reconfigure && off > kArrivedRad && !reconfigured_) {
+      reconfigure_since_ = t;
+      reconfigured_ = true;
+      unseen_since_ = -1;
+      return;
+    }
     if (views_refuted_ >= kMaxRefutedViews) {
       views_exhausted_ = true;
       out.seeking_view = false;

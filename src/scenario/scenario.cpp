@@ -188,6 +188,7 @@ void visitRobust(A& r, RobustParams& rp) {
   r.number("hand_view_gain", rp.hand_view_gain, between(0, 100, "0..100 1/s"));
   r.boolean("view_plan", rp.view_plan);
   r.number("view_plan_gain", rp.view_plan_gain, between(0, 100, "0..100 1/s"));
+  r.boolean("view_plan_reconfigure", rp.view_plan_reconfigure);
   const Range head = between(-2 * M_PI, 2 * M_PI, "|q| <= 2 pi rad");
   r.vector("scan_pan", rp.scan_pan, head);
   r.require("scan_pan", rp.scan_pan[0] < rp.scan_pan[1], "[min, max] with min < max");

@@ -592,6 +592,21 @@ TEST(Regression, NoRunClaimsConvergenceOnARememberedPose) {
 // member's then; perception.set_plate_gate_deg, 70 deg since).
 constexpr double kGateBeforeSession21Deg = 60.0;
 
+// A harder-world fix's shipped scenario: with the fix the run converges on
+// detections, both markers seen in at least `seen` of the frames; without it
+// (`without` undoes it) the run ends converged_remembered on `memory`'s
+// memory ("hand" or "object"), both seen in fewer.
+void expectConvergesWhereWithoutItRemembers(const std::string& scenario, const std::function<void(Scenario&)>& without,
+                                            const std::string& memory, double seen) {
+  const RunRecord fixed = run(scenario);
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
+  EXPECT_GE(num(fixed, "markers_visible_fraction"), seen);
+  const RunRecord old = run(scenario, without);
+  EXPECT_EQ(old.r.status, RunStatus::ConvergedRemembered) << old.r.message;
+  EXPECT_EQ(old.r.converged_on_memory, memory);
+  EXPECT_LT(num(old, "markers_visible_fraction"), seen);
+}
+
 // A goal at which the hand ends seen at a grazing angle (scenarios/hand_view.yaml,
 // hard.yaml's draw 13): without robust.hand_view its best face ends 63 deg from
 // its line of sight, beyond the large plates' gate as it was before session 21
@@ -602,16 +617,11 @@ constexpr double kGateBeforeSession21Deg = 60.0;
 // the end) and the run converges on detections (1.7 mm, 92 %).
 constexpr double kHandViewSeenAtLeast = 0.8;  // both markers seen in at least this share of the frames (measured 0.92)
 TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
-  const RunRecord fixed = run("hand_view");
-  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
-  EXPECT_GE(num(fixed, "markers_visible_fraction"), kHandViewSeenAtLeast);
-  const RunRecord without = run("hand_view", [](Scenario& s) {
+  const auto without = [](Scenario& s) {
     s.robust.hand_view = false;
     s.perception.set_plate_gate_deg = kGateBeforeSession21Deg;
-  });
-  EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
-  EXPECT_EQ(without.r.converged_on_memory, "hand");
-  EXPECT_LT(num(without, "markers_visible_fraction"), kHandViewSeenAtLeast);
+  };
+  expectConvergesWhereWithoutItRemembers("hand_view", without, "hand", kHandViewSeenAtLeast);
 }
 
 // The end configuration planned for the view (robust.view_plan,
@@ -620,17 +630,12 @@ TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
 // Without the plan the hand is servoed on the kinematic model alone and the
 // run ends converged_remembered (measured: 24.9 mm from the goal in truth,
 // both markers seen in no frame); with it the hand is seen and the run
-// converges on detections (measured: 1.52 mm / 0.16 deg at 38.3 s, both
-// seen in 69 % of the frames).
-constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.69)
+// converges on detections (measured: 1.51 mm / 0.16 deg at 35.6 s, both
+// seen in 74 % of the frames).
+constexpr double kViewPlanSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.74)
 TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
-  const RunRecord planned = run("view_plan");
-  EXPECT_TRUE(converged(planned)) << planned.r.message << " " << num(planned, "final_true_error_t_m");
-  EXPECT_GE(num(planned, "markers_visible_fraction"), kViewPlanSeenAtLeast);
-  const RunRecord without = run("view_plan", [](Scenario& s) { s.robust.view_plan = false; });
-  EXPECT_EQ(without.r.status, RunStatus::ConvergedRemembered) << without.r.message;
-  EXPECT_EQ(without.r.converged_on_memory, "hand");
-  EXPECT_LT(num(without, "markers_visible_fraction"), kViewPlanSeenAtLeast);
+  expectConvergesWhereWithoutItRemembers(
+      "view_plan", [](Scenario& s) { s.robust.view_plan = false; }, "hand", kViewPlanSeenAtLeast);
 }
 
 // The gate of the hand set's large plates (perception.set_plate_gate_deg,
@@ -643,13 +648,25 @@ TEST(Regression, ViewPlanBringsTheHandIntoSightAtItsGoal) {
 // detections (measured: 1.63 mm / 0.15 deg at 37.1 s, both seen in 70 %).
 constexpr double kPlateGateSeenAtLeast = 0.5;  // both markers seen in at least this share of the frames (measured 0.70)
 TEST(Regression, ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered) {
-  const RunRecord gated = run("plate_gate");
-  EXPECT_TRUE(converged(gated)) << gated.r.message << " " << num(gated, "final_true_error_t_m");
-  EXPECT_GE(num(gated, "markers_visible_fraction"), kPlateGateSeenAtLeast);
-  const RunRecord old = run("plate_gate", [](Scenario& s) { s.perception.set_plate_gate_deg = kGateBeforeSession21Deg; });
-  EXPECT_EQ(old.r.status, RunStatus::ConvergedRemembered) << old.r.message;
-  EXPECT_EQ(old.r.converged_on_memory, "hand");
-  EXPECT_LT(num(old, "markers_visible_fraction"), kPlateGateSeenAtLeast);
+  expectConvergesWhereWithoutItRemembers(
+      "plate_gate", [](Scenario& s) { s.perception.set_plate_gate_deg = kGateBeforeSession21Deg; }, "hand",
+      kPlateGateSeenAtLeast);
+}
+
+// A view the null space does not reach (robust.view_plan_reconfigure,
+// servo_controller.hpp's kReconfigureGain): hard.yaml's draw 27 of seed 31
+// (scenarios/reconfigure.yaml), whose lid is hidden behind the hand and
+// forearm from the configuration the hand task reaches, the plan's view 2-3
+// rad away on another branch of the arm's solutions.  Without the
+// reconfiguration the view is refuted unreached and the run ends
+// converged_remembered on the lid's memory (measured: 36 mm / 5.7 deg from
+// the goal in truth, both markers seen in 10 % of the frames); with it the
+// hand joints go to the plan in joint space and the run converges on
+// detections (measured: 2.16 mm / 0.64 deg at 54.3 s, both seen in 49 %).
+constexpr double kReconfigureSeenAtLeast = 0.3;  // both markers seen in at least this share of the frames (measured 0.49 / 0.10)
+TEST(Regression, AViewOnAnotherBranchIsReachedInJointSpace) {
+  expectConvergesWhereWithoutItRemembers(
+      "reconfigure", [](Scenario& s) { s.robust.view_plan_reconfigure = false; }, "object", kReconfigureSeenAtLeast);
 }
 
 // Noise on the pose estimate: the 2013 rule (each cycle's error below 2 mm /

@@ -101,6 +101,12 @@ struct RobustParams {
   // switches.
   bool view_plan = false;
   double view_plan_gain = 1.0;
+  // With view_plan: a view judged at the goal before the configuration
+  // reached it (the null space carried the posture along another branch of
+  // the arm's solutions) is not refuted but gone to in joint space, once in a
+  // run, the hand leaving the goal and servoed back to it there
+  // (servo_controller.hpp's kReconfigureGain).
+  bool view_plan_reconfigure = true;
   // The encoder calibration tolerance the robot is told (encoders.bias_bound_rad
   // and bias_bound_by_joint_rad; rad, by joint name, absent = none stated): a
   // specification, like the nominal model, not the true bias.

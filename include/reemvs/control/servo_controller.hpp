@@ -95,6 +95,16 @@ class ServoController : public Controller {
   static constexpr double kRefuteAfterS = 1.5;
   // Views tried after the first: 3 (up to 4 x 7.5 s of seeking in a 60 s run).
   static constexpr int kMaxRefutedViews = 3;
+  // A view judged at the goal before the configuration reached its plan (the
+  // hand task's null space carries the posture along one branch of the arm's
+  // solutions; the plan can be on another: hard.yaml --seed 37 draw 23, 2.5
+  // rad away in one joint after 28 s) is not refuted: once in a run, the
+  // hand joints go to the plan in joint space (at kReconfigureGain, within
+  // the velocity bound and the limit guard), the hand leaving the goal and
+  // coming back to it there, for at most kMaxReconfigureS; the view is judged
+  // again after that.
+  static constexpr double kReconfigureGain = 1.0;
+  static constexpr double kMaxReconfigureS = 20.0;
   // px: each marker's centre at least this far inside the image when the
   // gaze centres the two (half of a marker of 60-100 px, and ArUco's quiet zone).
   static constexpr double kPlanImageMarginPx = 60.0;
@@ -131,6 +141,8 @@ class ServoController : public Controller {
   bool views_exhausted_ = false;         // no other view to seek
   double unseen_since_ = -1;             // s: at the goal on a memory since (-1: not)
   double planned_at_ = -1;               // s: when the plan acted on was made
+  double reconfigure_since_ = -1;        // s: moving in joint space to a plan the null space did not reach (-1: not)
+  bool reconfigured_ = false;            // that was done once
 };
 
 }  // namespace reemvs
