@@ -9,7 +9,8 @@
 # rad away in the null space.  Without the reconfiguration
 # (--set robust.view_plan_reconfigure=false) the view is refuted though
 # never reached, and the run ends converged_remembered on the lid's memory,
-# 36 mm / 5.7 deg from the goal in truth; with it the hand joints go to the
+# 15 mm / 1.6 deg from the goal in truth (36 mm / 5.7 deg before the lid's
+# corner fit, session 22); with it the hand joints go to the
 # plan in joint space once, the hand leaving the goal and servoed back to
 # it there, and the run converges on detections.
 #   reemvs run scenarios/reconfigure.yaml

@@ -216,6 +216,14 @@ Observations ArucoPerception::observationsFound(double stamp) {
       if (ob.detected) hand_seen.emplace_back(member, ob);
     } else if (ids_[k] == object_.id && !out.object.detected) {
       out.object = estimate(object_.id, object_.side, corners_[k], stamp, previous_[object_.id]);
+      // With the set (the harder world's perception) the lid is held to the
+      // set's corner fit too: partly hidden, it is found with displaced
+      // corners (kMaxSetReprojectionPx).
+      if (out.object.detected && hand_.members.size() > 1 && out.object.reprojection_error > kMaxSetReprojectionPx) {
+        out.object.detected = false;
+        out.object.status = MarkerStatus::Lost;
+        out.object.markers_used = 0;
+      }
     }
   }
   out.hand = fuseHand(hand_seen, stamp);

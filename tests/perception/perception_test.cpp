@@ -345,6 +345,50 @@ TEST(Aruco, OccludedOrOutOfViewMarkerIsMissing) {
   EXPECT_FALSE(ob.object.detected);
 }
 
+// With the hand marker set (the harder world's perception) the lid is held to
+// the set's corner fit (ArucoPerception::kMaxSetReprojectionPx): a lid with
+// one corner under an occluder's tip is still found by ArUco with that corner
+// displaced, and its pose is then centimetres off (hard.yaml --seed 43 draw
+// 18: the chest over the lid's corner, 1.5-1.6 px, a run converged on
+// detections 23 mm from the goal in truth).  The occluder, turned 45 deg so
+// that its tip covers a corner, swept over the lid's corners: where the plate
+// alone reports the lid with corners that fit the square worse than the gate,
+// the set refuses it; seen whole, both report it.
+TEST(Aruco, WithTheSetALidWhoseCornersFitBadlyIsRefused) {
+  MarkerRig rig;
+  rig.park("ball");
+  rig.park("hand");
+  // A set: the rig's plate and a member of an id the scene does not show.
+  MarkerSpec absent = rig.handSpec();
+  absent.id = kHandSetMarkerIds[0];
+  const HandMarkerSet set(std::vector<HandMarker>{{rig.handSpec(), Pose::Identity()}, {absent, Pose::Identity()}});
+  ArucoPerception plate(rig.intrinsics(), rig.handSpec(), rig.objectSpec());
+  ArucoPerception with_set(rig.intrinsics(), set, rig.objectSpec());
+  const Vec3 lid(0.0, 0.0, 0.8);
+  rig.place("object", facingPose(lid, 0.2, 0.1, 0.0));
+  const Observations whole = plate.detect(rig.render(), 0.0);
+  ASSERT_TRUE(whole.object.detected);
+  ASSERT_LT(whole.object.reprojection_error, ArucoPerception::kMaxSetReprojectionPx);
+  EXPECT_TRUE(with_set.detect(rig.render(), 0.0).object.detected);
+  const Mat3 tip = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
+  const double h = rig.objectSpec().side / 2 * 0.6 / 0.8;  // the lid's half side at the occluder's depth
+  int displaced = 0;
+  for (double dx = -0.012; dx <= 0.012; dx += 0.003)
+    for (double dy = -0.012; dy <= 0.012; dy += 0.003)
+      for (const Vec2 corner : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) {
+        // The box's half diagonal (0.03, 0.1 half sides turned 45 deg) beyond the corner, along its diagonal.
+        const Vec2 out = corner.normalized() * (0.03 * std::sqrt(2.0)) + Vec2(dx, dy);
+        rig.place("occluder", makePose(tip, Vec3(corner.x() + out.x(), corner.y() + out.y(), 0.6)));
+        const cv::Mat img = rig.render();
+        const MarkerObservation alone = plate.detect(img, 0.0).object;
+        if (!alone.detected || alone.reprojection_error <= ArucoPerception::kMaxSetReprojectionPx) continue;
+        ++displaced;
+        EXPECT_FALSE(with_set.detect(img, 0.0).object.detected) << "reprojection " << alone.reprojection_error << " px";
+      }
+  // The sweep must have made such a lid for the test to say anything.
+  EXPECT_GT(displaced, 0);
+}
+
 // The planar-pose ambiguity: 200 frames of a marker nearly face-on (tilt 2-7
 // deg), slowly turning, at 1 m where the ambiguity is worst for an 8 cm marker.
 TEST(Aruco, NoPoseFlipOverASlowSequence) {

@@ -659,11 +659,11 @@ TEST(Regression, ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered) {
 // forearm from the configuration the hand task reaches, the plan's view 2-3
 // rad away on another branch of the arm's solutions.  Without the
 // reconfiguration the view is refuted unreached and the run ends
-// converged_remembered on the lid's memory (measured: 36 mm / 5.7 deg from
-// the goal in truth, both markers seen in 10 % of the frames); with it the
+// converged_remembered on the lid's memory (measured: 15.4 mm / 1.6 deg from
+// the goal in truth, both markers seen in 9 % of the frames); with it the
 // hand joints go to the plan in joint space and the run converges on
-// detections (measured: 2.16 mm / 0.64 deg at 54.3 s, both seen in 49 %).
-constexpr double kReconfigureSeenAtLeast = 0.3;  // both markers seen in at least this share of the frames (measured 0.49 / 0.10)
+// detections (measured: 2.13 mm / 0.64 deg at 54.0 s, both seen in 48 %).
+constexpr double kReconfigureSeenAtLeast = 0.3;  // both markers seen in at least this share of the frames (measured 0.48 / 0.09)
 TEST(Regression, AViewOnAnotherBranchIsReachedInJointSpace) {
   expectConvergesWhereWithoutItRemembers(
       "reconfigure", [](Scenario& s) { s.robust.view_plan_reconfigure = false; }, "object", kReconfigureSeenAtLeast);

@@ -77,11 +77,15 @@ TEST(CameraWorker, PipelinedRunGivesTheTraceOfTheRunRenderingInTheLoop) {
 
 // Rendering only ArUco's search region changes nothing but the speed: the
 // trace is byte for byte that of whole frames, region frames were made, and
-// a region that missed a marker was rendered whole again (occlusion_by_hand:
-// the palm passes over the lid; measured: 570 region frames of 679, 1 miss).
-// The trace hashes (tools/trace_hashes.sh) hold the same for every shipped scenario.
+// a region that missed a marker was rendered whole again (occlusion_by_hand
+// with the paper's plate: the palm passes over the lid; measured: 570 region
+// frames of 679, 1 miss; with the hand marker set the lid partly covered is
+// refused by its corner fit, ArucoPerception::kMaxSetReprojectionPx, before a
+// region can miss it).  The trace hashes (tools/trace_hashes.sh) hold the
+// same for every shipped scenario.
 TEST(RegionRender, RunGivesTheTraceOfWholeFrames) {
-  const Scenario s = loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "occlusion_by_hand.yaml");
+  const Scenario s = loadScenario(std::filesystem::path(kSourceDir) / "scenarios" / "occlusion_by_hand.yaml",
+                                  {"perception.hand_markers=plate"});
   ASSERT_EQ(s.perception.mode, PerceptionMode::Aruco);
   RunOptions whole;
   whole.region_render = false;

@@ -33,7 +33,11 @@
 // overhang of the paper's plate, seen from above) is still found by ArUco
 // with displaced corners, and gave hand poses 3.5 cm off on which the servo
 // converged (robustness campaign, draw 44: 0.72-1.27 px against 0.000-0.01 px
-// for the markers seen whole).  The gates, measured on 6,000 rendered poses
+// for the markers seen whole).  With a set the lid is held to the same fit:
+// under the chest's edge it was found at 1.5-1.6 px and its pose 23 mm off
+// (hard.yaml --seed 43 draw 18, a run converged on detections that far from
+// the goal in truth), where whole lids fit to 0.01-0.03 px (median; 0.1 px at
+// most over the last 10 s of eight converged draws).  The gates, measured on 6,000 rendered poses
 // of the hand (the wrist over its range, each member alone, corners within
 // kMaxSetReprojectionPx; docs/measurements.md, session 21): the two large
 // plates' hand pose has translation error p95 0.010-0.042 % of the distance
