@@ -12,6 +12,7 @@ RobustParams paperBehaviour() {
   p.hand_memory = false;
   p.acquisition = false;
   p.acquisition_reach = false;
+  p.acquisition_clear = false;
   p.acquisition_timeout_from_scan = false;
   p.memory_gate = false;
   p.hand_view = false;
@@ -61,8 +62,12 @@ Vec2 HeadScan::velocity(const Vec2& head, double vmax) {
   if (!started_) {
     started_ = true;
     next_ = 0;
+    corners_reached_ = 0;
   }
-  if ((corner(next_) - head).norm() < kReached) next_ = (next_ + 1) % 4;
+  if ((corner(next_) - head).norm() < kReached) {
+    next_ = (next_ + 1) % 4;
+    ++corners_reached_;
+  }
   const Vec2 d = corner(next_) - head;
   const double m = d.cwiseAbs().maxCoeff();
   if (m < 1e-12) return Vec2::Zero();

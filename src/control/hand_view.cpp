@@ -57,8 +57,12 @@ HandView handViewGradient(const Pose& cMm, const std::vector<Pose>& faces, const
       best = s;
     }
   }
+  // The face's own threshold, its gate's shortfall below the set's widest
+  // gate taken off, never below square-on (a hand_view_deg under the
+  // shortfall would push the face through its normal and back).
   if (out.face >= 0)
-    out.gradient = incidenceDescent(best.theta, best.n, best.d, best.r, model, joints, threshold_rad - best_shortfall);
+    out.gradient = incidenceDescent(best.theta, best.n, best.d, best.r, model, joints,
+                                    std::max(0.0, threshold_rad - best_shortfall));
   return out;
 }
 

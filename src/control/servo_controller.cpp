@@ -52,6 +52,7 @@ Pose ServoController::cameraPoseAt(double t) {
 
 MarkerStatus ServoController::objectPose(const ControlInput& in, Pose& cMo) {
   const MarkerObservation& ob = in.markers.object;
+  object_ever_seen_ |= ob.detected;
   if (!p_.robust.object_memory) {
     cMo = ob.cMx.cMx();
     return ob.status;
@@ -200,6 +201,21 @@ ControlOutput ServoController::step(const ControlInput& in) {
     d_.blend = hc.blend;
     d_.hand_scale = hand_scale;
     out.hand_active = true;
+  } else if (p_.hand.enabled && p_.robust.acquisition && p_.robust.acquisition_clear && !object_ever_seen_ &&
+             scan_.tableRowCovered() && handMayHideObject()) {
+    // The object never seen, the hand where it could hide it: the arm toward
+    // kClearArmPose in joint space, within the velocity bound and the guard.
+    const int m = hp.joints.size();
+    VecX toward = VecX::Zero(m);
+    for (int k = 0; k < m; ++k)
+      for (const auto& [name, q] : kClearArmPose)
+        if (belief_.robot().joint(hp.joints[k]).name == name) toward[k] = kClearGain * (q - belief_.q()[hp.joints[k]]);
+    const ScaledVelocity v = scaleToBounds(toward, VecX::Constant(m, hp.max_velocity));
+    const GuardedVelocity g = clipToBox(v.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false));
+    qdot_h = g.qdot;
+    d_.saturated += g.saturated;
+    for (int i = 0; i < m; ++i) out.qdot[hp.joints[i]] = qdot_h[i];
+    d_.clearing = true;
   }
   if (p_.gaze.enabled) runGaze(hand_ok, object_ok, cMm, cMo, qdot_h, out);
   if (!out.qdot.allFinite()) {
@@ -269,6 +285,21 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
   // The gradient of view_plan_gain / 2 |q - q_plan|^2 (computeHandCommand
   // projects its negative into the hand task's null space).
   return p_.robust.view_plan_gain * offPlan();
+}
+
+bool ServoController::handMayHideObject() const {
+  // The hand from its marker to its fingers' tips, each point with the
+  // palm's half-width around it, against the image.
+  const Pose cMm = belief_.cameraPose().inverse() * belief_.handMarkerPose();
+  const Vec3 tips(kFingertipsInMarkerM[0], kFingertipsInMarkerM[1], kFingertipsInMarkerM[2]);
+  for (double s : {0.0, 0.5, 1.0}) {
+    const Vec3 cP = cMm * Vec3(s * tips);
+    if (!(cP.z() > 0)) continue;
+    const Vec2 px = p_.K.project(cP);
+    const double r = p_.K.fx * kPalmHalfWidthM / cP.z();
+    if (px.x() > -r && px.x() < p_.K.width + r && px.y() > -r && px.y() < p_.K.height + r) return true;
+  }
+  return false;
 }
 
 VecX ServoController::offPlan() const {

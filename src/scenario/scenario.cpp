@@ -180,6 +180,7 @@ void visitRobust(A& r, RobustParams& rp) {
   r.boolean("hand_memory", rp.hand_memory);
   r.boolean("acquisition", rp.acquisition);
   r.boolean("acquisition_reach", rp.acquisition_reach);
+  r.boolean("acquisition_clear", rp.acquisition_clear);
   r.number("acquisition_timeout_s", rp.acquisition_timeout_s, above(0, 1e5, "0 < T <= 1e5 s"));
   r.boolean("acquisition_timeout_from_scan", rp.acquisition_timeout_from_scan);
   r.boolean("memory_gate", rp.memory_gate);

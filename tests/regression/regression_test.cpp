@@ -876,6 +876,35 @@ TEST(Regression, AcquisitionFromStepOneSeesBothMarkers) {
   EXPECT_GT(firstBothVisible(waiting.r), first) << "reaching no longer brings the hand into view sooner";
 }
 
+// The lid under the palm from the first image (scenarios/lid_under_palm.yaml,
+// hard.yaml --seed 47 draw 2): the head's scan never finds the can while the
+// hand stays in front of it, and without clearing the view the run ends lost
+// at the acquisition time-out (24.3 s), no marker pair seen in any frame
+// (measured, ArUco and ideal).  With robust.acquisition_clear the arm moves
+// toward step1's configuration once the scan has gone along the table's row
+// (7 s), the lid is seen as the scan comes back over the table (measured
+// 18.2 s), within the time-out, and the run converges (measured 50.3 s,
+// 1.61 mm / 0.13 deg, ArUco).
+double firstObjectSeen(const RunResult& r) {
+  for (const auto& row : r.trace)
+    if (row.object_status == MarkerStatus::Fresh) return row.t;
+  return -1;
+}
+TEST(Regression, ClearingTheViewFindsTheLidUnderThePalm) {
+  const RunRecord fixed = run("lid_under_palm");
+  EXPECT_TRUE(converged(fixed)) << fixed.r.message << " " << num(fixed, "final_true_error_t_m");
+  const VecX q0 = fixed.s.initialQ();
+  const auto& neck = fixed.s.gaze.params.joints.indices();
+  const double timeout =
+      acquisitionTimeout(fixed.s.robust, Vec2(q0[neck[0]], q0[neck[1]]), fixed.s.gaze.params.max_velocity);
+  const double seen = firstObjectSeen(fixed.r);
+  EXPECT_GE(seen, 0.0) << "the lid was never seen";
+  EXPECT_LT(seen, timeout);
+  const RunRecord held = run("lid_under_palm", [](Scenario& s) { s.robust.acquisition_clear = false; });
+  EXPECT_EQ(held.r.status, RunStatus::Lost) << "the lid is no longer hidden from the start: the scenario no longer shows the failure";
+  EXPECT_EQ(firstObjectSeen(held.r), -1.0);
+}
+
 // --- clutter: distractors on the table (the harder-world issue) ---------------
 // A box set down between the head camera and the can at 5 s and left there
 // (scenarios/distractor_hides_lid.yaml): it covers the lid's near corners.

@@ -234,7 +234,9 @@ TEST(ServoController, TheRobustReachesWithTheModelsHandBeforeItIsSeen) {
 }
 
 TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
-  const Scenario s = parseScenario("name: x\n", fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  // The arm held (acquisition_clear, which would move it out of view: the test after this one).
+  const Scenario s = parseScenario("name: x\nrobust:\n  acquisition_clear: false\n",
+                                   fs::path(kSourceDir) / "scenarios" / "x.yaml");
   const StartView v = startView(s);
   ServoController cycle(v.model, controlParams(s, v.K, *v.model));
   const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
@@ -248,6 +250,107 @@ TEST(ServoController, TheRobustScansForAnObjectNeverSeen) {
   // The scan moves the head at the gaze task's velocity bound (its leading joint), nothing else.
   EXPECT_NEAR(std::max(std::abs(out.qdot[neck[0]]), std::abs(out.qdot[neck[1]])), s.gaze.params.max_velocity, 1e-12);
   EXPECT_NEAR(out.qdot.norm(), Vec2(out.qdot[neck[0]], out.qdot[neck[1]]).norm(), 1e-12);
+}
+
+// acquisition_clear (on by default): the object never seen, the head's scan
+// gone along the table's row (its two lower corners reached), and the
+// model's hand in the image (pregrasp's start, where the hand is seen beside
+// the can), the arm moves toward kClearArmPose in joint space, its leading
+// joint at the velocity bound, the torso held, while the head scans; not
+// before the row is covered, nor once the object has been seen, nor with the
+// hand out of view (step1's start), nor with the switch off.
+TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen) {
+  const auto scenario = [](const std::string& extra) {
+    return parseScenario("name: x\n" + extra, fs::path(kSourceDir) / "scenarios" / "x.yaml");
+  };
+  const Scenario s = scenario("");
+  const StartView v = startView(s);
+  const MeasuredJoints q = MeasuredJoints::fromReadings(v.q_true, 0.0);
+  const Observations none = withLost(withLost(v.seen, &Observations::hand), &Observations::object);
+  const JointSet& arm = s.hand.params.joints;
+  const JointSet neck = JointSet::neck();
+  const auto armOf = [&](const ControlOutput& o) {
+    VecX a(arm.size());
+    for (int k = 0; k < arm.size(); ++k) a[k] = o.qdot[arm[k]];
+    return a;
+  };
+  // The readings with the head at (pan, tilt): the scan's corners.
+  const auto headAt = [&](double pan, double tilt, double t) {
+    VecX at = v.q_true;
+    at[neck[0]] = pan;
+    at[neck[1]] = tilt;
+    return MeasuredJoints::fromReadings(at, t);
+  };
+  // The scan taken along its lower row: from the start, to (pan min, tilt max), to (pan max, tilt max).
+  const auto alongTheRow = [&](ServoController& c) {
+    c.step(ControlInput{0.0, q, none, true});
+    EXPECT_FALSE(c.diagnostics().clearing) << "cleared before the scan went along the table";
+    c.step(ControlInput{0.04, headAt(s.robust.scan_pan[0], s.robust.scan_tilt[1], 0.04), none, true});
+    c.step(ControlInput{0.08, headAt(s.robust.scan_pan[1], s.robust.scan_tilt[1], 0.08), none, true});
+  };
+  const ModelPtr& m = v.model;
+  ServoController clearing(m, controlParams(s, v.K, *m));
+  const Robot& robot = clearing.belief().robot();
+  const auto jointNamed = [&](const std::string& name) {
+    for (int k = 0; k < arm.size(); ++k)
+      if (robot.joint(arm[k]).name == name) return k;
+    return -1;
+  };
+  alongTheRow(clearing);
+  const ControlOutput out = clearing.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true});
+  ASSERT_FALSE(out.fault.has_value());
+  EXPECT_TRUE(clearing.diagnostics().clearing);
+  EXPECT_TRUE(out.acquiring);
+  EXPECT_FALSE(out.hand_active);
+  EXPECT_TRUE(clearing.diagnostics().gaze_active);  // the scan goes on
+  EXPECT_GT(Vec2(out.qdot[neck[0]], out.qdot[neck[1]]).norm(), 0.0);
+  // Each arm joint toward its kClearArmPose value, the torso held, the leading joint at the bound.
+  const VecX a = armOf(out);
+  constexpr double kRounding = 1e-12;
+  EXPECT_NEAR(a.cwiseAbs().maxCoeff(), s.hand.params.max_velocity, kRounding);
+  int moved = 0;
+  for (const auto& [name, target] : kClearArmPose) {
+    const int k = jointNamed(name);
+    ASSERT_GE(k, 0) << name;
+    const double way = target - v.q_true[arm[k]];
+    if (std::abs(way) > kRounding) {
+      EXPECT_GT(a[k] * way, 0.0) << name;
+      ++moved;
+    }
+  }
+  EXPECT_EQ(moved, 6);  // pregrasp's arm (step2's) is 0.03-1.15 rad from step1's in every joint but arm_right_6
+  for (int k = 0; k < arm.size(); ++k)
+    if (robot.joint(arm[k]).name.rfind("torso", 0) == 0) EXPECT_EQ(a[k], 0.0);
+
+  // Once the object has been seen, no clearing: with the object memory off,
+  // so that the scan looks for the lost object again and goes along the row.
+  const Scenario forgetting = scenario("robust:\n  object_memory: false\n");
+  ServoController seen_once(m, controlParams(forgetting, v.K, *m));
+  seen_once.step(ControlInput{-0.04, q, withLost(v.seen, &Observations::hand), true});
+  alongTheRow(seen_once);
+  seen_once.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true});
+  EXPECT_FALSE(seen_once.diagnostics().clearing);
+
+  // The switch off: the arm waits.
+  const Scenario off = scenario("robust:\n  acquisition_clear: false\n");
+  ServoController held(m, controlParams(off, v.K, *m));
+  alongTheRow(held);
+  EXPECT_EQ(armOf(held.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true})).norm(), 0.0);
+  EXPECT_FALSE(held.diagnostics().clearing);
+
+  // step1's start: the hand out of the image already, nothing to clear.
+  const Scenario step1 = loadScenario(fs::path(kSourceDir) / "scenarios" / "start_step1.yaml");
+  const StartView v1 = startView(step1);
+  ServoController lowered(v1.model, controlParams(step1, v1.K, *v1.model));
+  lowered.step(ControlInput{0.0, MeasuredJoints::fromReadings(v1.q_true, 0.0), none, true});
+  VecX at = v1.q_true;
+  for (const Vec2& corner : {Vec2(step1.robust.scan_pan[0], step1.robust.scan_tilt[1]),
+                             Vec2(step1.robust.scan_pan[1], step1.robust.scan_tilt[1])}) {
+    at[neck[0]] = corner.x(), at[neck[1]] = corner.y();
+    lowered.step(ControlInput{0.04, MeasuredJoints::fromReadings(at, 0.04), none, true});
+  }
+  lowered.step(ControlInput{0.12, MeasuredJoints::fromReadings(v1.q_true, 0.12), none, true});
+  EXPECT_FALSE(lowered.diagnostics().clearing);
 }
 
 TEST(TrueWorldModel, MovesTheCameraByTheMountingOffsetInItsOpticalFrame) {

@@ -25,6 +25,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "reemvs/core/pose.hpp"
 #include "reemvs/control/limit_guard.hpp"
@@ -51,6 +52,16 @@ struct RobustParams {
   // the kinematic model's hand (its status remembered), moving it toward its
   // goal next to the object, in view, instead of waiting for the head to find it.
   bool acquisition_reach = true;
+  // Acquisition that clears the view: once the head's scan has gone along
+  // the table's row without finding the object, while the object has never
+  // been seen and the kinematic model puts the hand in the image (where it
+  // can hide the can: hard.yaml --seed 47 draws 2 and 8 had the lid under the
+  // palm from the first image, and the scan never found it), the arm moves in
+  // joint space toward kClearArmPose (out of the head camera's view) until
+  // the model's hand has left the image or the object is seen.  After the
+  // row, not at once: a can the scan finds by itself (2-7 s on hard.yaml's
+  // draws) is found with the arm where it was.
+  bool acquisition_clear = true;
   double acquisition_timeout_s = 15.0;  // s, markers not both seen for this long: the run ends lost
   // ... raised, when set, to the time the head scan takes to cover its box
   // once from the start (HeadScan::coverageTime) plus kHandAfterScanS: a run
@@ -153,6 +164,14 @@ class MarkerMemory {
 // The paper's behaviour: every switch off.
 RobustParams paperBehaviour();
 
+// The arm's configuration that acquisition_clear moves toward: the 2013
+// initial_grasp_pose_step1's (reem13_parameters.md), the arm lowered beside
+// the torso, out of the head camera's view (start_step1.yaml: no marker in
+// view).  Joints not listed (the torso) are held.
+inline constexpr std::pair<const char*, double> kClearArmPose[] = {
+    {"arm_right_1", -0.75}, {"arm_right_2", 0.7}, {"arm_right_3", 0.8}, {"arm_right_4", 1.8},
+    {"arm_right_5", 0.0},   {"arm_right_6", 0.0}, {"arm_right_7", 0.0}};
+
 // After the scan has found the object, the time allowed to see the hand too
 // (s): from the step1 start the hand is seen 1.84 s after the can
 // (Regression.AcquisitionFromStepOneSeesBothMarkers: 0.48 s, then 2.32 s),
@@ -176,7 +195,10 @@ class HeadScan {
   // position `head` (rad), at most vmax per joint; moves on to the next
   // corner when within kReached of it.
   Vec2 velocity(const Vec2& head, double vmax);
-  void reset() { started_ = false, next_ = 0; }
+  void reset() { started_ = false, next_ = 0, corners_reached_ = 0; }
+  // The lower row (the table, where a can is likely) has been gone along
+  // once: its two corners reached since the scan started.
+  bool tableRowCovered() const { return corners_reached_ >= 2; }
 
   static constexpr double kReached = 0.02;  // rad: a corner counts as reached (a tenth of the 0.2 rad/s bound x 1 s)
 
@@ -196,6 +218,7 @@ class HeadScan {
   Vec2 pan_, tilt_;
   bool started_ = false;
   int next_ = 0;
+  int corners_reached_ = 0;
 };
 
 }  // namespace reemvs

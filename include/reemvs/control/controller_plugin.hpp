@@ -33,7 +33,7 @@ namespace reemvs {
 // observation types or ControllerPluginInfo change: a plugin built with
 // another value is refused.  Between releases the version check (kVersion)
 // refuses any other build.
-inline constexpr int kControllerPluginAbi = 6;  // 6: ControlParams::hand_face_gates_rad, RobustParams::view_plan_reconfigure; 5: ControlOutput::seeking_view; 4: RobustParams::view_plan, ControlParams' marker sides; 3: ControlParams::hand_faces, RobustParams' harder-world switches
+inline constexpr int kControllerPluginAbi = 6;  // 6: ControlParams::hand_face_gates_rad, RobustParams::view_plan_reconfigure and acquisition_clear; 5: ControlOutput::seeking_view; 4: RobustParams::view_plan, ControlParams' marker sides; 3: ControlParams::hand_faces, RobustParams' harder-world switches
 
 // What a plugin's entry point returns.
 struct ControllerPluginInfo {

@@ -29,6 +29,7 @@ struct ServoDiagnostics {
   MarkerStatus hand_source = MarkerStatus::Lost;    // the hand pose acted on: the tracker's, or Remembered
   int saturated = 0;        // joints the limit guard held at their box's edge this cycle
   bool view_planned = false;  // a view plan (robust.view_plan) drives the hand task's null space
+  bool clearing = false;      // robust.acquisition_clear moves the arm out of the camera's view
 };
 
 // The built-in controller (the default): the paper's laws, the hand task
@@ -102,7 +103,12 @@ class ServoController : public Controller {
   // hand joints go to the plan in joint space (at kReconfigureGain, within
   // the velocity bound and the limit guard), the hand leaving the goal and
   // coming back to it there, for at most kMaxReconfigureS; the view is judged
-  // again after that.
+  // again after that.  The gain: 1/s, the view plan's own (view_plan_gain),
+  // so that the move is at the velocity bound until the last 0.2 rad.  The
+  // time: at the hand's 0.2 rad/s bound the leading joint covers 2.5 rad
+  // (draw 23's) in 12.5 s, and the exponential tail from 0.2 rad to
+  // kArrivedRad takes ln 4 = 1.4 s more; 20 s allows a way of up to 3.7 rad
+  // in the leading joint, beyond which the view is judged short of it.
   static constexpr double kReconfigureGain = 1.0;
   static constexpr double kMaxReconfigureS = 20.0;
   // px: each marker's centre at least this far inside the image when the
@@ -115,8 +121,22 @@ class ServoController : public Controller {
   double guardMarginAt(int j, bool neck) const;
   // The believed configuration less the view plan's, over the hand task's joints.
   VecX offPlan() const;
+  // robust.acquisition_clear: the model's hand (from its marker's centre to
+  // its fingers' tips, kPalmHalfWidthM around) projects into the image, where
+  // it could hide the object.
+  bool handMayHideObject() const;
+  // In the hand marker's frame (reem_upper_body.xml: the marker's site at
+  // (0.063, -0.004, 0.05) in hand_right_palm_link, axes the link's; the
+  // fingers' box ends at x = 0.225, y = 0.008, z = 0), and the palm box's
+  // half-size (0.048 m).
+  static constexpr double kFingertipsInMarkerM[3] = {0.162, 0.012, -0.05};
+  static constexpr double kPalmHalfWidthM = 0.048;
+  // The clearing move's gain toward kClearArmPose (1/s): at the velocity
+  // bound until the last 0.2 rad, as the reconfiguration's.
+  static constexpr double kClearGain = 1.0;
 
   bool hand_ever_seen_ = false;  // a hand detection has come (acquisition_reach until then)
+  bool object_ever_seen_ = false;  // an object detection has come (acquisition_clear until then)
   ControlParams p_;
   ServoDiagnostics d_;
   std::vector<std::string> jla_columns_;  // kColumnJlaPrefix + each joint's name

@@ -123,7 +123,7 @@ struct ViewPlanQuery {
 struct ViewPlan {
   bool found = false;
   VecX q;                          // the configuration (every joint: the planned ones changed)
-  double hand_incidence_rad = 0;   // its best hand face's incidence from the camera centre
+  double hand_incidence_rad = 0;   // the incidence of the face ranked first (furthest inside its own gate)
   int hand_face = -1;              // which face that is (index into the query's faces)
   double object_incidence_rad = 0;
   int reached = 0;                 // starts that reached the goal

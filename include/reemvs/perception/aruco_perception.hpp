@@ -79,7 +79,7 @@ class ArucoPerception : public Detector {
 
   // A member of a hand marker set whose RMS corner reprojection error
   // exceeds this (px) is not used (see above), nor one beyond its gate
-  // (markers.hpp's memberGateDeg).
+  // (markers.hpp's memberGateDeg); with a set, the lid is held to it too.
   static constexpr double kMaxSetReprojectionPx = 0.3;
   // Following (setFollowing): with a hand marker set, the search runs on
   // every this-many-th image all the same, so that a face that turns into
