@@ -8,7 +8,8 @@
 #   reemvs run scenarios/distractor_hides_lid.yaml --set robust.object_memory=false \
 #     --set robust.hand_memory=false --set robust.acquisition=false --set perception.hand_markers=plate
 # With object memory (the default) it servoes on the lid's remembered pose;
-# the torso's and the head's motion show the lid past the box 1.2 s later,
+# the torso's and the head's motion show the lid past the box 2.3 s later
+# (the lid's corners under the box's edge refused with the hand marker set),
 # and it converges on detections.
 name: distractor_hides_lid
 initial_q:

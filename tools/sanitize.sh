@@ -35,7 +35,7 @@ cd "$B"
 # view's descent, the memory gate) the control unit tests run here; and the
 # view plan's two 30-35 s ArUco runs (its planner: ViewPlan.* here); and the
 # plates' gate's two 37-49 s ArUco runs and the reconfiguration's two 42-54 s
-# ones (the controller's code paths: ViewPlan.* and the closed-loop unit
+# ones (the controller's code paths: ViewPlan.*, ServoController.AViewTheNullSpaceDidNotReachIsGoneToInJointSpace and the closed-loop unit
 # tests here), and the 3,000 rendered poses that
 # measure each hand member's accuracy against its gate (the gates themselves:
 # HandMarkerSet.IsReadFromTheModel and the detector's tests here); and the

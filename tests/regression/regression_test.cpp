@@ -615,7 +615,7 @@ void expectConvergesWhereWithoutItRemembers(const std::string& scenario, const s
 // at the plates' 70 deg the plate is used and it converges, 1.66 mm, 92 %);
 // with it the torso and arm turn the plate back toward the camera (45 deg at
 // the end) and the run converges on detections (1.7 mm, 92 %).
-constexpr double kHandViewSeenAtLeast = 0.8;  // both markers seen in at least this share of the frames (measured 0.92)
+constexpr double kHandViewSeenAtLeast = 0.8;  // both markers seen in at least this share of the frames (measured 0.93)
 TEST(Regression, HandViewKeepsTheHandSeenAtAGrazingGoal) {
   const auto without = [](Scenario& s) {
     s.robust.hand_view = false;
@@ -909,8 +909,8 @@ TEST(Regression, ClearingTheViewFindsTheLidUnderThePalm) {
 // A box set down between the head camera and the can at 5 s and left there
 // (scenarios/distractor_hides_lid.yaml): it covers the lid's near corners.
 // Measured (ArUco): with the object memory the servo goes on, on the lid's
-// remembered pose for 1.2 s until the robot's motion shows the lid past the
-// box, and converges at 26.3 s, 1.79 mm / 0.30 deg; the 2013 controller stops
+// remembered pose for 2.3 s until the robot's motion shows the lid past the
+// box, and converges at 26.3 s, 1.80 mm / 0.30 deg; the 2013 controller stops
 // at the loss and ends lost 114 mm from the goal, the loss blamed on the box.
 TEST(Regression, ObjectMemoryCarriesTheServoPastADistractorHidingTheLid) {
   const RunRecord fixed = run("distractor_hides_lid");

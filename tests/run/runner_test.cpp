@@ -353,6 +353,66 @@ TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen)
   EXPECT_FALSE(lowered.diagnostics().clearing);
 }
 
+// robust.view_plan_reconfigure: the hand at its goal on its memory, the
+// configuration still away from the plan after the plan's travel time and
+// the refutation's wait, the view is not refuted: the hand joints are driven
+// straight toward the plan in joint space (the command along q_plan - q, its
+// leading joint at the velocity bound); once there, the move ends, and a view
+// judged unseen again from the plan is refuted, not gone to again.
+TEST(ServoController, AViewTheNullSpaceDidNotReachIsGoneToInJointSpace) {
+  const Scenario s = loadScenario(fs::path(kSourceDir) / "scenarios" / "view_plan.yaml");
+  const StartView v = startView(s);
+  ControlParams cp = controlParams(s, v.K, *v.model);
+  ASSERT_TRUE(cp.robust.view_plan && cp.robust.view_plan_reconfigure);
+  cp.robust.limit_guard.enabled = false;  // its box would bend the straight line
+  ServoController c(v.model, cp);
+  const JointSet& joints = cp.hand.params.joints;
+  // The hand seen exactly at its goal beside the object, once; then its marker lost (remembered at the goal).
+  Observations at_goal = v.seen;
+  at_goal.hand.cMx = ObservedPose::fromGroundTruth(v.seen.object.cMx.cMx() * cp.oMmstar);
+  const Observations hand_lost = withLost(at_goal, &Observations::hand);
+  const ControlOutput first = c.step(ControlInput{0.0, MeasuredJoints::fromReadings(v.q_true, 0.0), at_goal, true});
+  ASSERT_FALSE(first.fault.has_value());
+  ASSERT_TRUE(c.viewPlan() && c.viewPlan()->found);
+  const VecX q_plan = c.viewPlan()->q;
+  VecX way(joints.size());
+  for (int k = 0; k < joints.size(); ++k) way[k] = q_plan[joints[k]] - v.q_true[joints[k]];
+  constexpr double kFarFromThePlanRad = 0.1;  // twice the controller's arrival tolerance (0.05 rad)
+  ASSERT_GT(way.cwiseAbs().maxCoeff(), kFarFromThePlanRad) << "the start is at the plan already";
+
+  // The readings held where they are: the posture never reaches the plan.
+  constexpr double kCycleS = 0.04;
+  constexpr double kJudgedWithinS = 12.0;  // the plan's travel time (6 s) and the wait before a refutation (1.5 s), with room
+  double reconfiguring_at = -1;
+  VecX command;
+  for (double t = kCycleS; t < kJudgedWithinS && reconfiguring_at < 0; t += kCycleS) {
+    const ControlOutput o = c.step(ControlInput{t, MeasuredJoints::fromReadings(v.q_true, t), hand_lost, true});
+    ASSERT_FALSE(o.fault.has_value());
+    ASSERT_EQ(c.diagnostics().hand_source, MarkerStatus::Remembered);
+    command = VecX(joints.size());
+    for (int k = 0; k < joints.size(); ++k) command[k] = o.qdot[joints[k]];
+    constexpr double kStraight = 1e-9;  // the move's command is the way scaled: parallel to rounding
+    if (o.seeking_view && command.norm() > 0 &&
+        command.dot(way) / (command.norm() * way.norm()) > 1 - kStraight)
+      reconfiguring_at = t;
+  }
+  ASSERT_GT(reconfiguring_at, 0.0) << "the hand joints were never driven straight to the plan";
+  EXPECT_EQ(c.viewsRefuted(), 0);
+  constexpr double kRounding = 1e-12;
+  EXPECT_NEAR(command.cwiseAbs().maxCoeff(), cp.hand.params.max_velocity, kRounding);
+
+  // At the plan (both markers on their memories, which the readings carry
+  // there): the move ends, and the view is judged there; unseen, it is refuted.
+  const Observations both_lost = withLost(hand_lost, &Observations::object);
+  int refuted_by = -1;
+  for (double t = reconfiguring_at + kCycleS; t < reconfiguring_at + kJudgedWithinS && refuted_by < 0; t += kCycleS) {
+    const ControlOutput o = c.step(ControlInput{t, MeasuredJoints::fromReadings(q_plan, t), both_lost, true});
+    ASSERT_FALSE(o.fault.has_value());
+    if (c.viewsRefuted() > 0) refuted_by = static_cast<int>(t / kCycleS);
+  }
+  EXPECT_GT(refuted_by, 0) << "the view reached was not judged again";
+}
+
 TEST(TrueWorldModel, MovesTheCameraByTheMountingOffsetInItsOpticalFrame) {
   Scenario s = parseScenario("name: x\ncamera:\n  mount_offset_m: [0.002, -0.001, 0.003]\n  mount_offset_deg: [0.3, -0.2, 0.5]\n",
                              fs::path(kSourceDir) / "scenarios" / "x.yaml");
