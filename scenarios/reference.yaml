@@ -171,12 +171,12 @@ robust:                            # beyond the paper (control/acquisition.hpp);
   limit_gain: 4.0                  # 0 < gain <= 1000 1/s: velocity toward a limit <= gain x the distance left
   object_memory: true              # object not seen: its last detected pose, carried through the kinematic model
   hand_memory: true                # no hand marker seen: the model's hand, corrected by the offset last measured
-  acquisition: true                # a marker not seen: hand waits, the head looks at the model's hand / scans for the object
+  acquisition: true                # a marker not seen: hand waits (but see acquisition_reach, _clear), the head looks at the model's hand / scans for the object
   acquisition_reach: true          # with acquisition: until the hand is first seen, the hand task servoes the model's
                                    # hand toward its goal (status remembered), which brings it into view
   acquisition_clear: true          # with acquisition: the scan along the table's row without the object, never seen, and
                                    # the model's hand in the image: the arm moves toward initial_grasp_pose_step1's (out
-                                   # of view) until the hand has left the image
+                                   # of view) until the hand has left the image or the object is seen
   acquisition_timeout_s: 15.0      # 0 < T <= 1e5 s: not acquired for this long, the run ends lost
   acquisition_timeout_from_scan: true  # the time-out raised to a whole head scan from the neck's start (at the gaze's
                                    # max_velocity, round scan_pan x scan_tilt) plus 5 s for the hand: 24.9 s from pregrasp's start

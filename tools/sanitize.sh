@@ -42,7 +42,7 @@ cd "$B"
 # clutter's three 26-60 s ArUco runs (a distractor hiding the lid, markers of
 # other ids), whose code (the scene's slots, the mocap schedule, the oracle's
 # view of them) Scene.*, Feasibility.* and Campaign.* run here; and the lid
-# under the palm's two ArUco runs (43 s and 24 s), whose clearing move
+# under the palm's two ArUco runs (50 s and 24 s), whose clearing move
 # ServoController.TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen
 # runs here.
 ctest --output-on-failure -j 2 -E 'cli\.(install_and_consumer|debian_package)|regression\.(trace_hashes|metrics_independent)|python\.|Regression\.(NoisyCameraStopsConvergedWithTheMovingMean|HandViewKeepsTheHandSeenAtAGrazingGoal|ObjectMemoryCarriesTheServoPastADistractorHidingTheLid|MarkersOfOtherIdsInViewAreIgnored|ViewPlanBringsTheHandIntoSightAtItsGoal|ThePlatesGateConvergesOnDetectionsWhereTheOldGateRemembered|AViewOnAnotherBranchIsReachedInJointSpace|ClearingTheViewFindsTheLidUnderThePalm)|HandMarkerSet\.EachMembersGateIsWhereItsAccuracyEnds' "$@"

@@ -43,12 +43,17 @@ std::string switchesNamed(const Scenario& s) {
 
 // Which controller behaviour a scenario runs: those switches and, named only
 // where they differ from their defaults, the harder-world ones (the memory
-// gate, the hand view).
+// gate, the hand view, the view plan's reconfiguration, the view cleared by
+// the arm).
 std::string behaviour(const Scenario& s) {
   const RobustParams d{};
   std::string out = switchesNamed(s);
   if (s.robust.memory_gate != d.memory_gate) out += std::string("; memory gate ") + (s.robust.memory_gate ? "on" : "off");
   if (s.robust.hand_view != d.hand_view) out += std::string("; hand view ") + (s.robust.hand_view ? "on" : "off");
+  if (s.robust.view_plan && s.robust.view_plan_reconfigure != d.view_plan_reconfigure)
+    out += std::string("; view plan's reconfiguration ") + (s.robust.view_plan_reconfigure ? "on" : "off");
+  if (s.robust.acquisition && s.robust.acquisition_clear != d.acquisition_clear)
+    out += std::string("; acquisition clear ") + (s.robust.acquisition_clear ? "on" : "off");
   return out;
 }
 

@@ -21,7 +21,10 @@
 //    seen, over a bounded head scan (HeadScan); the run ends `lost` only when
 //    the markers have not been acquired for acquisition_timeout_s; with
 //    acquisition_reach, until the hand is first seen, the hand task servoes the
-//    model's hand toward the goal (which brings it into view).
+//    model's hand toward the goal (which brings it into view); with
+//    acquisition_clear, an object the scan has not found along the table's
+//    row while the model's hand is in the image is looked for with the arm
+//    moved out of the view.
 #include <map>
 #include <optional>
 #include <string>
@@ -167,7 +170,9 @@ RobustParams paperBehaviour();
 // The arm's configuration that acquisition_clear moves toward: the 2013
 // initial_grasp_pose_step1's (reem13_parameters.md), the arm lowered beside
 // the torso, out of the head camera's view (start_step1.yaml: no marker in
-// view).  Joints not listed (the torso) are held.
+// view).  Joints not listed (the torso) are held.  arm_right_1's -0.75 lies
+// inside the guard's margin (its limit -0.785 + 0.06): the guard holds it
+// at -0.725, and the move ends sooner anyway, once the hand has left the image.
 inline constexpr std::pair<const char*, double> kClearArmPose[] = {
     {"arm_right_1", -0.75}, {"arm_right_2", 0.7}, {"arm_right_3", 0.8}, {"arm_right_4", 1.8},
     {"arm_right_5", 0.0},   {"arm_right_6", 0.0}, {"arm_right_7", 0.0}};
