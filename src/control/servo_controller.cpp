@@ -188,8 +188,7 @@ ControlOutput ServoController::step(const ControlInput& in) {
         reconfigure_since_ = -1;
         planned_at_ = in.t;  // the view is judged again from here
       } else {
-        const ScaledVelocity v = scaleToBounds(-kReconfigureGain * off, VecX::Constant(hp.joints.size(), hp.max_velocity));
-        qdot_h = clipToBox(v.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false)).qdot;
+        qdot_h = jointSpaceMove(-kReconfigureGain * off).qdot;
       }
     }
     for (int i = 0; i < hp.joints.size(); ++i) {
@@ -205,16 +204,15 @@ ControlOutput ServoController::step(const ControlInput& in) {
              scan_.tableRowCovered() && handMayHideObject()) {
     // The object never seen, the hand where it could hide it: the arm toward
     // kClearArmPose in joint space, within the velocity bound and the guard.
-    const int m = hp.joints.size();
-    VecX toward = VecX::Zero(m);
-    for (int k = 0; k < m; ++k)
-      for (const auto& [name, q] : kClearArmPose)
-        if (belief_.robot().joint(hp.joints[k]).name == name) toward[k] = kClearGain * (q - belief_.q()[hp.joints[k]]);
-    const ScaledVelocity v = scaleToBounds(toward, VecX::Constant(m, hp.max_velocity));
-    const GuardedVelocity g = clipToBox(v.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false));
+    VecX toward = VecX::Zero(hp.joints.size());
+    for (const auto& [name, q] : kClearArmPose) {
+      const int k = hp.joints.find(reemJointIndex(name));
+      if (k >= 0) toward[k] = kClearGain * (q - belief_.q()[hp.joints[k]]);
+    }
+    const GuardedVelocity g = jointSpaceMove(toward);
     qdot_h = g.qdot;
     d_.saturated += g.saturated;
-    for (int i = 0; i < m; ++i) out.qdot[hp.joints[i]] = qdot_h[i];
+    for (int i = 0; i < hp.joints.size(); ++i) out.qdot[hp.joints[i]] = qdot_h[i];
     d_.clearing = true;
   }
   if (p_.gaze.enabled) runGaze(hand_ok, object_ok, cMm, cMo, qdot_h, out);
@@ -285,6 +283,12 @@ VecX ServoController::viewPlanDescent(const ControlInput& in) {
   // The gradient of view_plan_gain / 2 |q - q_plan|^2 (computeHandCommand
   // projects its negative into the hand task's null space).
   return p_.robust.view_plan_gain * offPlan();
+}
+
+GuardedVelocity ServoController::jointSpaceMove(const VecX& wanted) const {
+  const HandTaskParams& hp = p_.hand.params;
+  const ScaledVelocity v = scaleToBounds(wanted, VecX::Constant(hp.joints.size(), hp.max_velocity));
+  return clipToBox(v.qdot, guardBox(hp.joints, hp.max_velocity, /*neck=*/false));
 }
 
 bool ServoController::handMayHideObject() const {

@@ -274,29 +274,23 @@ TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen)
     for (int k = 0; k < arm.size(); ++k) a[k] = o.qdot[arm[k]];
     return a;
   };
-  // The readings with the head at (pan, tilt): the scan's corners.
-  const auto headAt = [&](double pan, double tilt, double t) {
-    VecX at = v.q_true;
-    at[neck[0]] = pan;
-    at[neck[1]] = tilt;
-    return MeasuredJoints::fromReadings(at, t);
-  };
-  // The scan taken along its lower row: from the start, to (pan min, tilt max), to (pan max, tilt max).
-  const auto alongTheRow = [&](ServoController& c) {
-    c.step(ControlInput{0.0, q, none, true});
+  // The scan taken along its lower row from readings q0 (the default box,
+  // every scenario here's): from the start, to (pan min, tilt max), to (pan
+  // max, tilt max).
+  const auto alongTheRow = [&](ServoController& c, const VecX& q0) {
+    c.step(ControlInput{0.0, MeasuredJoints::fromReadings(q0, 0.0), none, true});
     EXPECT_FALSE(c.diagnostics().clearing) << "cleared before the scan went along the table";
-    c.step(ControlInput{0.04, headAt(s.robust.scan_pan[0], s.robust.scan_tilt[1], 0.04), none, true});
-    c.step(ControlInput{0.08, headAt(s.robust.scan_pan[1], s.robust.scan_tilt[1], 0.08), none, true});
+    VecX at = q0;
+    double t = 0;
+    for (const double pan : {s.robust.scan_pan[0], s.robust.scan_pan[1]}) {
+      at[neck[0]] = pan, at[neck[1]] = s.robust.scan_tilt[1];
+      t += 0.04;
+      c.step(ControlInput{t, MeasuredJoints::fromReadings(at, t), none, true});
+    }
   };
   const ModelPtr& m = v.model;
   ServoController clearing(m, controlParams(s, v.K, *m));
-  const Robot& robot = clearing.belief().robot();
-  const auto jointNamed = [&](const std::string& name) {
-    for (int k = 0; k < arm.size(); ++k)
-      if (robot.joint(arm[k]).name == name) return k;
-    return -1;
-  };
-  alongTheRow(clearing);
+  alongTheRow(clearing, v.q_true);
   const ControlOutput out = clearing.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true});
   ASSERT_FALSE(out.fault.has_value());
   EXPECT_TRUE(clearing.diagnostics().clearing);
@@ -310,7 +304,7 @@ TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen)
   EXPECT_NEAR(a.cwiseAbs().maxCoeff(), s.hand.params.max_velocity, kRounding);
   int moved = 0;
   for (const auto& [name, target] : kClearArmPose) {
-    const int k = jointNamed(name);
+    const int k = arm.find(reemJointIndex(name));
     ASSERT_GE(k, 0) << name;
     const double way = target - v.q_true[arm[k]];
     if (std::abs(way) > kRounding) {
@@ -320,21 +314,23 @@ TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen)
   }
   EXPECT_EQ(moved, 6);  // pregrasp's arm (step2's) is 0.03-1.15 rad from step1's in every joint but arm_right_6
   for (int k = 0; k < arm.size(); ++k)
-    if (robot.joint(arm[k]).name.rfind("torso", 0) == 0) EXPECT_EQ(a[k], 0.0);
+    if (jointGroup(kReemJointNames[static_cast<size_t>(arm[k])]) == JointGroup::Torso) {
+      EXPECT_EQ(a[k], 0.0);
+    }
 
   // Once the object has been seen, no clearing: with the object memory off,
   // so that the scan looks for the lost object again and goes along the row.
   const Scenario forgetting = scenario("robust:\n  object_memory: false\n");
   ServoController seen_once(m, controlParams(forgetting, v.K, *m));
   seen_once.step(ControlInput{-0.04, q, withLost(v.seen, &Observations::hand), true});
-  alongTheRow(seen_once);
+  alongTheRow(seen_once, v.q_true);
   seen_once.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true});
   EXPECT_FALSE(seen_once.diagnostics().clearing);
 
   // The switch off: the arm waits.
   const Scenario off = scenario("robust:\n  acquisition_clear: false\n");
   ServoController held(m, controlParams(off, v.K, *m));
-  alongTheRow(held);
+  alongTheRow(held, v.q_true);
   EXPECT_EQ(armOf(held.step(ControlInput{0.12, MeasuredJoints::fromReadings(v.q_true, 0.12), none, true})).norm(), 0.0);
   EXPECT_FALSE(held.diagnostics().clearing);
 
@@ -342,13 +338,7 @@ TEST(ServoController, TheRobustClearsTheViewWithTheArmUntilTheObjectIsFirstSeen)
   const Scenario step1 = loadScenario(fs::path(kSourceDir) / "scenarios" / "start_step1.yaml");
   const StartView v1 = startView(step1);
   ServoController lowered(v1.model, controlParams(step1, v1.K, *v1.model));
-  lowered.step(ControlInput{0.0, MeasuredJoints::fromReadings(v1.q_true, 0.0), none, true});
-  VecX at = v1.q_true;
-  for (const Vec2& corner : {Vec2(step1.robust.scan_pan[0], step1.robust.scan_tilt[1]),
-                             Vec2(step1.robust.scan_pan[1], step1.robust.scan_tilt[1])}) {
-    at[neck[0]] = corner.x(), at[neck[1]] = corner.y();
-    lowered.step(ControlInput{0.04, MeasuredJoints::fromReadings(at, 0.04), none, true});
-  }
+  alongTheRow(lowered, v1.q_true);
   lowered.step(ControlInput{0.12, MeasuredJoints::fromReadings(v1.q_true, 0.12), none, true});
   EXPECT_FALSE(lowered.diagnostics().clearing);
 }

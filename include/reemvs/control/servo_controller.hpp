@@ -121,6 +121,10 @@ class ServoController : public Controller {
   double guardMarginAt(int j, bool neck) const;
   // The believed configuration less the view plan's, over the hand task's joints.
   VecX offPlan() const;
+  // A move of the hand task's joints in joint space (the reconfiguration's,
+  // the clearing's): `wanted` (rad/s, over those joints) scaled into the
+  // velocity bound, then clipped to the limit guard's box.
+  GuardedVelocity jointSpaceMove(const VecX& wanted) const;
   // robust.acquisition_clear: the model's hand (from its marker's centre to
   // its fingers' tips, kPalmHalfWidthM around) projects into the image, where
   // it could hide the object.
